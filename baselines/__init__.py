@@ -1,0 +1,24 @@
+"""Reference controllers (random, LQR, LQG), registered as algorithms that do not train.
+
+The hyper-parameter tables of every algorithm x task live beside this file, in ``hyperparams/``.
+"""
+
+from benchsuite import AlgorithmSpec, hookimpl
+
+HYPERPARAMS = "benchsuite_baselines:hyperparams/{}.yml"
+
+
+@hookimpl
+def benchsuite_register_algorithms(register):
+    register(AlgorithmSpec(
+        id="random", train="benchsuite_baselines.controllers:random_policy", trains=False,
+        actions={"continuous", "discrete"}, deterministic_eval=False,
+        summary="uniform random actions (the low reference)"))
+    register(AlgorithmSpec(
+        id="lqr", train="benchsuite_baselines.controllers:lqr", trains=False, requires={"linear_model"},
+        hyperparameters=HYPERPARAMS.format("lqr"),
+        summary="infinite-horizon discrete LQR on the task's true linear model, fed the observation"))
+    register(AlgorithmSpec(
+        id="lqg", train="benchsuite_baselines.controllers:lqg", trains=False, requires={"linear_model"},
+        hyperparameters=HYPERPARAMS.format("lqg"),
+        summary="the LQR gain behind a steady-state Kalman filter of the observation"))

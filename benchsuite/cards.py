@@ -1,0 +1,40 @@
+"""A task's card: its own prose (the choices made where the source is silent) plus the tables the
+spec implies, generated so the numbers in the card are the numbers the suite runs."""
+
+from __future__ import annotations
+
+from .contexts import context_sets
+from .specs import TaskSpec
+
+
+def task_card(task: TaskSpec) -> str:
+    lines = [f"# {task.id}", "", task.summary, "", task.card.rstrip(), "", "## Protocols", "",
+             "| protocol | summary | train | eval | train contexts | eval contexts | context seed | options | train hash | eval hash |",
+             "|---|---|---|---|---:|---:|---:|---|---|---|"]
+    for p in task.protocols:
+        sets = context_sets(task, p)
+        options = ", ".join(f"{k}={v}" for k, v in sorted(p.env_kwargs.items()))
+        lines.append(f"| `{p.name}` | {p.summary} | {p.train} | {p.eval} | {p.n_train} | {p.n_eval} | "
+                     f"{p.context_seed} | {options} | `{sets.train_hash}` | `{sets.eval_hash}` |")
+    lines += ["", "## Budgets", "", "| budget | steps | seeds | eval episodes / context | checkpoints | timeout s | summary |",
+              "|---|---|---:|---:|---:|---:|---|"]
+    for b in task.budgets:
+        steps = b.steps if isinstance(b.steps, int) else ", ".join(f"{k}: {v}" for k, v in b.steps.items())
+        lines.append(f"| `{b.name}` | {steps} | {b.seeds} | {b.eval_episodes} | {b.checkpoints} | {b.timeout:g} | {b.summary} |")
+    if task.context_space.parameters:
+        lines += ["", "## Context parameters", "", "| parameter | default | train | test | unit |", "|---|---:|---|---|---|"]
+        for q in task.context_space.parameters:
+            lines.append(f"| {q.name} | {q.default:g} | [{q.train[0]:g}, {q.train[1]:g}] | [{q.test[0]:g}, {q.test[1]:g}] | {q.unit} |")
+    lines += ["", "## Interfaces, regimes, capabilities", "",
+              f"- action interfaces: {', '.join(task.interfaces)}; actions: {task.actions}",
+              f"- observation regimes: {', '.join(task.regimes)}",
+              f"- capabilities: {', '.join(sorted(task.capabilities)) or 'none'}",
+              f"- metrics: {', '.join(task.metrics)} (primary: {task.primary_metric})",
+              f"- references: {', '.join(f'{k} = {v}' for k, v in task.references.items()) or 'none'}"]
+    if task.published:
+        lines += ["", "## Published numbers", "", "| protocol | algorithm | mean | SD | seeds | episodes | source | note |",
+                  "|---|---|---:|---:|---:|---:|---|---|"]
+        for p in task.published:
+            lines.append(f"| {p.protocol} | {p.algorithm} | {p.mean:g} | {'' if p.sd is None else f'{p.sd:g}'} | "
+                         f"{p.seeds or ''} | {p.episodes or ''} | {p.source} | {p.note} |")
+    return "\n".join(lines) + "\n"

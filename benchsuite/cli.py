@@ -1,0 +1,271 @@
+"""The `benchsuite` command. Bad input exits 2 with a one-line message; failed cells exit 1."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from . import plugins
+from .errors import BenchsuiteError
+
+def _console(stderr: bool = False) -> Console:
+    console = Console(stderr=stderr, highlight=False)
+    return console if console.is_terminal else Console(stderr=stderr, highlight=False, width=200)
+
+
+out, err = _console(), _console(stderr=True)
+RESULTS_DIR = Path("leaderboard") / "results"
+
+
+def _csv(value: str) -> list[str]:
+    return [v.strip() for v in value.split(",") if v.strip()]
+
+
+def _table(*columns: str) -> Table:
+    table = Table(*columns, box=None, header_style="bold", pad_edge=False)
+    return table
+
+
+def _warn_problems() -> None:
+    for problem in plugins.suite().problems:
+        err.print(f"[yellow]warning:[/] {escape(problem)}")
+
+
+# -- commands ---------------------------------------------------------------------------------
+def cmd_list(args) -> int:
+    suite = plugins.suite()
+    kinds = [args.kind] if args.kind != "all" else ["tasks", "algorithms", "metrics"]
+    for kind in kinds:
+        registry = getattr(suite, kind)
+        table = _table(kind[:-1], "summary", "plugin")
+        for item in registry:
+            table.add_row(escape(item.id), escape(item.summary), escape(registry.plugin_of(item.id)))
+        out.print(table)
+        if len(kinds) > 1:
+            out.print()
+    return 0
+
+
+def cmd_show(args) -> int:
+    from .cards import task_card
+
+    out.print(task_card(plugins.get_task(args.task)), markup=False)
+    return 0
+
+
+def cmd_plugins(args) -> int:
+    table = _table("plugin", "distribution", "version", "registered", "status")
+    for info in sorted(plugins.suite().plugins.values(), key=lambda p: p.name):
+        registered = "; ".join(f"{kind}s: {', '.join(ids)}" for kind, ids in sorted(info.registered.items()))
+        status = f"[red]disabled: {escape(info.error)}[/]" if info.error else "[green]loaded[/]"
+        table.add_row(escape(info.name), escape(info.distribution), escape(info.version), escape(registered), status)
+    out.print(table)
+    return 0
+
+
+def cmd_evaluate(args) -> int:
+    from . import runner
+    from .reporting import RichReporter
+    from .store import Store
+
+    seeds = args.seed if args.seed else (list(range(args.seeds)) if args.seeds is not None else None)
+    if args.seeds is not None and args.seeds < 1:
+        raise BenchsuiteError(f"--seeds must be at least 1 (got {args.seeds})")
+    if args.timeout is not None and args.timeout <= 0:
+        raise BenchsuiteError(f"--timeout must be positive seconds (got {args.timeout:g})")
+    if args.workers < 1:
+        raise BenchsuiteError(f"--workers must be at least 1 (got {args.workers})")
+    store = Store(args.store)
+    tasks = _csv(args.task) if args.task else plugins.suite().tasks.ids()
+    algorithms = _csv(args.plugin)
+    plan = runner.plan(algorithms, tasks, protocols=_csv(args.protocol) if args.protocol else None,
+                       budget=args.budget, seeds=seeds, done=store.done_keys())
+    for algorithm, task, reason in plan.incompatible:
+        err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
+    if plan.recorded:
+        err.print(f"{len(plan.recorded)} cell(s) already recorded in {store.path}: skipped")
+    if not plan.cells:
+        err.print("nothing to run" + ("" if plan.recorded else ": no compatible algorithm x task pair"))
+        return 0 if plan.recorded else 2
+    err.print(f"running {len(plan.cells)} cell(s) with {args.workers} worker(s); results -> {store.path}")
+    reporter = RichReporter(len(plan.cells), err)
+    try:
+        summary = runner.execute(plan.cells, store.put, workers=args.workers, timeout=args.timeout, reporter=reporter)
+    except KeyboardInterrupt:
+        return 130
+    finally:
+        reporter.close()
+    err.print(f"{summary.ok} ok, {len(summary.failed)} failed" +
+              (f": {', '.join(summary.failed)} (see `benchsuite runs show KEY`)" if summary.failed else ""))
+    return 0 if summary.all_ok else 1
+
+
+def cmd_runs(args) -> int:
+    from .store import Store
+
+    store = Store(args.store)
+    if args.key:
+        record = store.get(args.key)
+        if record is None:
+            keys = [r["key"] for r in store.runs()]
+            from .errors import UnknownIdError
+
+            raise UnknownIdError("run", args.key, keys)
+        import json
+
+        out.print_json(json.dumps(record))
+        return 0
+    table = _table("key", "status", "metrics", "wall s", "started")
+    for r in store.runs(task=args.task, algorithm=args.algorithm, status=args.status):
+        metrics = "  ".join(f"{k}={v:.2f}" for k, v in r["metrics"].items())
+        table.add_row(escape(r["key"]), r["status"], escape(metrics), f"{r['provenance']['wall_time_s']:.1f}",
+                      r["provenance"]["started_at"])
+    out.print(table)
+    return 0
+
+
+def cmd_export(args) -> int:
+    from .results import read_jsonl, write_jsonl
+    from .store import Store
+
+    records = Store(args.store).runs(task=args.task, status="ok")
+    by_task: dict[str, list[dict]] = {}
+    for r in records:
+        by_task.setdefault(r["task"], []).append(r)
+    for task, new in sorted(by_task.items()):
+        path = Path(args.out) / f"{task}.jsonl"
+        merged = {r["key"]: r for r in (read_jsonl(path) if path.exists() else [])}
+        merged.update((r["key"], r) for r in new)
+        write_jsonl(path, merged.values())
+        err.print(f"{len(new)} run(s) of {task} -> {path} ({len(merged)} in the file)")
+    if not records:
+        err.print("no successful runs in the store to export")
+    return 0
+
+
+def cmd_import(args) -> int:
+    from .results import read_jsonl
+    from .store import Store
+
+    batches = [(path, read_jsonl(Path(path))) for path in args.files]  # validate every file before writing any
+    store = Store(args.store)
+    for path, records in batches:
+        for r in records:
+            store.put(r)
+        err.print(f"{len(records)} run(s) from {path} -> {store.path}")
+    return 0
+
+
+def cmd_leaderboard(args) -> int:
+    import tempfile
+
+    from . import leaderboard
+    from .store import Store
+
+    extra = Store(args.store).runs(status="ok") if args.store else []
+    records = leaderboard.load_records(Path(args.results), extra)
+    files = leaderboard.render(records)
+    out_dir = Path(args.out)
+    if args.check:
+        with tempfile.TemporaryDirectory() as tmp:
+            leaderboard.write(files, Path(tmp))
+        differing = leaderboard.stale(files, out_dir)
+        if differing:
+            err.print(f"stale leaderboard: {', '.join(differing)} in {out_dir} differ from what the "
+                      f"{len(records)} recorded runs produce; run `benchsuite leaderboard` and commit")
+            return 1
+        err.print(f"leaderboard in {out_dir} is up to date ({len(records)} runs)")
+        return 0
+    leaderboard.write(files, out_dir)
+    err.print(f"leaderboard from {len(records)} run(s) -> {out_dir / 'README.md'}, {out_dir / 'leaderboard.csv'}")
+    return 0
+
+
+def cmd_new_plugin(args) -> int:
+    from .scaffold import new_plugin
+
+    path = new_plugin(args.name, Path(args.dir))
+    err.print(f"created {path}: `pip install -e {path}` then `pytest {path}`")
+    return 0
+
+
+# -- parser -----------------------------------------------------------------------------------
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="benchsuite", description="Benchmark RL agents that must adapt.")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def command(name, func, help):
+        c = sub.add_parser(name, help=help, description=help)
+        c.set_defaults(func=func)
+        return c
+
+    def store_option(c):
+        c.add_argument("--store", help="results database (SQLite file; default .benchsuite/results.sqlite "
+                                        "or $BENCHSUITE_STORE)")
+
+    c = command("list", cmd_list, "list registered tasks, algorithms and metrics")
+    c.add_argument("kind", nargs="?", default="all", choices=["all", "tasks", "algorithms", "metrics"])
+    c = command("show", cmd_show, "print a task's card: protocols, budgets, published numbers, choices")
+    c.add_argument("task")
+    command("plugins", cmd_plugins, "list loaded plugins, their versions and what each registered")
+
+    c = command("evaluate", cmd_evaluate, "train and evaluate algorithms on tasks; record every cell")
+    c.add_argument("--plugin", "-p", required=True, help="algorithm id(s), comma-separated")
+    c.add_argument("--task", "-t", help="task id(s), comma-separated (default: every task)")
+    c.add_argument("--protocol", help="protocol name(s), comma-separated (default: all of the task's)")
+    c.add_argument("--budget", "-b", help="budget name (default: the task's default budget)")
+    c.add_argument("--seeds", type=int, help="number of seeds 0..N-1 (default: the budget's)")
+    c.add_argument("--seed", type=int, action="append", help="run exactly this seed (repeatable)")
+    c.add_argument("--workers", "-w", type=int, default=1, help="cells run in parallel, one process each")
+    c.add_argument("--timeout", type=float, help="seconds per cell before it is killed (default: the budget's)")
+    store_option(c)
+
+    c = command("runs", cmd_runs, "list recorded runs, or show one in full")
+    c.add_argument("action", nargs="?", choices=["list", "show"], default="list")
+    c.add_argument("key", nargs="?", help="with `show`: the run's key")
+    c.add_argument("--task")
+    c.add_argument("--algorithm")
+    c.add_argument("--status", choices=["ok", "failed", "timeout"])
+    store_option(c)
+
+    c = command("export", cmd_export, "write the store's successful runs to JSON lines, one file per task")
+    c.add_argument("--out", default=str(RESULTS_DIR), help=f"folder (default {RESULTS_DIR})")
+    c.add_argument("--task")
+    store_option(c)
+    c = command("import", cmd_import, "validate JSON-lines results and add them to the store")
+    c.add_argument("files", nargs="+")
+    store_option(c)
+
+    c = command("leaderboard", cmd_leaderboard, "render the leaderboard from recorded results")
+    c.add_argument("--results", default=str(RESULTS_DIR), help=f"recorded JSON lines (default {RESULTS_DIR})")
+    c.add_argument("--store", help="also include this store's successful runs")
+    c.add_argument("--out", default="leaderboard", help="output folder (default leaderboard)")
+    c.add_argument("--check", action="store_true", help="exit 1 if the files in --out are stale")
+
+    c = command("new-plugin", cmd_new_plugin, "scaffold a third-party algorithm plugin package")
+    c.add_argument("name", help="algorithm id, e.g. my-algo")
+    c.add_argument("--dir", default=".", help="parent folder (default: here)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    if args.command == "runs" and args.action == "show" and not args.key:
+        err.print("error: `benchsuite runs show` needs a KEY; `benchsuite runs` lists them")
+        return 2
+    try:
+        if args.command not in ("plugins", "new-plugin"):
+            _warn_problems()
+        return args.func(args)
+    except BenchsuiteError as exc:
+        err.print(f"[red]error:[/] {escape(str(exc))}")
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,56 @@
+"""Context sets: sampled from a protocol's fixed seed, hashed, checked, and applied to envs."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ProtocolError
+from .specs import ContextSpace, Protocol, TaskSpec
+
+Context = dict[str, float]
+
+
+@dataclass(frozen=True)
+class ContextSets:
+    train: tuple[Context, ...]
+    eval: tuple[Context, ...]
+    train_hash: str
+    eval_hash: str
+
+
+def _draw(space: ContextSpace, distribution: str, n: int, rng: np.random.Generator) -> list[Context]:
+    if distribution == "default" or not space.parameters:
+        return [space.default() for _ in range(n)]
+    return [{p.name: float(rng.uniform(*getattr(p, distribution))) for p in space.parameters} for _ in range(n)]
+
+
+def context_hash(contexts: Sequence[Mapping[str, float]], options: Mapping) -> str:
+    """A short, stable hash of a context set together with the env options it runs under."""
+    blob = json.dumps({"contexts": list(contexts), "options": dict(options)}, sort_keys=True, default=repr)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def context_sets(task: TaskSpec, protocol: Protocol) -> ContextSets:
+    """The protocol's training and evaluation contexts, identical on every machine and run."""
+    rng = np.random.Generator(np.random.PCG64([task.version, protocol.context_seed]))
+    train = _draw(task.context_space, protocol.train, protocol.n_train, rng)
+    # Same distribution: the eval contexts are the *next* draws of one stream, i.e. additional ones.
+    evaluation = _draw(task.context_space, protocol.eval, protocol.n_eval, rng)
+    if protocol.disjoint:
+        overlap = [c for c in evaluation if c in train]
+        if overlap:
+            raise ProtocolError(f"protocol {protocol.name!r} of {task.id} claims disjoint contexts, "
+                                f"but {len(overlap)} evaluation context(s) are training contexts; "
+                                "set disjoint=False or draw from other ranges")
+    options = protocol.env_kwargs
+    return ContextSets(tuple(train), tuple(evaluation), context_hash(train, options), context_hash(evaluation, options))
+
+
+def episode_seed(*parts: int) -> int:
+    """A 32-bit seed derived from integers (protocol seed, run seed, context, episode)."""
+    return int(np.random.SeedSequence(list(parts)).generate_state(1)[0])

@@ -1,0 +1,45 @@
+"""The error hierarchy. Every error a user can cause is a `BenchsuiteError`: the CLI prints its
+one-line message (which names the problem and the fix) and exits with code 2."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+
+class BenchsuiteError(Exception):
+    """Bad input or an impossible request; the message says what to do instead."""
+
+
+class UnknownIdError(BenchsuiteError, KeyError):
+    """An id that no plugin registered."""
+
+    def __init__(self, kind: str, wanted: str, available: Iterable[str]):
+        self.kind, self.wanted, self.available = kind, wanted, sorted(available)
+        close = difflib.get_close_matches(wanted, self.available, n=1, cutoff=0.5)
+        hint = f"did you mean {close[0]!r}? " if close else ""
+        listing = ", ".join(self.available) or "none registered"
+        super().__init__(f"unknown {kind} {wanted!r}: {hint}available: {listing}")
+
+    def __str__(self) -> str:  # KeyError would repr() the message
+        return self.args[0]
+
+
+class DuplicateIdError(BenchsuiteError):
+    """Two registrations under one id."""
+
+
+class IncompatibleError(BenchsuiteError):
+    """An algorithm that cannot run on a task, with the reason."""
+
+
+class ProtocolError(BenchsuiteError):
+    """A protocol whose context sets break its own promises (e.g. overlapping train/eval sets)."""
+
+
+class StoreError(BenchsuiteError):
+    """The results store cannot be opened or written."""
+
+
+class RecordError(BenchsuiteError):
+    """A results record that violates the schema."""

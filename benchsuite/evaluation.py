@@ -1,0 +1,72 @@
+"""Runner-owned evaluation: roll a policy out on the protocol's held-out contexts.
+
+All episodes of an evaluation run in lock-step, so a neural policy answers one batched call per
+step. Episode seeds derive from (protocol seed, run seed, context, episode): every algorithm with
+the same run seed meets the same initial states and the same observation noise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .contexts import Context, episode_seed
+from .policies import Policy
+from .specs import Protocol, TaskSpec
+
+
+@dataclass(frozen=True)
+class Episode:
+    context: int
+    episode: int
+    ret: float
+    length: int
+
+
+def rollout(policy: Policy, envs: Sequence, seeds: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """Run one episode in each env at once; returns (returns, lengths)."""
+    n = len(envs)
+    obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
+    policy.reset(n)
+    returns, lengths = np.zeros(n), np.zeros(n, dtype=int)
+    active = np.ones(n, dtype=bool)
+    while active.any():
+        actions = np.asarray(policy.act(obs))
+        for i in np.flatnonzero(active):
+            o, r, terminated, truncated, _ = envs[i].step(actions[i])
+            obs[i] = o
+            returns[i] += r
+            lengths[i] += 1
+            active[i] = not (terminated or truncated)
+    return returns, lengths
+
+
+class Evaluator:
+    """Holds the evaluation envs of one run (built once, reused at every checkpoint)."""
+
+    def __init__(self, task: TaskSpec, protocol: Protocol, contexts: Sequence[Context], *,
+                 interface: str, seed: int):
+        self.task, self.protocol, self.contexts = task, protocol, contexts
+        self.interface, self.seed = interface, seed
+        self._envs: list[list] = [[] for _ in contexts]
+
+    def _envs_for(self, context: int, episodes: int) -> list:
+        envs = self._envs[context]
+        while len(envs) < episodes:
+            envs.append(self.task.make_env(self.contexts[context], protocol=self.protocol, interface=self.interface))
+        return envs[:episodes]
+
+    def run(self, policy: Policy, episodes: int) -> list[Episode]:
+        """``episodes`` episodes in each evaluation context."""
+        index = [(ci, ei) for ci in range(len(self.contexts)) for ei in range(episodes)]
+        envs = [env for ci in range(len(self.contexts)) for env in self._envs_for(ci, episodes)]
+        seeds = [episode_seed(self.protocol.context_seed, self.seed, ci, ei) for ci, ei in index]
+        returns, lengths = rollout(policy, envs, seeds)
+        return [Episode(ci, ei, float(r), int(n)) for (ci, ei), r, n in zip(index, returns, lengths)]
+
+    def close(self) -> None:
+        for envs in self._envs:
+            for env in envs:
+                env.close()

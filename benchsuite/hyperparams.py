@@ -1,0 +1,34 @@
+"""Hyper-parameters per algorithm x task, from YAML keyed by task id with a ``default`` section."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from importlib import resources
+from typing import Any
+
+import yaml
+
+from .errors import BenchsuiteError
+from .specs import AlgorithmSpec
+
+
+def _table(source: Mapping[str, Any] | str) -> Mapping[str, Any]:
+    if not isinstance(source, str):
+        return source
+    package, _, name = source.partition(":")
+    try:
+        text = resources.files(package).joinpath(name).read_text()
+        table = yaml.safe_load(text) or {}
+    except (ModuleNotFoundError, FileNotFoundError) as exc:
+        raise BenchsuiteError(f"hyper-parameter file {source!r} not found ({exc}); check the package:path") from exc
+    except yaml.YAMLError as exc:
+        raise BenchsuiteError(f"hyper-parameter file {source!r} is not valid YAML: {exc}".splitlines()[0]) from exc
+    if not isinstance(table, Mapping) or not all(isinstance(v, Mapping) for v in table.values()):
+        raise BenchsuiteError(f"hyper-parameter file {source!r} must map task ids (or 'default') to mappings")
+    return table
+
+
+def hyperparameters(algorithm: AlgorithmSpec, task_id: str) -> dict[str, Any]:
+    """The ``default`` section overlaid with the task's own section."""
+    table = _table(algorithm.hyperparameters)
+    return {**table.get("default", {}), **table.get(task_id, {})}

@@ -1,0 +1,16 @@
+"""The core metrics, registered through the same hook as any plugin's."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .hookspecs import hookimpl
+from .specs import MetricSpec
+
+
+@hookimpl
+def benchsuite_register_metrics(register):
+    register(MetricSpec("return", lambda eps: float(np.mean([e.ret for e in eps])),
+                        summary="undiscounted episode return, mean over evaluation episodes"))
+    register(MetricSpec("episode_length", lambda eps: float(np.mean([e.length for e in eps])),
+                        summary="steps per evaluation episode, mean"))

@@ -1,0 +1,181 @@
+"""Plugin loading: entry points of group ``benchsuite``, lazily and once.
+
+Every plugin, built-in or third-party, goes through `Suite.add_plugin`: pluggy registers its
+module, then each of its hook implementations is called with a ``register`` callback bound to the
+plugin's name, so every registration is attributed. A plugin that fails to import, implements an
+unknown hook or a wrong signature, raises, or registers a duplicate id is disabled as a whole —
+its registrations are rolled back — and reported by name; the other plugins are unaffected.
+
+``BENCHSUITE_LOAD_PLUGINS`` pins which entry-point plugins load: a comma-separated list of
+entry-point or distribution names (empty: none). The core metrics always load.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+from dataclasses import dataclass, field
+from importlib.metadata import entry_points
+from typing import Any
+
+import pluggy
+
+from . import hookspecs
+from .errors import BenchsuiteError
+from .registry import Registry
+from .specs import AlgorithmSpec, MetricSpec, TaskSpec
+
+GROUP = "benchsuite"
+PIN_VARIABLE = "BENCHSUITE_LOAD_PLUGINS"
+HOOKS = {  # hook name -> (registry attribute, type it accepts); metrics first: tasks name them
+    "benchsuite_register_metrics": ("metrics", MetricSpec),
+    "benchsuite_register_tasks": ("tasks", TaskSpec),
+    "benchsuite_register_algorithms": ("algorithms", AlgorithmSpec),
+}
+
+
+@dataclass
+class PluginInfo:
+    name: str
+    distribution: str
+    version: str
+    registered: dict[str, list[str]] = field(default_factory=dict)
+    error: str | None = None
+
+
+class Suite:
+    """The loaded plugins and the registries they filled."""
+
+    def __init__(self):
+        self.pm = pluggy.PluginManager(GROUP)
+        self.pm.add_hookspecs(hookspecs)
+        self.tasks: Registry[TaskSpec] = Registry("task")
+        self.algorithms: Registry[AlgorithmSpec] = Registry("algorithm")
+        self.metrics: Registry[MetricSpec] = Registry("metric")
+        self.plugins: dict[str, PluginInfo] = {}
+
+    @property
+    def problems(self) -> list[str]:
+        return [f"plugin {p.name!r} ({p.distribution}) is disabled: {p.error}" for p in self.plugins.values() if p.error]
+
+    def add_plugin(self, plugin: Any, name: str, distribution: str = "", version: str = "") -> PluginInfo:
+        info = PluginInfo(name, distribution or name, version)
+        self.plugins[name] = info
+        try:
+            _check_hook_names(self.pm, plugin)
+            self.pm.register(plugin, name=name)
+            for hook_name, (attr, kind) in HOOKS.items():
+                self._call_hook(name, hook_name, getattr(self, attr), kind, info)
+        except Exception as exc:  # a bad plugin disables only itself
+            self.remove_plugin(name)
+            info.registered, info.error = {}, _describe(exc)
+            self.plugins[name] = info
+        return info
+
+    def add_failed(self, name: str, distribution: str, version: str, error: str) -> None:
+        self.plugins[name] = PluginInfo(name, distribution, version, error=error)
+
+    def remove_plugin(self, name: str) -> None:
+        for attr, _ in HOOKS.values():
+            getattr(self, attr).remove_plugin(name)
+        if self.pm.has_plugin(name):
+            self.pm.unregister(name=name)
+        self.plugins.pop(name, None)
+
+    def _call_hook(self, name, hook_name, registry, kind, info):
+        for impl in getattr(self.pm.hook, hook_name).get_hookimpls():
+            if impl.plugin_name != name:
+                continue
+
+            def register(item, _kind=kind, _registry=registry):
+                if not isinstance(item, _kind):
+                    raise BenchsuiteError(f"{hook_name} registered a {type(item).__name__}; it takes a {_kind.__name__}")
+                _registry.add(item, name)
+                info.registered.setdefault(_registry.kind, []).append(item.id)
+
+            impl.function(**({"register": register} if "register" in impl.argnames else {}))
+
+
+def _check_hook_names(pm: pluggy.PluginManager, plugin: Any) -> None:
+    known = [n for n in dir(hookspecs) if n.startswith("benchsuite_")]
+    for attr in dir(plugin):
+        if pm.parse_hookimpl_opts(plugin, attr) is not None and attr not in known:
+            close = difflib.get_close_matches(attr, known, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else f"; hooks are {known}"
+            raise BenchsuiteError(f"implements unknown hook {attr!r}{hint}")
+
+
+def _describe(exc: Exception) -> str:
+    if isinstance(exc, pluggy.PluginValidationError):
+        return f"hook with a wrong signature: {exc}"
+    return f"{type(exc).__name__}: {exc}" if not isinstance(exc, BenchsuiteError) else str(exc)
+
+
+def _pinned() -> set[str] | None:
+    value = os.environ.get(PIN_VARIABLE)
+    return None if value is None else {v.strip() for v in value.split(",") if v.strip()}
+
+
+def load() -> Suite:
+    """Build a fresh suite from the core metrics and every (pinned) entry-point plugin."""
+    from . import metrics
+
+    suite = Suite()
+    suite.add_plugin(metrics, "benchsuite.metrics", "benchsuite", _version("benchsuite"))
+    pinned = _pinned()
+    for ep in sorted(entry_points(group=GROUP), key=lambda e: e.name):
+        dist = ep.dist.name if ep.dist else ep.name
+        version = ep.dist.version if ep.dist else ""
+        if pinned is not None and ep.name not in pinned and dist not in pinned:
+            continue
+        if ep.name in suite.plugins:
+            suite.add_failed(f"{ep.name} ({dist})", dist, version, f"entry-point name {ep.name!r} is taken")
+            continue
+        try:
+            module = ep.load()
+        except Exception as exc:
+            suite.add_failed(ep.name, dist, version, f"failed to import {ep.value!r}: {type(exc).__name__}: {exc}")
+            continue
+        suite.add_plugin(module, ep.name, dist, version)
+    return suite
+
+
+def _version(dist: str) -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(dist)
+    except PackageNotFoundError:
+        return "0+unknown"
+
+
+_suite: Suite | None = None
+
+
+def suite() -> Suite:
+    """The process-wide suite, loaded on first use."""
+    global _suite
+    if _suite is None:
+        _suite = load()
+    return _suite
+
+
+def reset() -> None:
+    """Forget the loaded suite (tests; a changed BENCHSUITE_LOAD_PLUGINS)."""
+    global _suite
+    _suite = None
+
+
+def get_task(task_id: str) -> TaskSpec:
+    return suite().tasks.get(task_id)
+
+
+def get_algorithm(algorithm_id: str) -> AlgorithmSpec:
+    return suite().algorithms.get(algorithm_id)
+
+
+def plugin_version(kind: str, item_id: str) -> tuple[str, str]:
+    """(distribution, version) of the plugin that registered a task or algorithm."""
+    s = suite()
+    info = s.plugins[getattr(s, kind).plugin_of(item_id)]
+    return info.distribution, info.version

@@ -1,0 +1,53 @@
+"""What `Algorithm.train` returns: a batched policy the suite rolls out.
+
+``reset(n)`` starts ``n`` parallel episodes; ``act(obs)`` maps a batch of observations (shape
+``(n, *obs_shape)``) to a batch of actions. A policy that adapts online (RMA-style, a filter)
+keeps its own per-episode history between the two.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class Policy:
+    deterministic: bool = True
+
+    def reset(self, n: int) -> None:
+        """Start ``n`` new episodes (clear any per-episode history)."""
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+
+class SB3Policy(Policy):
+    """A stable-baselines3 model as a suite policy."""
+
+    def __init__(self, model, deterministic: bool = True):
+        self.model, self.deterministic = model, deterministic
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        return self.model.predict(obs, deterministic=self.deterministic)[0]
+
+
+class LinearPolicy(Policy):
+    """u = clip(-K obs): a fixed linear state-feedback controller."""
+
+    def __init__(self, gain: np.ndarray, low: np.ndarray, high: np.ndarray):
+        self.gain, self.low, self.high = np.atleast_2d(gain), low, high
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        return np.clip(-obs @ self.gain.T, self.low, self.high)
+
+
+class RandomPolicy(Policy):
+    """Uniform actions from the action space, seeded."""
+
+    deterministic = False
+
+    def __init__(self, action_space, seed: int):
+        self.space = action_space
+        self.space.seed(seed)
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        return np.stack([self.space.sample() for _ in range(len(obs))])

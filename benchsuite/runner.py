@@ -1,0 +1,273 @@
+"""Plan a sweep into cells and run each cell in its own worker process.
+
+A cell is one (task, protocol, algorithm, budget, seed). Its worker trains the plugin through a
+`TrainContext`, then the suite evaluates the returned policy on the protocol's held-out contexts
+and sends back one `RunResult` record. The parent is the only writer of the store: it records
+each result as it arrives, so an interrupted sweep resumes with exactly the missing cells. A
+worker that raises, dies or outlives the cell timeout fails only its own cell.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import random
+import signal
+import sys
+import time
+import traceback
+from collections import deque
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from multiprocessing.connection import wait
+
+import numpy as np
+
+from . import plugins, provenance
+from .contexts import context_sets
+from .errors import BenchsuiteError
+from .evaluation import Evaluator
+from .hyperparams import hyperparameters
+from .policies import Policy
+from .specs import load_object
+from .training import TrainContext
+
+START_METHOD_VARIABLE = "BENCHSUITE_START_METHOD"
+PROGRESS_INTERVAL = 0.25  # seconds between a worker's progress messages
+
+
+@dataclass(frozen=True, order=True)
+class Cell:
+    task: str
+    protocol: str
+    algorithm: str
+    budget: str
+    seed: int
+
+    @property
+    def key(self) -> str:
+        return f"{self.task}/{self.protocol}/{self.algorithm}/{self.budget}/seed{self.seed}"
+
+
+@dataclass
+class Plan:
+    cells: list[Cell] = field(default_factory=list)  # still to run
+    recorded: list[Cell] = field(default_factory=list)  # already in the store: skipped
+    incompatible: list[tuple[str, str, str]] = field(default_factory=list)  # (algorithm, task, reason)
+
+
+def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence[str] | None = None,
+         budget: str | None = None, seeds: Sequence[int] | None = None, done: Iterable[str] = ()) -> Plan:
+    """Every compatible algorithm x task x protocol x seed at one budget; raises on unknown ids."""
+    done, result = set(done), Plan()
+    specs = [plugins.get_algorithm(a) for a in algorithms]
+    for task_id in tasks:
+        task = plugins.get_task(task_id)
+        chosen = task.budget(budget or task.default_budget)
+        chosen_protocols = [task.protocol(p) for p in protocols] if protocols else list(task.protocols)
+        for protocol in chosen_protocols:
+            context_sets(task, protocol)  # raises if the protocol breaks its disjointness claim
+        for spec in specs:
+            if reason := spec.compatible(task):
+                result.incompatible.append((spec.id, task.id, reason))
+                continue
+            for protocol in chosen_protocols:
+                for seed in seeds if seeds is not None else range(chosen.seeds):
+                    cell = Cell(task.id, protocol.name, spec.id, chosen.name, seed)
+                    (result.recorded if cell.key in done else result.cells).append(cell)
+    return result
+
+
+# -- one cell ---------------------------------------------------------------------------------
+def _base_record(cell: Cell) -> dict:
+    task, algorithm = plugins.get_task(cell.task), plugins.get_algorithm(cell.algorithm)
+    protocol, budget = task.protocol(cell.protocol), task.budget(cell.budget)
+    sets = context_sets(task, protocol)
+    return {
+        "key": cell.key, "task": task.id, "task_version": task.version, "protocol": protocol.name,
+        "algorithm": algorithm.id, "budget": budget.name, "seed": cell.seed, "status": "failed",
+        "regime": algorithm.regime, "interface": algorithm.interface,
+        "train_steps": budget.steps_for(protocol.name) if algorithm.trains else 0,
+        "eval_episodes": budget.eval_episodes, "n_train_contexts": len(sets.train),
+        "n_eval_contexts": len(sets.eval), "train_contexts_hash": sets.train_hash,
+        "eval_contexts_hash": sets.eval_hash, "hyperparameters": hyperparameters(algorithm, task.id),
+    }
+
+
+def _provenance(cell: Cell, started_at: str, wall_time: float) -> dict:
+    env = provenance.environment()
+    return {
+        "suite_version": env["packages"].get("benchsuite", "0+unknown"),
+        "task_plugin": "==".join(plugins.plugin_version("tasks", cell.task)),
+        "algorithm_plugin": "==".join(plugins.plugin_version("algorithms", cell.algorithm)),
+        "git_sha": env["git_sha"], "python": env["python"], "packages": env["packages"],
+        "hardware": env["hardware"], "started_at": started_at, "wall_time_s": round(wall_time, 3),
+    }
+
+
+def _failure(cell: Cell, status: str, error: str, started_at: str, wall_time: float) -> dict:
+    return {**_base_record(cell), "status": status, "error": error, "provenance": _provenance(cell, started_at, wall_time)}
+
+
+def _seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed)
+    if "torch" in sys.modules:
+        sys.modules["torch"].manual_seed(seed)
+
+
+def _score(metric: str, episodes) -> float:
+    return float(plugins.suite().metrics.get(metric).fn(episodes))
+
+
+def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -> dict:
+    """Train and evaluate one cell in this process; returns its record (status ok or failed)."""
+    started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    t0 = time.monotonic()
+    record = _base_record(cell)
+    task, algorithm = plugins.get_task(cell.task), plugins.get_algorithm(cell.algorithm)
+    protocol, budget = task.protocol(cell.protocol), task.budget(cell.budget)
+    sets = context_sets(task, protocol)
+    evaluator = Evaluator(task, protocol, sets.eval, interface=algorithm.interface, seed=cell.seed)
+    curve: list[dict] = []
+    last_sent = [0.0]
+
+    def on_progress(steps: int) -> None:
+        now = time.monotonic()
+        if now - last_sent[0] >= PROGRESS_INTERVAL:
+            last_sent[0] = now
+            send(("progress", steps))
+
+    def on_checkpoint(steps: int, policy: Policy) -> None:
+        curve.append({"step": int(steps), "value": _score(task.primary_metric, evaluator.run(policy, budget.curve_episodes))})
+
+    steps = record["train_steps"]
+    n_checkpoints = budget.checkpoints if steps else 0
+    ctx = TrainContext(task=task, protocol=protocol, algorithm=algorithm, budget=budget, seed=cell.seed,
+                       steps=steps, contexts=sets.train, hyperparameters=dict(record["hyperparameters"]),
+                       on_progress=on_progress, on_checkpoint=on_checkpoint,
+                       checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)))
+    try:
+        _seed_everything(cell.seed)
+        policy = load_object(algorithm.train)(ctx)
+        if not callable(getattr(policy, "act", None)):
+            raise TypeError(f"{algorithm.id}.train returned {type(policy).__name__}; it must return a benchsuite Policy")
+        episodes = evaluator.run(policy, budget.eval_episodes)
+        record.update(status="ok", metrics={m: _score(m, episodes) for m in task.metrics},
+                      episodes=[vars(e) for e in episodes], curve=curve)
+    except Exception:
+        record.update(status="failed", error=traceback.format_exc(limit=20))
+    finally:
+        evaluator.close()
+    record["provenance"] = _provenance(cell, started_at, time.monotonic() - t0)
+    return record
+
+
+# -- many cells, one process each ------------------------------------------------------------
+def _worker(cell: Cell, conn) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
+    for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        os.environ[var] = "1"  # one core per cell; --workers sets the parallelism
+    conn.send(("done", run_cell(cell, conn.send)))
+    conn.close()
+
+
+@dataclass
+class _Running:
+    cell: Cell
+    process: multiprocessing.Process
+    conn: object
+    started_at: str
+    t0: float
+    bar: int | None = None
+    steps: int = 0
+
+
+@dataclass
+class Summary:
+    ok: int = 0
+    failed: list[str] = field(default_factory=list)
+
+    @property
+    def all_ok(self) -> bool:
+        return not self.failed
+
+
+def start_method() -> str:
+    default = "fork" if sys.platform.startswith("linux") else "spawn"
+    return os.environ.get(START_METHOD_VARIABLE, default)
+
+
+def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: int = 1,
+            timeout: float | None = None, reporter=None) -> Summary:
+    """Run ``cells`` in at most ``workers`` processes; ``record`` gets each result as it arrives."""
+    if workers < 1:
+        raise BenchsuiteError(f"--workers must be at least 1 (got {workers})")
+    provenance.environment()  # gather once here, so forked workers inherit it
+    mp = multiprocessing.get_context(start_method())
+    pending, running, summary = deque(cells), {}, Summary()
+    reporter = reporter or NullReporter()
+
+    def finish(run: _Running, result: dict) -> None:
+        run.process.join(timeout=5)
+        running.pop(run.cell.key)
+        record(result)
+        if result["status"] == "ok":
+            summary.ok += 1
+        else:
+            summary.failed.append(run.cell.key)
+        reporter.finished(run, result)
+
+    try:
+        while pending or running:
+            while pending and len(running) < workers:
+                cell = pending.popleft()
+                parent_end, child_end = mp.Pipe(duplex=False)
+                process = mp.Process(target=_worker, args=(cell, child_end), name=cell.key, daemon=True)
+                process.start()
+                child_end.close()
+                run = _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                               time.monotonic())
+                running[cell.key] = run
+                reporter.started(run)
+            wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()], timeout=0.2)
+            for run in list(running.values()):
+                _poll(run, finish, timeout or plugins.get_task(run.cell.task).budget(run.cell.budget).timeout, reporter)
+            reporter.refresh()
+    except KeyboardInterrupt:
+        for run in running.values():
+            run.process.kill()
+        reporter.interrupted(summary.ok, len(running) + len(pending))
+        raise
+    return summary
+
+
+def _poll(run: _Running, finish, timeout: float, reporter) -> None:
+    try:
+        while run.conn.poll():
+            kind, payload = run.conn.recv()
+            if kind == "done":
+                return finish(run, payload)
+            run.steps = payload
+            reporter.progress(run)
+    except (EOFError, OSError):
+        pass
+    elapsed = time.monotonic() - run.t0
+    if not run.process.is_alive():
+        code = run.process.exitcode
+        why = f"killed by signal {-code}" if code and code < 0 else f"exit code {code}"
+        finish(run, _failure(run.cell, "failed", f"worker process died ({why}) before reporting a result",
+                             run.started_at, elapsed))
+    elif elapsed > timeout:
+        run.process.kill()
+        finish(run, _failure(run.cell, "timeout", f"cell exceeded its timeout of {timeout:g} s and was killed",
+                             run.started_at, elapsed))
+
+
+class NullReporter:
+    def started(self, run): ...
+    def progress(self, run): ...
+    def finished(self, run, result): ...
+    def refresh(self): ...
+    def interrupted(self, recorded, left): ...

@@ -1,0 +1,241 @@
+"""The typed records the suite is made of: what a task is, how it is evaluated, what an algorithm needs.
+
+Plugins build these and hand them to `register`; the core validates them. Everything here is
+cheap to import: no gymnasium, torch or mujoco (listing tasks must stay instant).
+"""
+
+from __future__ import annotations
+
+import importlib
+import re
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from .errors import BenchsuiteError, UnknownIdError
+
+ID_PATTERN = re.compile(r"^[a-z0-9][a-z0-9-]*-v(\d+)$")
+Distribution = Literal["train", "test", "default"]
+REGIMES = ("proprioceptive", "privileged", "privileged-training")
+
+
+def load_object(target: str | Callable) -> Any:
+    """Resolve a lazy ``"module:attr"`` reference (gymnasium-style); callables pass through."""
+    if not isinstance(target, str):
+        return target
+    module, _, attr = target.partition(":")
+    if not attr:
+        raise BenchsuiteError(f"bad reference {target!r}: write it as 'module:attribute'")
+    obj = importlib.import_module(module)
+    for part in attr.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One context parameter with its training and testing ranges (closed intervals)."""
+
+    name: str
+    default: float
+    train: tuple[float, float]
+    test: tuple[float, float]
+    unit: str = ""
+    doc: str = ""
+
+    def __post_init__(self):
+        for label, (lo, hi) in (("train", self.train), ("test", self.test)):
+            if lo > hi:
+                raise BenchsuiteError(f"parameter {self.name!r}: {label} range [{lo}, {hi}] is empty")
+
+
+@dataclass(frozen=True)
+class ContextSpace:
+    """The named parameters a task randomizes. An empty space has one context: the nominal one."""
+
+    parameters: tuple[Parameter, ...] = ()
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.parameters)
+
+    def default(self) -> dict[str, float]:
+        return {p.name: float(p.default) for p in self.parameters}
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """Which contexts train and which evaluate.
+
+    Contexts are drawn from ``context_seed`` (fixed and versioned with the task): the first
+    ``n_train`` draws train and the next ``n_eval`` evaluate, so when both come from the same
+    distribution the evaluation contexts are *additional* ones. ``disjoint`` claims no evaluation
+    context equals a training one; the suite checks the claim.
+    """
+
+    name: str
+    summary: str
+    train: Distribution = "default"
+    eval: Distribution = "default"
+    n_train: int = 1
+    n_eval: int = 1
+    context_seed: int = 0
+    disjoint: bool = False
+    env_kwargs: Mapping[str, Any] = field(default_factory=dict)
+    nonstationary_period: int | None = None  # re-sample the context every K steps within an episode
+
+
+@dataclass(frozen=True)
+class Budget:
+    """How much training a cell gets and how thoroughly the suite evaluates it."""
+
+    name: str
+    steps: int | Mapping[str, int]  # one number, or one per protocol name
+    seeds: int = 1
+    eval_episodes: int = 10  # per evaluation context, for the final score
+    checkpoints: int = 5  # evaluations during training, for learning curves
+    curve_episodes: int = 3  # per evaluation context, at each checkpoint
+    timeout: float = 3600.0  # seconds per cell before its worker is killed
+    summary: str = ""
+
+    def steps_for(self, protocol: str) -> int:
+        if isinstance(self.steps, Mapping):
+            if protocol not in self.steps:
+                raise BenchsuiteError(f"budget {self.name!r} names no steps for protocol {protocol!r}")
+            return int(self.steps[protocol])
+        return int(self.steps)
+
+
+@dataclass(frozen=True)
+class Published:
+    """A number a source document reports, quoted beside ours on the leaderboard."""
+
+    protocol: str
+    algorithm: str
+    mean: float
+    sd: float | None
+    seeds: int | None
+    source: str
+    metric: str = "return"
+    episodes: int | None = None
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """A versioned task: environment factory, contexts, protocols, budgets, metrics and references.
+
+    ``entry_point`` is a lazy ``"module:attr"`` callable ``make(context, *, interface, **env_kwargs)``
+    returning a gymnasium env whose ``unwrapped`` has ``set_context(dict)``.
+    """
+
+    id: str
+    entry_point: str | Callable
+    summary: str
+    protocols: tuple[Protocol, ...]
+    budgets: tuple[Budget, ...]
+    context_space: ContextSpace = ContextSpace()
+    metrics: tuple[str, ...] = ("return",)  # the first is the primary score
+    actions: Literal["continuous", "discrete"] = "continuous"
+    interfaces: tuple[str, ...] = ("direct",)
+    regimes: tuple[str, ...] = ("proprioceptive",)
+    capabilities: Mapping[str, str] = field(default_factory=dict)  # e.g. linear_model -> "module:attr"
+    references: Mapping[str, str] = field(default_factory=dict)  # {"low": algorithm id, "high": ...}
+    published: tuple[Published, ...] = ()
+    source: str = ""
+    card: str = ""  # Markdown: every choice made where the source is silent
+    default_budget: str = "default"
+
+    def __post_init__(self):
+        if not ID_PATTERN.match(self.id):
+            raise BenchsuiteError(f"task id {self.id!r} must look like 'name-v0' (lower case, a version)")
+        for kind, items in (("protocol", self.protocols), ("budget", self.budgets)):
+            names = [i.name for i in items]
+            if len(set(names)) != len(names):
+                raise BenchsuiteError(f"task {self.id!r} declares a {kind} twice: {names}")
+        bad = set(self.regimes) - set(REGIMES)
+        if bad:
+            raise BenchsuiteError(f"task {self.id!r}: unknown regimes {sorted(bad)}; known: {REGIMES}")
+
+    @property
+    def version(self) -> int:
+        return int(ID_PATTERN.match(self.id).group(1))
+
+    @property
+    def primary_metric(self) -> str:
+        return self.metrics[0]
+
+    def protocol(self, name: str) -> Protocol:
+        return _pick("protocol", name, {p.name: p for p in self.protocols}, self.id)
+
+    def budget(self, name: str) -> Budget:
+        return _pick("budget", name, {b.name: b for b in self.budgets}, self.id)
+
+    def capability(self, name: str) -> Any:
+        if name not in self.capabilities:
+            raise BenchsuiteError(f"task {self.id!r} offers no {name!r}; it offers {sorted(self.capabilities)}")
+        return load_object(self.capabilities[name])
+
+    def make_env(self, context: Mapping[str, float] | None = None, *, protocol: Protocol | None = None,
+                 interface: str = "direct", **kwargs):
+        """Build one environment in ``context`` with the protocol's options."""
+        options = {**(protocol.env_kwargs if protocol else {}), **kwargs}
+        return load_object(self.entry_point)(dict(context or self.context_space.default()),
+                                             interface=interface, **options)
+
+
+def _pick(kind: str, name: str, items: Mapping[str, Any], owner: str):
+    if name not in items:
+        raise UnknownIdError(f"{kind} of {owner}", name, items)
+    return items[name]
+
+
+@dataclass(frozen=True)
+class AlgorithmSpec:
+    """An algorithm as a plugin registers it. ``train(ctx: TrainContext) -> Policy``.
+
+    ``requires`` names task capabilities the algorithm cannot run without (``linear_model``,
+    ``privileged_training``, ...); ``interface`` is the action interface it drives.
+    """
+
+    id: str
+    train: Callable | str
+    summary: str = ""
+    actions: frozenset[str] = frozenset({"continuous"})
+    interface: str = "direct"
+    regime: str = "proprioceptive"
+    requires: frozenset[str] = frozenset()
+    hyperparameters: Mapping[str, Any] | str = field(default_factory=dict)  # by task id, or "pkg:file.yml"
+    deterministic_eval: bool = True
+    trains: bool = True  # False for fixed controllers (random, LQR): budgets' steps do not apply
+
+    def __post_init__(self):
+        if not re.match(r"^[a-z0-9][a-z0-9_-]*$", self.id):
+            raise BenchsuiteError(f"algorithm id {self.id!r}: use lower-case letters, digits, '-' or '_'")
+        object.__setattr__(self, "actions", frozenset(self.actions))
+        object.__setattr__(self, "requires", frozenset(self.requires))
+        if self.regime not in REGIMES:
+            raise BenchsuiteError(f"algorithm {self.id!r}: unknown regime {self.regime!r}; known: {REGIMES}")
+
+    def compatible(self, task: TaskSpec) -> str | None:
+        """None when this algorithm can run on ``task``, else the reason it cannot."""
+        if task.actions not in self.actions:
+            return f"{self.id} handles {'/'.join(sorted(self.actions))} actions; {task.id} has {task.actions} actions"
+        if self.interface not in task.interfaces:
+            return f"{self.id} drives the {self.interface!r} interface; {task.id} offers {list(task.interfaces)}"
+        if self.regime not in task.regimes:
+            return f"{self.id} needs the {self.regime!r} regime; {task.id} offers {list(task.regimes)}"
+        missing = sorted(self.requires - set(task.capabilities))
+        if missing:
+            return f"{self.id} needs {', '.join(missing)}, which {task.id} does not offer"
+        return None
+
+
+@dataclass(frozen=True)
+class MetricSpec:
+    """A score computed from the evaluation episodes of one run: ``fn(episodes) -> float``."""
+
+    id: str
+    fn: Callable[[Sequence[Any]], float]
+    higher_is_better: bool = True
+    summary: str = ""

@@ -1,0 +1,110 @@
+"""What a plugin trains through: the protocol's training contexts, the budget, the seed.
+
+A `TrainContext` never holds an evaluation context. The plugin reports progress with
+``ctx.report(steps, policy)``; when a checkpoint is due the suite evaluates that policy on the
+held-out contexts for the learning curve (the plugin never sees the scores).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from .contexts import Context
+from .policies import Policy, SB3Policy
+from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec
+
+
+class ContextSampler(gym.Wrapper):
+    """Each episode runs in a context drawn uniformly from the training set (seeded)."""
+
+    def __init__(self, env: gym.Env, contexts: Sequence[Context], seed: int):
+        super().__init__(env)
+        self.contexts = list(contexts)
+        self._rng = np.random.default_rng(seed)
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            self._rng = np.random.default_rng(seed)
+        if len(self.contexts) > 1:
+            self.env.unwrapped.set_context(self.contexts[self._rng.integers(len(self.contexts))])
+        return self.env.reset(seed=seed, options=options)
+
+
+@dataclass
+class TrainContext:
+    task: TaskSpec
+    protocol: Protocol
+    algorithm: AlgorithmSpec
+    budget: Budget
+    seed: int
+    steps: int  # environment steps the plugin may take
+    contexts: tuple[Context, ...]  # the protocol's TRAINING contexts, nothing else
+    hyperparameters: dict[str, Any] = field(default_factory=dict)
+    on_progress: Callable[[int], None] = lambda steps: None
+    on_checkpoint: Callable[[int, Policy], None] = lambda steps, policy: None
+    checkpoint_steps: tuple[int, ...] = ()
+
+    def __post_init__(self):
+        self._pending = list(self.checkpoint_steps)
+
+    # -- environments over the training contexts -------------------------------------------
+    def make_env(self, index: int = 0) -> gym.Env:
+        """One training env; env ``index`` starts in training context ``index`` (mod their number)."""
+        first = self.contexts[index % len(self.contexts)]
+        env = self.task.make_env(first, protocol=self.protocol, interface=self.algorithm.interface)
+        return ContextSampler(env, self.contexts, seed=self.seed + index)
+
+    def make_vec_env(self, n_envs: int = 1):
+        """A stable-baselines3 DummyVecEnv of monitored training envs."""
+        from stable_baselines3.common.monitor import Monitor
+        from stable_baselines3.common.vec_env import DummyVecEnv
+
+        return DummyVecEnv([lambda i=i: Monitor(self.make_env(i)) for i in range(n_envs)])
+
+    @cached_property
+    def _probe(self) -> gym.Env:
+        return self.make_env()
+
+    @property
+    def observation_space(self) -> gym.Space:
+        return self._probe.observation_space
+
+    @property
+    def action_space(self) -> gym.Space:
+        return self._probe.action_space
+
+    def capability(self, name: str) -> Any:
+        """A task capability the algorithm declared in ``requires`` (e.g. ``linear_model``)."""
+        return self.task.capability(name)
+
+    # -- progress and checkpoints -----------------------------------------------------------
+    def report(self, steps: int, policy: Policy | Callable[[], Policy] | None = None) -> None:
+        """Training reached ``steps``; give the current policy (or a factory) for due checkpoints."""
+        self.on_progress(steps)
+        if policy is None or not self._pending or steps < self._pending[0]:
+            return
+        while self._pending and steps >= self._pending[0]:
+            self._pending.pop(0)
+        self.on_checkpoint(steps, policy() if callable(policy) and not isinstance(policy, Policy) else policy)
+
+    def sb3_callback(self):
+        """A stable-baselines3 callback that reports progress and checkpoints to the suite."""
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        ctx = self
+
+        class SuiteCallback(BaseCallback):
+            def _on_step(self) -> bool:
+                ctx.report(self.num_timesteps, lambda: ctx.policy_from_sb3(self.model))
+                return True
+
+        return SuiteCallback()
+
+    def policy_from_sb3(self, model) -> SB3Policy:
+        return SB3Policy(model, deterministic=self.algorithm.deterministic_eval)

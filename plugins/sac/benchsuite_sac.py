@@ -1,0 +1,17 @@
+"""SAC from stable-baselines3 as a benchsuite plugin."""
+
+from benchsuite import AlgorithmSpec, hookimpl
+
+
+@hookimpl
+def benchsuite_register_algorithms(register):
+    register(AlgorithmSpec(id="sac", train=train, hyperparameters="benchsuite_baselines:hyperparams/sac.yml",
+                           summary="Soft Actor-Critic (stable-baselines3), force actions"))
+
+
+def train(ctx):
+    from stable_baselines3 import SAC  # heavy imports inside: listing plugins stays instant
+
+    model = SAC("MlpPolicy", ctx.make_vec_env(), seed=ctx.seed, device="cpu", verbose=0, **ctx.hyperparameters)
+    model.learn(ctx.steps, callback=ctx.sb3_callback())
+    return ctx.policy_from_sb3(model)

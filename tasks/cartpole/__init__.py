@@ -1,0 +1,68 @@
+"""The `noisy-cartpole-v0` task spec (003). Importing this module imports no simulation code."""
+
+from benchsuite.specs import Budget, Protocol, Published, TaskSpec
+
+SOURCE = "003 (Weng), Table II"
+CARD = """\
+Source: `shared/seeds/003_3c35c13747ffbf41.txt` (Weng, *Efficient learning in noisy environment
+using policy modulated PD controller*).
+
+| what | value | from |
+|---|---|---|
+| physics | gymnasium CartPole constants: g = 9.8, cart 1.0 kg, pole 0.1 kg, half-length 0.5 m, dt = 0.02 s, Euler | 003 uses "the classical cart-pole"; constants are gymnasium's (choice) |
+| action (`direct`) | force u in [-10, 10] N | 003 III-B |
+| action (`pd`) | four gains in [-300, 300]; u = clip(k_x x + k_xd xd + k_th th + k_thd thd, -10, 10) on the observed state | 003 III-B gives the +-300 bound; the law (P and D terms on x and theta, applied to the observation) is our choice |
+| reward | cos(theta) - x^2 - 1e-4 u^2, on the state after the step | 003 eq. (8); "after the step" is our choice |
+| episode | 200 steps, no early termination (max return 200) | 003 reports a maximum of 200; no termination is our reading |
+| initial state | all four states uniform in [-0.1, 0.1] | 003 III-B |
+| observation | [x, x_dot, theta, theta_dot], theta wrapped to [-pi, pi) | wrapping is our choice |
+| noise (`noisy`) | N(0, 0.05^2) added to all four observed states, every step; reward uses the true state | 003 III-B |
+| `paper` budget | 100k steps noiseless, 200k noisy, 3 seeds, 10 evaluation episodes | 003 III-B |
+
+Evaluation: each run's policy is scored by the suite on 10 episodes (initial states and noise
+seeded from the protocol seed, run seed and episode index, so every algorithm with the same seed
+meets the same episodes), deterministic actions. There are no context parameters: the only
+context is the nominal one, so training and evaluation share it and differ in initial states.
+
+References: `random` (uniform actions) is the low reference, `lqr` the high one. The LQR knows
+the true parameters (as 003's does): discrete-time LQR on the exact Euler linearization about the
+upright state, Q = diag(1, 0, 0.5, 0) and R = 1e-4, the quadratic expansion of the reward
+(cos th ~ 1 - th^2/2); it acts on the observation every other agent sees. `lqg` puts a
+steady-state Kalman filter in front of the same gain: a row of its own.
+"""
+
+SPEC = TaskSpec(
+    id="noisy-cartpole-v0",
+    entry_point="benchsuite_tasks.cartpole.env:make",
+    summary="Continuous cart-pole with optional Gaussian observation noise; direct force or PD-gain actions (003)",
+    protocols=(
+        Protocol("noiseless", "no observation noise", context_seed=3000, env_kwargs={"obs_noise_std": 0.0}),
+        Protocol("noisy", "N(0, 0.05^2) noise on all four observed states", context_seed=3001,
+                 env_kwargs={"obs_noise_std": 0.05}),
+    ),
+    budgets=(
+        Budget("smoke", steps=300, seeds=1, eval_episodes=2, checkpoints=2, curve_episodes=1, timeout=300,
+               summary="seconds; exercises every code path, learns nothing"),
+        Budget("default", steps=20_000, seeds=1, eval_episodes=10, checkpoints=5, curve_episodes=3, timeout=3600,
+               summary="CPU scale: a couple of minutes per SAC cell"),
+        Budget("paper", steps={"noiseless": 100_000, "noisy": 200_000}, seeds=3, eval_episodes=10,
+               checkpoints=20, curve_episodes=3, timeout=6 * 3600, summary="003 III-B"),
+    ),
+    metrics=("return", "episode_length"),
+    interfaces=("direct", "pd"),
+    capabilities={"linear_model": "benchsuite_tasks.cartpole.env:linear_model"},
+    references={"low": "random", "high": "lqr"},
+    published=tuple(
+        Published(protocol, algorithm, mean, sd, seeds, SOURCE, episodes=10, note=note)
+        for protocol, algorithm, mean, sd, seeds, note in (
+            ("noiseless", "sac", 196.2, 3.0, 3, "Direct RL"),
+            ("noiseless", "pd-sac", 196.1, 1.3, 3, "With PD"),
+            ("noiseless", "lqr", 199.2, 0.08, None, "LQR (MATLAB lqr)"),
+            ("noisy", "sac", 30.0, 14.4, 3, "Direct RL"),
+            ("noisy", "pd-sac", 165.6, 46.9, 3, "With PD"),
+            ("noisy", "lqr", 199.2, 0.05, None, "LQR (MATLAB lqr)"),
+        )
+    ),
+    source="003_3c35c13747ffbf41.txt",
+    card=CARD,
+)
