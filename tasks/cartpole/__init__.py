@@ -43,7 +43,7 @@ SPEC = TaskSpec(
     budgets=(
         Budget("smoke", steps=300, seeds=1, eval_episodes=2, checkpoints=2, curve_episodes=1, timeout=300,
                summary="seconds; exercises every code path, learns nothing"),
-        Budget("default", steps=20_000, seeds=1, eval_episodes=10, checkpoints=5, curve_episodes=3, timeout=3600,
+        Budget("default", steps=15_000, seeds=1, eval_episodes=10, checkpoints=5, curve_episodes=3, timeout=3600,
                summary="CPU scale: a couple of minutes per SAC cell"),
         Budget("paper", steps={"noiseless": 100_000, "noisy": 200_000}, seeds=3, eval_episodes=10,
                checkpoints=20, curve_episodes=3, timeout=6 * 3600, summary="003 III-B"),
