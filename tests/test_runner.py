@@ -1,0 +1,96 @@
+"""Runner-owned evaluation, determinism, and failures that stay inside their own cell."""
+
+import os
+import time
+
+import pytest
+
+from benchsuite import runner
+from benchsuite.store import Store
+from helpers import ConstantPolicy, add_algorithm
+
+CELL = runner.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
+RECORDED = ("metrics", "episodes", "curve", "train_contexts_hash", "eval_contexts_hash")
+
+
+def test_a_record_carries_scores_contexts_and_provenance():
+    record = runner.run_cell(CELL)
+    assert record["status"] == "ok" and record["key"] == CELL.key
+    assert len(record["episodes"]) == 2 and set(record["metrics"]) == {"return", "episode_length"}
+    assert record["provenance"]["task_plugin"].startswith("benchsuite==")
+    assert record["provenance"]["packages"]["gymnasium"]
+    assert record["train_contexts_hash"] and record["eval_contexts_hash"]
+
+
+def test_same_seed_twice_gives_identical_metrics_and_another_seed_does_not():
+    sac = runner.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
+    first, again = runner.run_cell(sac), runner.run_cell(sac)
+    assert first["status"] == "ok", first["error"]
+    assert {k: first[k] for k in RECORDED} == {k: again[k] for k in RECORDED}
+    other = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 1))
+    assert other["metrics"] != first["metrics"]
+
+
+def test_checkpoints_give_a_learning_curve():
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "sac", "smoke", 0))
+    assert [p["step"] for p in record["curve"]] == [150, 300]
+
+
+def test_the_plugin_only_ever_sees_training_contexts():
+    seen = {}
+
+    def train(ctx):
+        seen["contexts"], seen["attrs"] = ctx.contexts, set(vars(ctx))
+        return ConstantPolicy(0.0)
+
+    add_algorithm("peek", train, trains=False)
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "peek", "smoke", 0))
+    assert record["status"] == "ok"
+    assert not any("eval" in name for name in seen["attrs"])
+
+
+def test_a_plugin_that_raises_fails_only_its_cell(store_path):
+    def train(ctx):
+        raise RuntimeError("boom in train")
+
+    add_algorithm("broken", train)
+    store = Store(store_path)
+    cells = runner.plan(["broken", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
+    summary = runner.execute(cells, store.put, workers=2)
+    assert summary.ok == 1 and summary.failed == ["noisy-cartpole-v0/noiseless/broken/smoke/seed0"]
+    failed = store.get(summary.failed[0])
+    assert failed["status"] == "failed" and "boom in train" in failed["error"]
+
+
+def test_a_worker_that_dies_or_hangs_fails_only_its_cell(store_path):
+    add_algorithm("dies", lambda ctx: os._exit(3))
+    add_algorithm("hangs", lambda ctx: time.sleep(60))
+    store = Store(store_path)
+    cells = runner.plan(["dies", "hangs", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
+    summary = runner.execute(cells, store.put, workers=3, timeout=3)
+    assert summary.ok == 1
+    assert "exit code 3" in store.get(cells[0].key)["error"]
+    hung = store.get(cells[1].key)
+    assert hung["status"] == "timeout" and "timeout of 3 s" in hung["error"]
+
+
+def test_a_policy_that_is_not_a_policy_is_a_clear_failure():
+    add_algorithm("nopolicy", lambda ctx: 42, trains=False)
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "nopolicy", "smoke", 0))
+    assert record["status"] == "failed" and "must return a benchsuite Policy" in record["error"]
+
+
+def test_plan_skips_recorded_cells_and_reports_incompatible_pairs():
+    add_algorithm("discrete-only", lambda ctx: None, actions={"discrete"})
+    plan = runner.plan(["lqr", "discrete-only"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0, 1],
+                       done={CELL.key})
+    assert [c.key for c in plan.recorded] == [CELL.key]
+    assert len(plan.cells) == 3
+    assert plan.incompatible[0][0] == "discrete-only" and "discrete" in plan.incompatible[0][2]
+
+
+def test_unknown_ids_in_a_plan_are_errors():
+    from benchsuite.errors import UnknownIdError
+
+    with pytest.raises(UnknownIdError, match="did you mean 'lqr'"):
+        runner.plan(["lqrr"], ["noisy-cartpole-v0"])

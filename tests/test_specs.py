@@ -1,0 +1,54 @@
+import pytest
+
+from benchsuite import AlgorithmSpec, Protocol, plugins
+from benchsuite.errors import BenchsuiteError, UnknownIdError
+from helpers import make_task
+
+
+def test_task_ids_carry_a_version():
+    assert make_task(id="toy-v3").version == 3
+    with pytest.raises(BenchsuiteError, match="must look like 'name-v0'"):
+        make_task(id="toy")
+
+
+def test_unknown_task_suggests_the_closest_and_lists_all():
+    with pytest.raises(UnknownIdError) as info:
+        plugins.get_task("noisy-cartpol-v0")
+    message = str(info.value)
+    assert "did you mean 'noisy-cartpole-v0'?" in message and "available: noisy-cartpole-v0" in message
+
+
+def test_unknown_protocol_and_budget_are_did_you_mean_errors():
+    task = plugins.get_task("noisy-cartpole-v0")
+    with pytest.raises(UnknownIdError, match="did you mean 'noisy'"):
+        task.protocol("nosy")
+    with pytest.raises(UnknownIdError, match="did you mean 'paper'"):
+        task.budget("papr")
+
+
+def test_budget_steps_per_protocol():
+    budget = plugins.get_task("noisy-cartpole-v0").budget("paper")
+    assert (budget.steps_for("noiseless"), budget.steps_for("noisy"), budget.seeds, budget.eval_episodes) == (
+        100_000, 200_000, 3, 10)
+    with pytest.raises(BenchsuiteError, match="no steps for protocol"):
+        budget.steps_for("other")
+
+
+def test_compatible_gives_a_reason_for_each_mismatch():
+    task = make_task(actions="continuous", interfaces=("direct",))
+    assert AlgorithmSpec("a", train=print).compatible(task) is None
+    assert "discrete actions" in AlgorithmSpec("dqn", train=print, actions={"discrete"}).compatible(task)
+    assert "'pd' interface" in AlgorithmSpec("pd", train=print, interface="pd").compatible(task)
+    assert "needs linear_model" in AlgorithmSpec("lqr", train=print, requires={"linear_model"}).compatible(task)
+    assert "'privileged' regime" in AlgorithmSpec("o", train=print, regime="privileged").compatible(task)
+
+
+def test_builtin_pairs_on_cartpole():
+    task = plugins.get_task("noisy-cartpole-v0")
+    for algorithm in ("random", "lqr", "lqg", "ppo", "sac", "pd-sac"):
+        assert plugins.get_algorithm(algorithm).compatible(task) is None, algorithm
+
+
+def test_duplicate_protocol_names_are_rejected():
+    with pytest.raises(BenchsuiteError, match="declares a protocol twice"):
+        make_task(protocols=(Protocol("p", "a"), Protocol("p", "b")))
