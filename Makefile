@@ -27,7 +27,7 @@ run: setup
 	@echo "Leaderboard: $(RUN_OUT)/README.md (committed results plus this run)"
 
 test: setup
-	$(BIN)/python -m pytest -n 2 -q
+	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
 
 # Speed ratios for one task; compared against the reference run saved under benchmarks/.
 bench: setup

@@ -162,8 +162,6 @@ def cmd_import(args) -> int:
 
 
 def cmd_leaderboard(args) -> int:
-    import tempfile
-
     from . import leaderboard
     from .store import Store
 
@@ -172,8 +170,6 @@ def cmd_leaderboard(args) -> int:
     files = leaderboard.render(records)
     out_dir = Path(args.out)
     if args.check:
-        with tempfile.TemporaryDirectory() as tmp:
-            leaderboard.write(files, Path(tmp))
         differing = leaderboard.stale(files, out_dir)
         if differing:
             err.print(f"stale leaderboard: {', '.join(differing)} in {out_dir} differ from what the "
@@ -182,7 +178,7 @@ def cmd_leaderboard(args) -> int:
         err.print(f"leaderboard in {out_dir} is up to date ({len(records)} runs)")
         return 0
     leaderboard.write(files, out_dir)
-    err.print(f"leaderboard from {len(records)} run(s) -> {out_dir / 'README.md'}, {out_dir / 'leaderboard.csv'}")
+    err.print(f"leaderboard from {len(records)} run(s) -> {', '.join(str(out_dir / name) for name in files)}")
     return 0
 
 

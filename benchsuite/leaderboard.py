@@ -1,4 +1,5 @@
-"""Render the leaderboard from recorded results only: `README.md` and `leaderboard.csv`.
+"""Render the leaderboard from recorded results only: `README.md`, `leaderboard.csv` and the
+records' JSON Schema, `schema.json`.
 
 Generic over tasks: it reads each task's primary metric, the metric's direction and the task's
 published numbers from the registry, never a task by name. Same records in, same bytes out.
@@ -8,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import math
 import statistics
 from collections import defaultdict
@@ -17,9 +19,8 @@ from pathlib import Path
 
 from . import plugins
 from .errors import UnknownIdError
-from .results import read_jsonl
+from .results import read_jsonl, schema
 
-OUTPUTS = ("README.md", "leaderboard.csv")
 
 
 @dataclass(frozen=True)
@@ -142,7 +143,8 @@ def render_csv(rows: Sequence[Row]) -> str:
 
 def render(records: Sequence[dict]) -> dict[str, str]:
     rows = build_rows(records)
-    return {"README.md": render_markdown(rows, len(records)), "leaderboard.csv": render_csv(rows)}
+    return {"README.md": render_markdown(rows, len(records)), "leaderboard.csv": render_csv(rows),
+            "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}
 
 
 def write(files: dict[str, str], out: Path) -> None:

@@ -9,6 +9,7 @@ worker that raises, dies or outlives the cell timeout fails only its own cell.
 
 from __future__ import annotations
 
+import copy
 import multiprocessing
 import os
 import random
@@ -145,7 +146,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -
     steps = record["train_steps"]
     n_checkpoints = budget.checkpoints if steps else 0
     ctx = TrainContext(task=task, protocol=protocol, algorithm=algorithm, budget=budget, seed=cell.seed,
-                       steps=steps, contexts=sets.train, hyperparameters=dict(record["hyperparameters"]),
+                       steps=steps, contexts=sets.train, hyperparameters=copy.deepcopy(record["hyperparameters"]),
                        on_progress=on_progress, on_checkpoint=on_checkpoint,
                        checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)))
     try:

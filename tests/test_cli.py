@@ -1,0 +1,114 @@
+"""The command line as a user types it."""
+
+import json
+import os
+import subprocess
+import sys
+
+from helpers import ROOT, run_cli
+
+
+def test_list_tasks_shows_the_cartpole():
+    result = run_cli("list", "tasks")
+    assert result.returncode == 0 and "noisy-cartpole-v0" in result.stdout
+
+
+def test_list_imports_neither_torch_nor_mujoco_nor_gymnasium():
+    code = ("import sys; from benchsuite.cli import main; main(['list']); "
+            "print(sorted(m for m in ('torch', 'mujoco', 'gymnasium', 'stable_baselines3') if m in sys.modules))")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert result.stdout.strip().endswith("[]")
+
+
+def test_unknown_plugin_exits_2_with_did_you_mean():
+    result = run_cli("evaluate", "--plugin", "nope", "--task", "noisy-cartpole-v0")
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "unknown algorithm 'nope'" in result.stderr
+    result = run_cli("evaluate", "--plugin", "lqrr", "--task", "noisy-cartpole-v0")
+    assert "did you mean 'lqr'?" in result.stderr and result.returncode == 2
+
+
+def test_bad_numbers_exit_2():
+    for args in (["--seeds", "0"], ["--workers", "0"], ["--timeout", "-1"], ["--budget", "papr"]):
+        result = run_cli("evaluate", "--plugin", "lqr", "--task", "noisy-cartpole-v0", *args)
+        assert result.returncode == 2 and result.stderr.startswith("error:"), (args, result.stderr)
+
+
+def test_evaluate_records_a_run_then_skips_it(store_path):
+    args = ("evaluate", "--plugin", "lqr", "--task", "noisy-cartpole-v0", "--budget", "smoke", "--store", str(store_path))
+    first = run_cli(*args)
+    assert first.returncode == 0, first.stderr
+    assert "2 ok, 0 failed" in first.stderr
+    again = run_cli(*args)
+    assert again.returncode == 0 and "2 cell(s) already recorded" in again.stderr and "nothing to run" in again.stderr
+    listing = run_cli("runs", "--store", str(store_path))
+    assert "noisy-cartpole-v0/noisy/lqr/smoke/seed0" in listing.stdout
+    shown = run_cli("runs", "show", "noisy-cartpole-v0/noisy/lqr/smoke/seed0", "--store", str(store_path))
+    assert json.loads(shown.stdout)["status"] == "ok"
+    missing = run_cli("runs", "show", "noisy-cartpole-v0/noisy/lqr/smoke/seed9", "--store", str(store_path))
+    assert missing.returncode == 2 and "did you mean" in missing.stderr
+
+
+def test_export_import_and_leaderboard_check(tmp_path, store_path):
+    run_cli("evaluate", "-p", "lqr,random", "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path))
+    results_dir, out = tmp_path / "results", tmp_path / "board"
+    assert run_cli("export", "--store", str(store_path), "--out", str(results_dir)).returncode == 0
+    exported = (results_dir / "noisy-cartpole-v0.jsonl").read_text().splitlines()
+    assert len(exported) == 4
+    other = tmp_path / "other.sqlite"
+    assert run_cli("import", str(results_dir / "noisy-cartpole-v0.jsonl"), "--store", str(other)).returncode == 0
+    assert run_cli("leaderboard", "--results", str(results_dir), "--out", str(out)).returncode == 0
+    assert "| lqr | smoke |" in (out / "README.md").read_text()
+    assert run_cli("leaderboard", "--results", str(results_dir), "--out", str(out), "--check").returncode == 0
+    (out / "leaderboard.csv").write_text("hand edit\n")
+    stale = run_cli("leaderboard", "--results", str(results_dir), "--out", str(out), "--check")
+    assert stale.returncode == 1 and "leaderboard.csv" in stale.stderr
+
+
+def test_import_rejects_a_bad_file_whole(tmp_path, store_path):
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text('{"key": "x"}\n')
+    result = run_cli("import", str(bad), "--store", str(store_path))
+    assert result.returncode == 2 and "bad.jsonl:1: invalid run record" in result.stderr
+
+
+def test_incompatible_pairs_are_reported_not_crashed(store_path):
+    env = {"BENCHSUITE_LOAD_PLUGINS": "tasks,baselines"}
+    result = run_cli("evaluate", "-p", "lqr", "-t", "noisy-cartpole-v0", "-b", "smoke", "--protocol", "noisy",
+                     "--store", str(store_path), env=env)
+    assert result.returncode == 0
+    result = run_cli("list", "algorithms", env=env)
+    assert "sac" not in result.stdout and "lqr" in result.stdout
+
+
+def test_show_prints_the_card_with_source_numbers():
+    card = run_cli("show", "noisy-cartpole-v0").stdout
+    assert "| `paper` | noiseless: 100000, noisy: 200000 | 3 | 10 |" in card
+    assert "| noisy | pd-sac | 165.6 | 46.9 | 3 |" in card
+
+
+def test_committed_task_card_is_current():
+    card = run_cli("show", "noisy-cartpole-v0").stdout
+    assert (ROOT / "docs" / "tasks" / "noisy-cartpole-v0.md").read_text() == card, \
+        "regenerate: benchsuite show noisy-cartpole-v0 > docs/tasks/noisy-cartpole-v0.md"
+
+
+def test_sweep_killed_with_sigkill_resumes_with_only_the_missing_cells(store_path):
+    import signal
+    import time
+
+    from benchsuite.store import Store
+
+    args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"),
+            "evaluate", "-p", "sac,lqr", "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path)]
+    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (store_path.exists() and Store(store_path).done_keys()):
+        time.sleep(0.2)
+    os.killpg(sweep.pid, signal.SIGKILL)
+    sweep.wait()
+    before = Store(store_path).done_keys()
+    assert 1 <= len(before) < 4
+    resumed = run_cli(*args[1:])
+    assert resumed.returncode == 0 and f"{len(before)} cell(s) already recorded" in resumed.stderr
+    assert len(Store(store_path).done_keys()) == 4
