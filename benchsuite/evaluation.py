@@ -25,21 +25,22 @@ class Episode:
     length: int
 
 
-def rollout(policy: Policy, envs: Sequence, seeds: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
-    """Run one episode in each env at once; returns (returns, lengths)."""
+def rollout(policy: Policy, envs: Sequence, seeds: Sequence[int]) -> tuple[list[float], list[int]]:
+    """Run one episode in each env at once; returns (returns, lengths). Plain lists: this is the hot loop."""
     n = len(envs)
     obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
     policy.reset(n)
-    returns, lengths = np.zeros(n), np.zeros(n, dtype=int)
-    active = np.ones(n, dtype=bool)
-    while active.any():
-        actions = np.asarray(policy.act(obs))
-        for i in np.flatnonzero(active):
-            o, r, terminated, truncated, _ = envs[i].step(actions[i])
-            obs[i] = o
-            returns[i] += r
+    returns, lengths, active = [0.0] * n, [0] * n, list(range(n))
+    while active:
+        actions = policy.act(obs)
+        still = []
+        for i in active:
+            obs[i], reward, terminated, truncated, _ = envs[i].step(actions[i])
+            returns[i] += float(reward)
             lengths[i] += 1
-            active[i] = not (terminated or truncated)
+            if not (terminated or truncated):
+                still.append(i)
+        active = still
     return returns, lengths
 
 

@@ -1,0 +1,39 @@
+"""Print speed *ratios* (suite / bare, of the minimum time: the statistic least disturbed by a busy
+machine) for benchmark pairs: machines differ, ratios travel.
+
+A pair is two benchmarks of one group named ``...[bare]`` and ``...[suite]``. The ratio of the
+saved reference run (``benchmarks/reference``) is printed beside this run's.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+REFERENCE = Path(__file__).parent / "reference"
+
+
+def _ratios(benchmarks) -> dict[str, float]:
+    by_group: dict[str, dict[str, float]] = {}
+    for b in benchmarks:
+        variant = b["name"].rsplit("[", 1)[-1].rstrip("]")
+        by_group.setdefault(b["group"], {})[variant] = b["stats"]["min"]
+    return {g: v["suite"] / v["bare"] for g, v in sorted(by_group.items()) if {"suite", "bare"} <= set(v)}
+
+
+def _reference() -> dict[str, float]:
+    files = sorted(REFERENCE.glob("*/*.json"))
+    return _ratios(json.loads(files[-1].read_text())["benchmarks"]) if files else {}
+
+
+def pytest_terminal_summary(terminalreporter, config):
+    session = getattr(config, "_benchmarksession", None)
+    if not session or not session.benchmarks:
+        return
+    ours = _ratios([{"name": b.name, "group": b.group, "stats": {"min": b.stats.min}} for b in session.benchmarks
+                    if b.stats is not None])
+    reference = _reference()
+    terminalreporter.section("benchsuite speed ratios (suite / bare, min time; lower is better)")
+    for group, ratio in ours.items():
+        ref = f"   reference run: {reference[group]:.3f}" if group in reference else ""
+        terminalreporter.write_line(f"{group:<28} {ratio:.3f}{ref}")
