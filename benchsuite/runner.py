@@ -69,6 +69,8 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
         chosen_protocols = [task.protocol(p) for p in protocols] if protocols else list(task.protocols)
         for protocol in chosen_protocols:
             context_sets(task, protocol)  # raises if the protocol breaks its disjointness claim
+        for metric in task.metrics:
+            plugins.suite().metrics.get(metric)  # a task naming an unregistered metric fails before any cell
         for spec in specs:
             if reason := spec.compatible(task):
                 result.incompatible.append((spec.id, task.id, reason))

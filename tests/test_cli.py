@@ -112,3 +112,21 @@ def test_sweep_killed_with_sigkill_resumes_with_only_the_missing_cells(store_pat
     resumed = run_cli(*args[1:])
     assert resumed.returncode == 0 and f"{len(before)} cell(s) already recorded" in resumed.stderr
     assert len(Store(store_path).done_keys()) == 4
+
+
+def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(store_path):
+    import signal
+    import time
+
+    from benchsuite.store import Store
+
+    args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"),
+            "evaluate", "-p", "lqr,sac", "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path)]
+    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (store_path.exists() and len(Store(store_path).done_keys()) >= 2):
+        time.sleep(0.1)
+    sweep.send_signal(signal.SIGINT)
+    _, stderr = sweep.communicate(timeout=60)
+    assert sweep.returncode == 130 and "rerun the same command" in stderr
+    assert len(Store(store_path).done_keys()) >= 2
