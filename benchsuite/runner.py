@@ -26,12 +26,12 @@ from multiprocessing.connection import wait
 import numpy as np
 
 from . import plugins, provenance
-from .contexts import context_sets
+from .contexts import ContextSets, context_sets
 from .errors import BenchsuiteError
 from .evaluation import Evaluator
 from .hyperparams import hyperparameters
 from .policies import Policy
-from .specs import load_object
+from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec, load_object
 from .training import TrainContext
 
 START_METHOD_VARIABLE = "BENCHSUITE_START_METHOD"
@@ -83,10 +83,25 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
 
 
 # -- one cell ---------------------------------------------------------------------------------
-def _base_record(cell: Cell) -> dict:
-    task, algorithm = plugins.get_task(cell.task), plugins.get_algorithm(cell.algorithm)
-    protocol, budget = task.protocol(cell.protocol), task.budget(cell.budget)
-    sets = context_sets(task, protocol)
+@dataclass(frozen=True)
+class _Resolved:
+    task: TaskSpec
+    algorithm: AlgorithmSpec
+    protocol: Protocol
+    budget: Budget
+    sets: ContextSets
+
+
+def _resolve(cell: Cell) -> _Resolved:
+    task = plugins.get_task(cell.task)
+    protocol = task.protocol(cell.protocol)
+    return _Resolved(task, plugins.get_algorithm(cell.algorithm), protocol, task.budget(cell.budget),
+                     context_sets(task, protocol))
+
+
+def _base_record(cell: Cell, resolved: _Resolved) -> dict:
+    task, algorithm, protocol, budget, sets = (resolved.task, resolved.algorithm, resolved.protocol,
+                                               resolved.budget, resolved.sets)
     return {
         "key": cell.key, "task": task.id, "task_version": task.version, "protocol": protocol.name,
         "algorithm": algorithm.id, "budget": budget.name, "seed": cell.seed, "status": "failed",
@@ -110,7 +125,7 @@ def _provenance(cell: Cell, started_at: str, wall_time: float) -> dict:
 
 
 def _failure(cell: Cell, status: str, error: str, started_at: str, wall_time: float) -> dict:
-    return {**_base_record(cell), "status": status, "error": error, "provenance": _provenance(cell, started_at, wall_time)}
+    return {**_base_record(cell, _resolve(cell)), "status": status, "error": error, "provenance": _provenance(cell, started_at, wall_time)}
 
 
 def _seed_everything(seed: int) -> None:
@@ -128,10 +143,10 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -
     """Train and evaluate one cell in this process; returns its record (status ok or failed)."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.monotonic()
-    record = _base_record(cell)
-    task, algorithm = plugins.get_task(cell.task), plugins.get_algorithm(cell.algorithm)
-    protocol, budget = task.protocol(cell.protocol), task.budget(cell.budget)
-    sets = context_sets(task, protocol)
+    resolved = _resolve(cell)
+    task, algorithm, protocol, budget, sets = (resolved.task, resolved.algorithm, resolved.protocol,
+                                               resolved.budget, resolved.sets)
+    record = _base_record(cell, resolved)
     evaluator = Evaluator(task, protocol, sets.eval, interface=algorithm.interface, seed=cell.seed)
     curve: list[dict] = []
     last_sent = [0.0]

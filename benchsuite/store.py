@@ -25,6 +25,7 @@ CREATE TABLE IF NOT EXISTS runs (
     record TEXT NOT NULL);
 """
 SCHEMA_VERSION = "1"
+FILTERABLE = {"task", "protocol", "algorithm", "budget", "status"}
 
 
 def default_path() -> Path:
@@ -62,6 +63,10 @@ class Store:
         return {k for (k,) in self.conn.execute("SELECT key FROM runs WHERE status='ok'")}
 
     def runs(self, **filters: str | None) -> list[dict]:
+        """Records in key order, filtered by equality on task, protocol, algorithm, budget or status."""
+        unknown = set(filters) - FILTERABLE
+        if unknown:
+            raise StoreError(f"cannot filter runs by {sorted(unknown)}; filter by {sorted(FILTERABLE)}")
         where = [(f"{col} = ?", val) for col, val in filters.items() if val is not None]
         sql = "SELECT record FROM runs" + (" WHERE " + " AND ".join(w for w, _ in where) if where else "")
         rows = self.conn.execute(sql + " ORDER BY key", [v for _, v in where])
