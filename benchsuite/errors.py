@@ -14,12 +14,13 @@ class BenchsuiteError(Exception):
 class UnknownIdError(BenchsuiteError, KeyError):
     """An id that no plugin registered."""
 
-    def __init__(self, kind: str, wanted: str, available: Iterable[str]):
+    def __init__(self, kind: str, wanted: str, available: Iterable[str], owner: str = ""):
         self.kind, self.wanted, self.available = kind, wanted, sorted(available)
         close = difflib.get_close_matches(wanted, self.available, n=1, cutoff=0.5)
         hint = f"did you mean {close[0]!r}? " if close else ""
         listing = ", ".join(self.available) or "none registered"
-        super().__init__(f"unknown {kind} {wanted!r}: {hint}available: {listing}")
+        where = f" for {owner}" if owner else ""
+        super().__init__(f"unknown {kind} {wanted!r}{where}: {hint}available: {listing}")
 
     def __str__(self) -> str:  # KeyError would repr() the message
         return self.args[0]

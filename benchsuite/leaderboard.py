@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import plugins
-from .errors import UnknownIdError
+from .errors import BenchsuiteError, UnknownIdError
 from .results import read_jsonl, schema
 
 
@@ -43,6 +43,8 @@ class Row:
 
 def load_records(results_dir: Path, extra: Iterable[dict] = ()) -> list[dict]:
     """Successful runs from every ``*.jsonl`` under ``results_dir``, then ``extra`` (which wins by key)."""
+    if not Path(results_dir).is_dir():
+        raise BenchsuiteError(f"results folder {results_dir} does not exist; pass --results DIR (the folder of *.jsonl)")
     by_key = {}
     for path in sorted(Path(results_dir).glob("*.jsonl")):
         by_key.update((r["key"], r) for r in read_jsonl(path))

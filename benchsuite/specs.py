@@ -186,7 +186,7 @@ class TaskSpec:
 
 def _pick(kind: str, name: str, items: Mapping[str, Any], owner: str):
     if name not in items:
-        raise UnknownIdError(f"{kind} of {owner}", name, items)
+        raise UnknownIdError(kind, name, items, owner)
     return items[name]
 
 

@@ -48,3 +48,11 @@ def test_stale_detects_a_hand_edit(tmp_path):
     assert leaderboard.stale(files, tmp_path) == []
     (tmp_path / "README.md").write_text("edited")
     assert leaderboard.stale(files, tmp_path) == ["README.md"]
+
+
+def test_the_committed_leaderboard_is_what_the_committed_results_produce():
+    from helpers import ROOT
+
+    board = ROOT / "leaderboard"
+    files = leaderboard.render(leaderboard.load_records(board / "results"))
+    assert leaderboard.stale(files, board) == [], "run `benchsuite leaderboard` and commit leaderboard/"
