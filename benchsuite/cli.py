@@ -167,7 +167,8 @@ def cmd_leaderboard(args) -> int:
 
     extra = Store(args.store).runs(status="ok") if args.store else []
     records = leaderboard.load_records(Path(args.results), extra)
-    files = leaderboard.render(records)
+    sources = f"`{args.results}`" + (f" and the store `{args.store}`" if args.store else "")
+    files = leaderboard.render(records, sources)
     out_dir = Path(args.out)
     if args.check:
         differing = leaderboard.stale(files, out_dir)
