@@ -191,7 +191,7 @@ def curve_path(task_id: str, budget: str) -> str:
     return f"plots/{task_id}-{budget}-curves.svg"
 
 
-def render(records: Sequence[dict], sources: str = "`leaderboard/results/`") -> dict[str, str]:
+def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> dict[str, str]:
     rows = build_rows(records)
     curves = _curve_groups(records)
     files = {"README.md": render_markdown(rows, len(records), [curve_path(*k) for k in curves], sources),
