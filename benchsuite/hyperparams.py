@@ -12,19 +12,20 @@ from .errors import BenchsuiteError
 from .specs import AlgorithmSpec
 
 
-def _table(source: Mapping[str, Any] | str) -> Mapping[str, Any]:
-    if not isinstance(source, str):
-        return source
+def _read(source: str) -> Any:
     package, _, name = source.partition(":")
     try:
-        text = resources.files(package).joinpath(name).read_text()
-        table = yaml.safe_load(text) or {}
+        return yaml.safe_load(resources.files(package).joinpath(name).read_text()) or {}
     except (ModuleNotFoundError, FileNotFoundError) as exc:
         raise BenchsuiteError(f"hyper-parameter file {source!r} not found ({exc}); check the package:path") from exc
     except yaml.YAMLError as exc:
         raise BenchsuiteError(f"hyper-parameter file {source!r} is not valid YAML: {exc}".splitlines()[0]) from exc
+
+
+def _table(source: Mapping[str, Any] | str) -> Mapping[str, Any]:
+    table = _read(source) if isinstance(source, str) else source
     if not isinstance(table, Mapping) or not all(isinstance(v, Mapping) for v in table.values()):
-        raise BenchsuiteError(f"hyper-parameter file {source!r} must map task ids (or 'default') to mappings")
+        raise BenchsuiteError(f"hyper-parameters {source!r} must map task ids (or 'default') to mappings")
     return table
 
 

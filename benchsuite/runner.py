@@ -75,6 +75,7 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
             if reason := spec.compatible(task):
                 result.incompatible.append((spec.id, task.id, reason))
                 continue
+            hyperparameters(spec, task.id)  # a broken hyper-parameter file fails here, not in every cell
             for protocol in chosen_protocols:
                 for seed in seeds if seeds is not None else range(chosen.seeds):
                     cell = Cell(task.id, protocol.name, spec.id, chosen.name, seed)

@@ -94,3 +94,11 @@ def test_unknown_ids_in_a_plan_are_errors():
 
     with pytest.raises(UnknownIdError, match="did you mean 'lqr'"):
         runner.plan(["lqrr"], ["noisy-cartpole-v0"])
+
+
+def test_a_broken_hyperparameter_file_fails_the_plan_not_the_cells(tmp_path):
+    from benchsuite.errors import BenchsuiteError
+
+    add_algorithm("badhp", lambda ctx: ConstantPolicy(0.0), hyperparameters={"default": "not a mapping"})
+    with pytest.raises(BenchsuiteError, match="must map task ids"):
+        runner.plan(["badhp"], ["noisy-cartpole-v0"])
