@@ -9,6 +9,7 @@ from benchsuite import plugins
 from benchsuite_tasks.cartpole import env as cartpole
 
 
+@pytest.mark.filterwarnings("ignore:.*already returned terminated = True:UserWarning")
 def test_physics_match_gymnasium_cartpole_at_full_force():
     ours = cartpole.NoisyCartPoleEnv()
     theirs = gymnasium.make("CartPole-v1").unwrapped
@@ -74,6 +75,7 @@ def test_plain_gymnasium_id_passes_check_env(protocol, interface):
 
     env = gymnasium.make("benchsuite/noisy-cartpole-v0", protocol=protocol, interface=interface)
     check_env(env.unwrapped)
+    assert gymnasium.make("benchsuite.gym:benchsuite/noisy-cartpole-v0").unwrapped.interface == "direct"
     assert env.unwrapped.obs_noise_std == (0.05 if protocol == "noisy" else 0.0)
 
 
