@@ -35,6 +35,6 @@ def task_card(task: TaskSpec) -> str:
         lines += ["", "## Published numbers", "", "| protocol | algorithm | mean | SD | seeds | episodes | source | note |",
                   "|---|---|---:|---:|---:|---:|---|---|"]
         for p in task.published:
-            lines.append(f"| {p.protocol} | {p.algorithm} | {p.mean:g} | {'' if p.sd is None else f'{p.sd:g}'} | "
+            lines.append(f"| {p.protocol} | {p.algorithm} | {p.mean} | {'' if p.sd is None else p.sd} | "
                          f"{p.seeds or ''} | {p.episodes or ''} | {p.source} | {p.note} |")
     return "\n".join(lines) + "\n"
