@@ -62,15 +62,12 @@ def train(ctx):
     return ZeroPolicy(ctx.action_space)
 '''
 
-TEST = '''from benchsuite import plugins, runner
+TEST = '''from benchsuite.testing import run_smoke
 
 
 def test_{module}_runs_a_smoke_cell():
-    assert "{name}" in plugins.suite().algorithms.ids()
-    cell = runner.Cell("noisy-cartpole-v0", "noiseless", "{name}", "smoke", 0)
-    record = runner.run_cell(cell)
-    assert record["status"] == "ok", record["error"]
-    assert record["episodes"] and "return" in record["metrics"]
+    for record in run_smoke("{name}"):
+        assert "return" in record["metrics"]
 '''
 
 

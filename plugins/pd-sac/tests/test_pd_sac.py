@@ -1,13 +1,11 @@
 """The pd-sac plugin trains and is evaluated end to end on the smoke budget."""
 
-from benchsuite import plugins, runner
+from benchsuite import plugins
+from benchsuite.testing import run_smoke
 
 
-def test_pd_sac_smoke_cell_on_both_protocols():
-    spec = plugins.get_algorithm("pd-sac")
-    assert spec.interface == "pd" and plugins.suite().plugins["pd-sac"].distribution == "benchsuite-pd-sac"
-    for protocol in ("noiseless", "noisy"):
-        record = runner.run_cell(runner.Cell("noisy-cartpole-v0", protocol, "pd-sac", "smoke", 0))
-        assert record["status"] == "ok", record["error"]
-        assert record["interface"] == "pd" and len(record["episodes"]) == 2
-        assert record["curve"] and record["hyperparameters"]["policy_kwargs"] == {"net_arch": [64, 64]}
+def test_pd_sac_smoke_cells_on_every_protocol():
+    assert plugins.suite().plugins["pd-sac"].distribution == "benchsuite-pd-sac"
+    for record in run_smoke("pd-sac"):
+        assert record["interface"] == "pd" and len(record["episodes"]) == 2 and record["curve"]
+        assert record["hyperparameters"]["policy_kwargs"] == {"net_arch": [64, 64]}
