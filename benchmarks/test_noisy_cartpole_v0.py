@@ -54,7 +54,7 @@ def test_step(benchmark, task):
 def test_evaluation_loop(benchmark, task, lqr_policy, variant):
     protocol = task.protocol("noisy")
     sets = context_sets(task, protocol)
-    evaluator = Evaluator(task, protocol, sets.eval, interface="direct", seed=0)
+    evaluator = Evaluator(task, protocol, sets.eval, interface="direct", regime="proprioceptive", seed=0)
     envs = [task.make_env(protocol=protocol) for _ in range(EPISODES)]
 
     def bare():

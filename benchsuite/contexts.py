@@ -23,7 +23,8 @@ class ContextSets:
     eval_hash: str
 
 
-def _draw(space: ContextSpace, distribution: str, n: int, rng: np.random.Generator) -> list[Context]:
+def draw(space: ContextSpace, distribution: str, n: int, rng: np.random.Generator) -> list[Context]:
+    """``n`` contexts uniform in the ``train`` or ``test`` ranges, or ``n`` copies of the default."""
     if distribution == "default" or not space.parameters:
         return [space.default() for _ in range(n)]
     return [{p.name: float(rng.uniform(*getattr(p, distribution))) for p in space.parameters} for _ in range(n)]
@@ -38,9 +39,9 @@ def context_hash(contexts: Sequence[Mapping[str, float]], options: Mapping) -> s
 def context_sets(task: TaskSpec, protocol: Protocol) -> ContextSets:
     """The protocol's training and evaluation contexts, identical on every machine and run."""
     rng = np.random.Generator(np.random.PCG64([task.version, protocol.context_seed]))
-    train = _draw(task.context_space, protocol.train, protocol.n_train, rng)
+    train = draw(task.context_space, protocol.train, protocol.n_train, rng)
     # Same distribution: the eval contexts are the *next* draws of one stream, i.e. additional ones.
-    evaluation = _draw(task.context_space, protocol.eval, protocol.n_eval, rng)
+    evaluation = draw(task.context_space, protocol.eval, protocol.n_eval, rng)
     if protocol.disjoint:
         overlap = [c for c in evaluation if c in train]
         if overlap:
@@ -49,6 +50,15 @@ def context_sets(task: TaskSpec, protocol: Protocol) -> ContextSets:
                                 "set disjoint=False or draw from other ranges")
     options = protocol.env_kwargs
     return ContextSets(tuple(train), tuple(evaluation), context_hash(train, options), context_hash(evaluation, options))
+
+
+def normalize(space: ContextSpace, context: Context) -> np.ndarray:
+    """Each parameter mapped to [0, 1] over the union of its training and testing ranges."""
+    values = []
+    for p in space.parameters:
+        lo, hi = min(p.train[0], p.test[0]), max(p.train[1], p.test[1])
+        values.append((context[p.name] - lo) / (hi - lo) if hi > lo else 0.0)
+    return np.asarray(values, dtype=np.float32)
 
 
 def episode_seed(*parts: int) -> int:

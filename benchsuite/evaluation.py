@@ -1,5 +1,8 @@
 """Runner-owned evaluation: roll a policy out on the protocol's held-out contexts.
 
+Evaluation envs never carry privileged information, unless the algorithm's regime is
+``privileged`` (an oracle, shown as such).
+
 All episodes of an evaluation run in lock-step, so a neural policy answers one batched call per
 step. Episode seeds derive from (protocol seed, run seed, context, episode): every algorithm with
 the same run seed meets the same initial states and the same observation noise.
@@ -13,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .contexts import Context, episode_seed
+from .envs import evaluation_regime
 from .policies import Policy
 from .specs import Protocol, TaskSpec
 
@@ -48,15 +52,16 @@ class Evaluator:
     """Holds the evaluation envs of one run (built once, reused at every checkpoint)."""
 
     def __init__(self, task: TaskSpec, protocol: Protocol, contexts: Sequence[Context], *,
-                 interface: str, seed: int):
+                 interface: str, regime: str, seed: int):
         self.task, self.protocol, self.contexts = task, protocol, contexts
-        self.interface, self.seed = interface, seed
+        self.interface, self.regime, self.seed = interface, evaluation_regime(regime), seed
         self._envs: list[list] = [[] for _ in contexts]
 
     def _envs_for(self, context: int, episodes: int) -> list:
         envs = self._envs[context]
         while len(envs) < episodes:
-            envs.append(self.task.make_env(self.contexts[context], protocol=self.protocol, interface=self.interface))
+            envs.append(self.task.make_env(self.contexts[context], protocol=self.protocol, interface=self.interface,
+                                           regime=self.regime, split="eval"))
         return envs[:episodes]
 
     def run(self, policy: Policy, episodes: int) -> list[Episode]:

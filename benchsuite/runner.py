@@ -148,7 +148,8 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -
     task, algorithm, protocol, budget, sets = (resolved.task, resolved.algorithm, resolved.protocol,
                                                resolved.budget, resolved.sets)
     record = _base_record(cell, resolved)
-    evaluator = Evaluator(task, protocol, sets.eval, interface=algorithm.interface, seed=cell.seed)
+    evaluator = Evaluator(task, protocol, sets.eval, interface=algorithm.interface, regime=algorithm.regime,
+                          seed=cell.seed)
     curve: list[dict] = []
     last_sent = [0.0]
 

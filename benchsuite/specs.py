@@ -177,11 +177,23 @@ class TaskSpec:
         return load_object(self.capabilities[name])
 
     def make_env(self, context: Mapping[str, float] | None = None, *, protocol: Protocol | None = None,
-                 interface: str = "direct", **kwargs):
-        """Build one environment in ``context`` with the protocol's options."""
+                 interface: str = "direct", regime: str = "proprioceptive", split: Literal["train", "eval"] = "eval",
+                 **kwargs):
+        """One environment in ``context`` with the protocol's options, observation regime and, for a
+        non-stationary protocol, the context re-drawn from the ``split``'s distribution every K steps."""
+        from . import envs
+
         options = {**(protocol.env_kwargs if protocol else {}), **kwargs}
-        return load_object(self.entry_point)(dict(context or self.context_space.default()),
+        env = load_object(self.entry_point)(dict(context or self.context_space.default()),
                                              interface=interface, **options)
+        if protocol and protocol.nonstationary_period:
+            distribution = protocol.train if split == "train" else protocol.eval
+            env = envs.NonStationary(env, self.context_space, distribution, protocol.nonstationary_period)
+        if regime == "privileged":
+            env = envs.PrivilegedObservation(env, self.context_space)
+        elif regime == "privileged-training" and split == "train":
+            env = envs.PrivilegedInfo(env, self.context_space)
+        return env
 
 
 def _pick(kind: str, name: str, items: Mapping[str, Any], owner: str):

@@ -57,7 +57,8 @@ class TrainContext:
     def make_env(self, index: int = 0) -> gym.Env:
         """One training env; env ``index`` starts in training context ``index`` (mod their number)."""
         first = self.contexts[index % len(self.contexts)]
-        env = self.task.make_env(first, protocol=self.protocol, interface=self.algorithm.interface)
+        env = self.task.make_env(first, protocol=self.protocol, interface=self.algorithm.interface,
+                                 regime=self.algorithm.regime, split="train")
         return ContextSampler(env, self.contexts, seed=self.seed + index)
 
     def make_vec_env(self, n_envs: int = 1):

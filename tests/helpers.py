@@ -49,3 +49,64 @@ def make_task(**kwargs) -> TaskSpec:
     defaults = dict(id="toy-v0", entry_point="x:y", summary="toy", protocols=(Protocol("p", "p"),),
                     budgets=(Budget("smoke", steps=10),))
     return TaskSpec(**{**defaults, **kwargs})
+
+
+class ToyContextEnv:
+    """A one-dimensional contextual env for the core's tests: a mass falling under gravity ``g``.
+
+    Observation [height, velocity]; action a thrust in [-1, 1]; reward -|height - 1|; 50 steps.
+    """
+
+    @staticmethod
+    def make(context, *, interface="direct", **kwargs):
+        import gymnasium as gym
+        import numpy as np
+
+        class Env(gym.Env):
+            def __init__(self):
+                self.observation_space = gym.spaces.Box(-np.inf, np.inf, (2,), np.float64)
+                self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+                self.context = dict(context)
+                self.state = np.zeros(2)
+                self.t = 0
+
+            def set_context(self, new):
+                self.context = dict(new)
+
+            def reset(self, *, seed=None, options=None):
+                super().reset(seed=seed)
+                self.state, self.t = np.array([1.0, 0.0]) + self.np_random.uniform(-0.1, 0.1, 2), 0
+                return self.state.copy(), {}
+
+            def step(self, action):
+                self.state[1] += 0.05 * (self.context["g"] + 20.0 * float(action[0]))
+                self.state[0] += 0.05 * self.state[1]
+                self.t += 1
+                return self.state.copy(), -abs(self.state[0] - 1.0), False, self.t >= 50, {}
+
+        return Env()
+
+
+def toy_task(**kwargs) -> TaskSpec:
+    from benchsuite import ContextSpace, Parameter
+
+    space = ContextSpace((Parameter("g", -9.8, train=(-30.0, -7.0), test=(-7.0, -1.0), unit="m/s^2"),))
+    protocols = (Protocol("train-to-test", "x", train="train", eval="test", n_train=3, n_eval=2, context_seed=1),
+                 Protocol("nonstationary", "x", train="train", eval="test", n_train=3, n_eval=2, context_seed=2,
+                          nonstationary_period=10))
+    defaults = dict(id="toy-context-v0", entry_point="helpers:ToyContextEnv.make", summary="toy with gravity",
+                    protocols=protocols, budgets=(Budget("smoke", steps=100, eval_episodes=2, checkpoints=1,
+                                                         curve_episodes=1),),
+                    context_space=space, regimes=("proprioceptive", "privileged", "privileged-training"),
+                    default_budget="smoke")
+    return TaskSpec(**{**defaults, **kwargs})
+
+
+class TaskPlugin:
+    def __init__(self, *tasks: TaskSpec):
+        self.tasks = tasks
+
+    @hookimpl
+    def benchsuite_register_tasks(self, register):
+        for task in self.tasks:
+            register(task)

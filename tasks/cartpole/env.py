@@ -76,8 +76,9 @@ class NoisyCartPoleEnv(gym.Env):
         self._obs = np.zeros(4, np.float32)
         self._t = 0
 
+    context: dict = {}  # this task randomizes nothing: the only context is the nominal (empty) one
+
     def set_context(self, context: dict) -> None:
-        """This task randomizes nothing: the only context is the nominal (empty) one."""
         if context:
             raise ValueError(f"noisy-cartpole has no context parameters; got {sorted(context)}")
 

@@ -1,0 +1,97 @@
+"""Observation regimes and non-stationary contexts, generic in the core (a toy contextual task)."""
+
+import numpy as np
+import pytest
+
+from benchsuite import Policy, plugins, runner
+from benchsuite.contexts import context_sets, normalize
+from helpers import TaskPlugin, add_algorithm, toy_task
+
+
+@pytest.fixture
+def toy():
+    task = toy_task()
+    plugins.suite().add_plugin(TaskPlugin(task), "toy-tasks")
+    return task
+
+
+class Recorder(Policy):
+    """Acts 0 and remembers the width of every observation batch it was shown."""
+
+    seen: list = []
+
+    def reset(self, n):
+        Recorder.seen.append(("reset", n))
+
+    def act(self, obs):
+        Recorder.seen.append(obs.shape[1])
+        return np.zeros((len(obs), 1))
+
+
+def _train_and_peek(regime):
+    observed = {}
+
+    def train(ctx):
+        env = ctx.make_env()
+        obs, info = env.reset(seed=0)
+        _, _, _, _, step_info = env.step(env.action_space.sample())
+        observed.update(obs=obs, reset_info=info, step_info=step_info, context=env.unwrapped.context)
+        Recorder.seen = []
+        return Recorder()
+
+    add_algorithm(f"peek-{regime}", train, regime=regime, trains=False)
+    record = runner.run_cell(runner.Cell("toy-context-v0", "train-to-test", f"peek-{regime}", "smoke", 0))
+    assert record["status"] == "ok", record["error"]
+    assert record["regime"] == regime
+    return observed, {w for w in Recorder.seen if isinstance(w, int)}
+
+
+def test_proprioceptive_observations_carry_no_context(toy):
+    observed, eval_widths = _train_and_peek("proprioceptive")
+    assert observed["obs"].shape == (2,) and "privileged" not in observed["step_info"]
+    assert eval_widths == {2}
+
+
+def test_privileged_observations_append_the_normalized_context_in_training_and_evaluation(toy):
+    observed, eval_widths = _train_and_peek("privileged")
+    expected = normalize(toy.context_space, observed["context"])
+    assert observed["obs"].shape == (3,) and observed["obs"][2] == pytest.approx(expected[0])
+    assert 0 <= expected[0] <= 1
+    assert eval_widths == {3}
+
+
+def test_privileged_training_puts_the_context_in_info_and_never_in_evaluation(toy):
+    observed, eval_widths = _train_and_peek("privileged-training")
+    assert observed["obs"].shape == (2,)
+    assert observed["reset_info"]["privileged"] == pytest.approx(normalize(toy.context_space, observed["context"]))
+    assert "privileged" in observed["step_info"]
+    assert eval_widths == {2}
+
+
+def test_training_contexts_come_from_the_training_range(toy):
+    observed, _ = _train_and_peek("proprioceptive")
+    train = context_sets(toy, toy.protocol("train-to-test")).train
+    assert observed["context"] in [dict(c) for c in train]
+    assert -30 <= observed["context"]["g"] <= -7
+
+
+def test_nonstationary_protocol_redraws_the_context_every_k_steps(toy):
+    protocol = toy.protocol("nonstationary")
+    start = context_sets(toy, protocol).eval[0]
+    env = toy.make_env(start, protocol=protocol, split="eval")
+    env.reset(seed=4)
+    seen = []
+    for _ in range(30):
+        env.step(np.zeros(1, np.float32))
+        seen.append(env.unwrapped.context["g"])
+    changes = [t for t in range(1, 30) if seen[t] != seen[t - 1]]
+    assert changes and all((t + 1) % 10 == 0 for t in changes)  # only on steps 10, 20, 30
+    assert all(-7 <= g <= -1 for g in seen)  # redrawn from the evaluation (test) range
+    again = toy.make_env(start, protocol=protocol, split="eval")
+    again.reset(seed=4)
+    assert [again.step(np.zeros(1, np.float32)) and again.unwrapped.context["g"] for _ in range(30)] == seen
+
+
+def test_an_oracle_cannot_run_where_the_task_offers_no_privileged_regime():
+    spec = add_algorithm("oracle", lambda ctx: None, regime="privileged")
+    assert "'privileged' regime" in spec.compatible(plugins.get_task("noisy-cartpole-v0"))
