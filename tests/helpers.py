@@ -28,15 +28,23 @@ class ConstantPolicy(Policy):
 
 
 class ThrowawayPlugin:
-    """An in-process plugin object registering the given algorithms (as llm's tests do)."""
+    """An in-process plugin object registering the given algorithm and task specs (as llm's tests do)."""
 
-    def __init__(self, *specs: AlgorithmSpec):
+    def __init__(self, *specs: AlgorithmSpec | TaskSpec):
         self.specs = specs
+
+    def _register(self, register, kind):
+        for spec in self.specs:
+            if isinstance(spec, kind):
+                register(spec)
 
     @hookimpl
     def benchsuite_register_algorithms(self, register):
-        for spec in self.specs:
-            register(spec)
+        self._register(register, AlgorithmSpec)
+
+    @hookimpl
+    def benchsuite_register_tasks(self, register):
+        self._register(register, TaskSpec)
 
 
 def add_algorithm(name: str, train, **kwargs) -> AlgorithmSpec:
@@ -101,12 +109,3 @@ def toy_task(**kwargs) -> TaskSpec:
                     default_budget="smoke")
     return TaskSpec(**{**defaults, **kwargs})
 
-
-class TaskPlugin:
-    def __init__(self, *tasks: TaskSpec):
-        self.tasks = tasks
-
-    @hookimpl
-    def benchsuite_register_tasks(self, register):
-        for task in self.tasks:
-            register(task)

@@ -90,10 +90,5 @@ def test_throwaway_plugins_register_and_unregister():
 def test_hookimpl_can_register_tasks():
     from helpers import make_task
 
-    class TaskPlugin:
-        @hookimpl
-        def benchsuite_register_tasks(self, register):
-            register(make_task(id="toy-v1"))
-
-    plugins.suite().add_plugin(TaskPlugin(), "toy")
+    plugins.suite().add_plugin(ThrowawayPlugin(make_task(id="toy-v1")), "toy")
     assert isinstance(plugins.get_task("toy-v1"), TaskSpec)

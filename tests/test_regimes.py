@@ -5,13 +5,13 @@ import pytest
 
 from benchsuite import Policy, plugins, runner
 from benchsuite.contexts import context_sets, normalize
-from helpers import TaskPlugin, add_algorithm, toy_task
+from helpers import ThrowawayPlugin, add_algorithm, toy_task
 
 
 @pytest.fixture
 def toy():
     task = toy_task()
-    plugins.suite().add_plugin(TaskPlugin(task), "toy-tasks")
+    plugins.suite().add_plugin(ThrowawayPlugin(task), "toy-tasks")
     return task
 
 
