@@ -1,7 +1,7 @@
 """Print speed *ratios* (suite / bare, of the minimum time: the statistic least disturbed by a busy
 machine) for benchmark pairs: machines differ, ratios travel.
 
-A pair is two benchmarks of one group named ``...[bare]`` and ``...[suite]``. The ratio of the
+A pair is two benchmarks of one group whose parameter ids include ``bare`` and ``suite``. The ratio of the
 saved reference run (``benchmarks/reference``) is printed beside this run's.
 """
 
@@ -16,8 +16,9 @@ REFERENCE = Path(__file__).parent / "reference"
 def _ratios(benchmarks) -> dict[str, float]:
     by_group: dict[str, dict[str, float]] = {}
     for b in benchmarks:
-        variant = b["name"].rsplit("[", 1)[-1].rstrip("]")
-        by_group.setdefault(b["group"], {})[variant] = b["stats"]["min"]
+        ids = b["name"].rsplit("[", 1)[-1].rstrip("]").split("-")
+        for variant in {"bare", "suite"} & set(ids):
+            by_group.setdefault(b["group"], {})[variant] = b["stats"]["min"]
     return {g: v["suite"] / v["bare"] for g, v in sorted(by_group.items()) if {"suite", "bare"} <= set(v)}
 
 

@@ -24,7 +24,8 @@ def task_card(task: TaskSpec) -> str:
     if task.context_space.parameters:
         lines += ["", "## Context parameters", "", "| parameter | default | train | test | unit |", "|---|---:|---|---|---|"]
         for q in task.context_space.parameters:
-            lines.append(f"| {q.name} | {q.default:g} | [{q.train[0]:g}, {q.train[1]:g}] | [{q.test[0]:g}, {q.test[1]:g}] | {q.unit} |")
+            default = "nominal" if q.default is None else f"{q.default:g}"
+            lines.append(f"| {q.name} | {default} | [{q.train[0]:g}, {q.train[1]:g}] | [{q.test[0]:g}, {q.test[1]:g}] | {q.unit} |")
     lines += ["", "## Interfaces, regimes, capabilities", "",
               f"- action interfaces: {', '.join(task.interfaces)}; actions: {task.actions}",
               f"- observation regimes: {', '.join(task.regimes)}",

@@ -48,7 +48,8 @@ def context_sets(task: TaskSpec, protocol: Protocol) -> ContextSets:
             raise ProtocolError(f"protocol {protocol.name!r} of {task.id} claims disjoint contexts, "
                                 f"but {len(overlap)} evaluation context(s) are training contexts; "
                                 "set disjoint=False or draw from other ranges")
-    options = protocol.env_kwargs
+    options = {**protocol.env_kwargs, **({"nonstationary_period": protocol.nonstationary_period}
+                                         if protocol.nonstationary_period else {})}
     return ContextSets(tuple(train), tuple(evaluation), context_hash(train, options), context_hash(evaluation, options))
 
 

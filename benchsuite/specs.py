@@ -37,7 +37,7 @@ class Parameter:
     """One context parameter with its training and testing ranges (closed intervals)."""
 
     name: str
-    default: float
+    default: float | None  # None: the env keeps its own nominal value
     train: tuple[float, float]
     test: tuple[float, float]
     unit: str = ""
@@ -60,7 +60,7 @@ class ContextSpace:
         return tuple(p.name for p in self.parameters)
 
     def default(self) -> dict[str, float]:
-        return {p.name: float(p.default) for p in self.parameters}
+        return {p.name: float(p.default) for p in self.parameters if p.default is not None}
 
 
 @dataclass(frozen=True)

@@ -87,10 +87,13 @@ def test_show_prints_the_card_with_source_numbers():
     assert "| noisy | pd-sac | 165.6 | 46.9 | 3 |" in card
 
 
-def test_committed_task_card_is_current():
-    card = run_cli("show", "noisy-cartpole-v0").stdout
-    assert (ROOT / "docs" / "tasks" / "noisy-cartpole-v0.md").read_text() == card, \
-        "regenerate: benchsuite show noisy-cartpole-v0 > docs/tasks/noisy-cartpole-v0.md"
+def test_committed_task_cards_are_current():
+    from benchsuite import plugins
+
+    for task in plugins.suite().tasks.ids():
+        card = run_cli("show", task).stdout
+        assert (ROOT / "docs" / "tasks" / f"{task}.md").read_text() == card, \
+            f"regenerate: benchsuite show {task} > docs/tasks/{task}.md"
 
 
 def test_sweep_killed_with_sigkill_resumes_with_only_the_missing_cells(store_path):

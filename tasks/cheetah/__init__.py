@@ -1,0 +1,66 @@
+"""The `cheetah-v0` task spec (000). Importing this module imports no simulation code."""
+
+from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Published, TaskSpec
+
+SOURCE = "000 (Active Information Gathering), Table 2"
+SEED = 1000  # train-to-test, train-to-train and the non-stationary protocol share their 15 training contexts
+CARD = """\
+Source: `shared/seeds/000_d4cf2b0ceeeba502.txt` (*Active Information Gathering Agent*).
+
+| what | value | from |
+|---|---|---|
+| base env | gymnasium `HalfCheetah-v5`: its observation (17), action (6), reward and 1000-step episodes | 000 uses MuJoCo Half-Cheetah |
+| gravity | z component of `opt.gravity`: train [-30, -7], test [-7, -1] m/s^2 | 000 Table 1 |
+| friction | sliding friction of every geom, floor included: train [0.3, 0.9], test [0.1, 0.3] | 000 Table 1; "every geom" because MuJoCo takes the max of the two geoms' coefficients |
+| stiffness | joint stiffness of the six actuated joints: train [6, 20], test [2, 6] | 000 Table 1; which joints is our choice (the root joints stay free) |
+| nominal model | gravity -9.81, friction 0.4, the XML's per-joint stiffness (240, 180, 120, 180, 120, 60) | the `normal` protocol uses it unchanged |
+| contexts | 15 training and 5 evaluation contexts, uniform in the ranges, from a fixed seed | 000 "15 different environments ... 5 different testing environments" |
+| non-stationary | the context re-drawn from the same range every 200 steps | 000 evaluates "randomized and non-stationary" parameters; K = 200 is our choice (`nonstationary_period`) |
+| evaluation | 2 episodes per evaluation context (10 per run), deterministic actions | 000 is silent; our choice |
+| `paper` budget | 8M steps | 000 Table 2 (PPO baseline's samples) |
+
+Note on stiffness: HalfCheetah-v5 does not override the XML's stiffness; its joints are stiff
+(60-240 N m/rad), so Table 1's [2, 20] makes every actuated joint much softer than nominal. We
+use the numbers literally as 000 states them.
+
+Privileged information (the `privileged` and `privileged-training` regimes) is the context
+normalized to [0, 1] over the union of each parameter's training and testing ranges.
+"""
+
+SPEC = TaskSpec(
+    id="cheetah-v0",
+    entry_point="benchsuite_tasks.cheetah.env:make",
+    summary="Half-Cheetah with randomized gravity, friction and joint stiffness; train and test ranges (000)",
+    context_space=ContextSpace((
+        Parameter("gravity", -9.81, train=(-30.0, -7.0), test=(-7.0, -1.0), unit="m/s^2"),
+        Parameter("friction", 0.4, train=(0.3, 0.9), test=(0.1, 0.3)),
+        Parameter("stiffness", None, train=(6.0, 20.0), test=(2.0, 6.0), unit="N m/rad",
+                  doc="None: the XML's per-joint values"),
+    )),
+    protocols=(
+        Protocol("train-to-test", "000's PPO baseline: 15 training-range contexts -> 5 testing-range ones",
+                 train="train", eval="test", n_train=15, n_eval=5, context_seed=SEED, disjoint=True),
+        Protocol("train-to-train", "000's PPO in train range: evaluated on 5 additional training-range contexts",
+                 train="train", eval="train", n_train=15, n_eval=5, context_seed=SEED, disjoint=True),
+        Protocol("test-to-test", "000's PPO in test range: 15 testing-range contexts -> 5 additional ones",
+                 train="test", eval="test", n_train=15, n_eval=5, context_seed=SEED + 1, disjoint=True),
+        Protocol("normal", "000's Normal PPO: the nominal model, no variation", context_seed=SEED + 2),
+        Protocol("train-to-test-nonstationary", "train-to-test, the context re-drawn every 200 steps",
+                 train="train", eval="test", n_train=15, n_eval=5, context_seed=SEED, disjoint=True,
+                 nonstationary_period=200),
+    ),
+    budgets=(
+        Budget("smoke", steps=1000, seeds=1, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
+               summary="seconds; exercises every code path"),
+        Budget("cpu", steps=1_000_000, seeds=3, eval_episodes=2, checkpoints=20, curve_episodes=1,
+               timeout=4 * 3600, summary="CPU scale: about 10 minutes per PPO cell"),
+        Budget("paper", steps=8_000_000, seeds=3, eval_episodes=2, checkpoints=40, curve_episodes=1,
+               timeout=24 * 3600, summary="000 Table 2: the PPO baseline's 8M samples"),
+    ),
+    default_budget="cpu",
+    regimes=("proprioceptive", "privileged", "privileged-training"),
+    references={"low": "random"},
+    published=(Published("train-to-test", "ppo", 1000, None, None, SOURCE, note="asymptotic, 8M samples"),),
+    source="000_d4cf2b0ceeeba502.txt",
+    card=CARD,
+)
