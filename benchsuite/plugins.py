@@ -59,6 +59,9 @@ class Suite:
         return [f"plugin {p.name!r} ({p.distribution}) is disabled: {p.error}" for p in self.plugins.values() if p.error]
 
     def add_plugin(self, plugin: Any, name: str, distribution: str = "", version: str = "") -> PluginInfo:
+        """Register ``plugin`` and call its hooks; on any problem it is disabled as a whole."""
+        if name in self.plugins:
+            raise BenchsuiteError(f"a plugin named {name!r} is already loaded; unregister it first")
         info = PluginInfo(name, distribution or name, version)
         self.plugins[name] = info
         try:

@@ -92,3 +92,12 @@ def test_hookimpl_can_register_tasks():
 
     plugins.suite().add_plugin(ThrowawayPlugin(make_task(id="toy-v1")), "toy")
     assert isinstance(plugins.get_task("toy-v1"), TaskSpec)
+
+
+def test_a_second_plugin_under_a_taken_name_is_refused_and_the_first_kept():
+    from benchsuite.errors import BenchsuiteError
+
+    add_algorithm("first", lambda ctx: ConstantPolicy(0.0))
+    with pytest.raises(BenchsuiteError, match="already loaded"):
+        plugins.suite().add_plugin(ThrowawayPlugin(AlgorithmSpec("second", train=print)), "test-first")
+    assert "first" in plugins.suite().algorithms and "second" not in plugins.suite().algorithms
