@@ -76,6 +76,8 @@ def cmd_evaluate(args) -> int:
     seeds = args.seed if args.seed else (list(range(args.seeds)) if args.seeds is not None else None)
     if args.seeds is not None and args.seeds < 1:
         raise BenchsuiteError(f"--seeds must be at least 1 (got {args.seeds})")
+    if any(s < 0 for s in args.seed or ()):
+        raise BenchsuiteError(f"--seed takes non-negative integers (got {min(args.seed)})")
     if args.timeout is not None and args.timeout <= 0:
         raise BenchsuiteError(f"--timeout must be positive seconds (got {args.timeout:g})")
     if args.workers < 1:
@@ -89,9 +91,11 @@ def cmd_evaluate(args) -> int:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
         err.print(f"{len(plan.recorded)} cell(s) already recorded in {store.path}: skipped")
+    if not plan.cells and not plan.recorded:
+        raise BenchsuiteError("nothing to run: no compatible algorithm x task pair (see the reasons above)")
     if not plan.cells:
-        err.print("nothing to run" + ("" if plan.recorded else ": no compatible algorithm x task pair"))
-        return 0 if plan.recorded else 2
+        err.print("nothing to run")
+        return 0
     err.print(f"running {len(plan.cells)} cell(s) with {args.workers} worker(s); results -> {store.path}")
     reporter = RichReporter(len(plan.cells), err)
     try:

@@ -29,7 +29,7 @@ def test_unknown_plugin_exits_2_with_did_you_mean():
 
 
 def test_bad_numbers_exit_2():
-    for args in (["--seeds", "0"], ["--workers", "0"], ["--timeout", "-1"], ["--budget", "papr"]):
+    for args in (["--seeds", "0"], ["--seed", "-1"], ["--workers", "0"], ["--timeout", "-1"], ["--budget", "papr"]):
         result = run_cli("evaluate", "--plugin", "lqr", "--task", "noisy-cartpole-v0", *args)
         assert result.returncode == 2 and result.stderr.startswith("error:"), (args, result.stderr)
 
@@ -74,9 +74,12 @@ def test_import_rejects_a_bad_file_whole(tmp_path, store_path):
 
 def test_incompatible_pairs_are_reported_not_crashed(store_path):
     env = {"BENCHSUITE_LOAD_PLUGINS": "tasks,baselines"}
-    result = run_cli("evaluate", "-p", "lqr", "-t", "noisy-cartpole-v0", "-b", "smoke", "--protocol", "noisy",
-                     "--store", str(store_path), env=env)
-    assert result.returncode == 0
+    result = run_cli("evaluate", "-p", "lqr", "-t", "noisy-cartpole-v0,cheetah-v0", "-b", "smoke",
+                     "--protocol", "noisy", "--store", str(store_path), env=env)
+    assert result.returncode == 2 and "protocol 'noisy' for cheetah-v0" in result.stderr
+    result = run_cli("evaluate", "-p", "lqr", "-t", "cheetah-v0", "-b", "smoke", "--store", str(store_path), env=env)
+    assert result.returncode == 2 and "skipped lqr on cheetah-v0: lqr needs linear_model" in result.stderr
+    assert "error: nothing to run" in result.stderr
     result = run_cli("list", "algorithms", env=env)
     assert "sac" not in result.stdout and "lqr" in result.stdout
 
