@@ -21,12 +21,16 @@ class Policy:
 
 
 class SB3Policy(Policy):
-    """A stable-baselines3 model as a suite policy."""
+    """A stable-baselines3 model as a suite policy; observations pass through the model's
+    VecNormalize statistics, if it trained behind one."""
 
     def __init__(self, model, deterministic: bool = True):
         self.model, self.deterministic = model, deterministic
+        self.normalizer = model.get_vec_normalize_env()
 
     def act(self, obs: np.ndarray) -> np.ndarray:
+        if self.normalizer is not None:
+            obs = self.normalizer.normalize_obs(obs)
         return self.model.predict(obs, deterministic=self.deterministic)[0]
 
 

@@ -61,12 +61,30 @@ class TrainContext:
                                  regime=self.algorithm.regime, split="train")
         return ContextSampler(env, self.contexts, seed=self.seed + index)
 
-    def make_vec_env(self, n_envs: int = 1):
-        """A stable-baselines3 DummyVecEnv of monitored training envs."""
+    def make_vec_env(self, n_envs: int = 1, *, normalize: bool = False, gamma: float = 0.99):
+        """A stable-baselines3 DummyVecEnv of monitored training envs, optionally behind VecNormalize
+        (observations and rewards; `policy_from_sb3` carries the observation statistics to evaluation)."""
         from stable_baselines3.common.monitor import Monitor
-        from stable_baselines3.common.vec_env import DummyVecEnv
+        from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-        return DummyVecEnv([lambda i=i: Monitor(self.make_env(i)) for i in range(n_envs)])
+        venv = DummyVecEnv([lambda i=i: Monitor(self.make_env(i)) for i in range(n_envs)])
+        return VecNormalize(venv, gamma=gamma) if normalize else venv
+
+    def sb3_hyperparameters(self) -> dict[str, Any]:
+        """The hyper-parameters with ``policy_kwargs.activation_fn`` names ("relu", "tanh") resolved to torch
+        modules, as YAML cannot hold a class."""
+        from torch import nn
+
+        hp = dict(self.hyperparameters)
+        policy_kwargs = dict(hp.get("policy_kwargs", {}))
+        if isinstance(policy_kwargs.get("activation_fn"), str):
+            names = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
+            name = policy_kwargs["activation_fn"]
+            if name not in names:
+                raise ValueError(f"activation_fn {name!r}: use one of {sorted(names)}")
+            policy_kwargs["activation_fn"] = names[name]
+            hp["policy_kwargs"] = policy_kwargs
+        return hp
 
     @cached_property
     def _probe(self) -> gym.Env:

@@ -13,7 +13,8 @@ def benchsuite_register_algorithms(register):
 def train(ctx):
     from stable_baselines3 import PPO  # heavy imports inside: listing plugins stays instant
 
-    hp = dict(ctx.hyperparameters)
-    model = PPO("MlpPolicy", ctx.make_vec_env(hp.pop("n_envs", 1)), seed=ctx.seed, device="cpu", verbose=0, **hp)
+    hp = ctx.sb3_hyperparameters()
+    env = ctx.make_vec_env(hp.pop("n_envs", 1), normalize=hp.pop("normalize", False), gamma=hp.get("gamma", 0.99))
+    model = PPO("MlpPolicy", env, seed=ctx.seed, device="cpu", verbose=0, **hp)
     model.learn(ctx.steps, callback=ctx.sb3_callback())
     return ctx.policy_from_sb3(model)
