@@ -126,7 +126,8 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
             for r in group:
                 ours = "not run" if r.mean is None else _num(r.mean) + (f" ± {_num(r.sd)}" if r.sd is not None else "")
                 published = f"{r.published} — {r.source}" if r.published else ""
-                out.append(f"| {r.algorithm} | {r.budget} | {r.regime} | {ours} | {r.seeds} | "
+                regime = "privileged (oracle)" if r.regime == "privileged" else r.regime
+                out.append(f"| {r.algorithm} | {r.budget} | {regime} | {ours} | {r.seeds} | "
                            f"{r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | {published} |")
             out.append("")
     return "\n".join(out)

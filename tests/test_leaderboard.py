@@ -56,3 +56,10 @@ def test_the_committed_leaderboard_is_what_the_committed_results_produce():
     board = ROOT / "leaderboard"
     files = leaderboard.render(leaderboard.load_records(board / "results"))
     assert leaderboard.stale(files, board) == [], "run `benchsuite leaderboard` and commit leaderboard/"
+
+
+def test_privileged_rows_are_marked_as_oracles():
+    records = _records()
+    for r in records:
+        r.update(regime="privileged", algorithm="oracle", key=r["key"].replace("/lqr/", "/oracle/"))
+    assert "| oracle | smoke | privileged (oracle) |" in leaderboard.render(records)["README.md"]
