@@ -29,14 +29,16 @@ run: setup
 test: setup
 	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
 
-# Speed ratios for one task; compared against the reference run saved under benchmarks/.
+# Speed ratios for one task, compared with the reference run saved under benchmarks/reference/<task>/.
+BENCH_ID := $(subst -,_,$(TASK))
+BENCH := $(BIN)/python -m pytest benchmarks/test_$(BENCH_ID).py --benchmark-enable -p no:xdist -q \
+	--benchmark-storage=file://benchmarks/reference/$(BENCH_ID) --benchmark-columns=min,median,mean,ops
+
 bench: setup
-	$(BIN)/python -m pytest benchmarks/test_$(subst -,_,$(TASK)).py --benchmark-enable -p no:xdist \
-		--benchmark-storage=file://benchmarks/reference --benchmark-compare --benchmark-columns=min,median,mean,ops -q
+	$(BENCH) $(if $(wildcard benchmarks/reference/$(BENCH_ID)/*/*.json),--benchmark-compare)
 
 bench-save: setup
-	$(BIN)/python -m pytest benchmarks/test_$(subst -,_,$(TASK)).py --benchmark-enable -p no:xdist \
-		--benchmark-storage=file://benchmarks/reference --benchmark-save=$(subst -,_,$(TASK)) -q
+	$(BENCH) --benchmark-save=$(BENCH_ID)
 
 # Regenerate the committed leaderboard from leaderboard/results/*.jsonl.
 leaderboard: setup

@@ -2,7 +2,7 @@
 machine) for benchmark pairs: machines differ, ratios travel.
 
 A pair is two benchmarks of one group whose parameter ids include ``bare`` and ``suite``. The ratio of the
-saved reference run (``benchmarks/reference``) is printed beside this run's.
+saved reference run of the task (``benchmarks/reference/<task>/``) is printed beside this run's.
 """
 
 from __future__ import annotations
@@ -23,8 +23,13 @@ def _ratios(benchmarks) -> dict[str, float]:
 
 
 def _reference() -> dict[str, float]:
-    files = sorted(REFERENCE.glob("*/*.json"))
-    return _ratios(json.loads(files[-1].read_text())["benchmarks"]) if files else {}
+    """Ratios of the newest saved run of each task (reference/<task>/<machine>/NNNN_<task>.json)."""
+    ratios = {}
+    for task_dir in sorted(p for p in REFERENCE.glob("*") if p.is_dir()):
+        files = sorted(task_dir.glob("*/*.json"))
+        if files:
+            ratios.update(_ratios(json.loads(files[-1].read_text())["benchmarks"]))
+    return ratios
 
 
 def pytest_terminal_summary(terminalreporter, config):
