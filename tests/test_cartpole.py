@@ -39,6 +39,17 @@ def test_episode_is_200_steps_with_no_early_end_and_uniform_initial_state():
     assert steps == 200 and abs(env.state[0]) > 2.4  # far past gymnasium's bound, still running
 
 
+def test_optional_termination_uses_gymnasiums_thresholds():
+    env = cartpole.NoisyCartPoleEnv(terminate_on_failure=True)
+    env.reset(seed=0)
+    for steps in range(1, 201):
+        _, _, terminated, _, _ = env.step(np.array([10.0], np.float32))
+        if terminated:
+            break
+    assert terminated and steps < 200
+    assert abs(env.state[0]) > 2.4 or abs(env.state[2]) > 12 * np.pi / 180
+
+
 def test_force_is_clipped_to_ten():
     env = cartpole.NoisyCartPoleEnv()
     env.reset(seed=0)

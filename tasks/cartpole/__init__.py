@@ -13,7 +13,7 @@ using policy modulated PD controller*).
 | action (`direct`) | force u in [-10, 10] N | 003 III-B |
 | action (`pd`) | four gains in [-300, 300]; u = clip(k_x x + k_xd xd + k_th th + k_thd thd, -10, 10) on the observed state | 003 III-B gives the +-300 bound; the law (P and D terms on x and theta, applied to the observation) is our choice |
 | reward | cos(theta) - x^2 - 1e-4 u^2, on the state after the step | 003 eq. (8); "after the step" is our choice |
-| episode | 200 steps, no early termination (max return 200) | 003 reports a maximum of 200; no termination is our reading |
+| episode | 200 steps, no early termination (max return 200) | 003 reports a maximum of 200; no termination is our reading (see below) |
 | initial state | all four states uniform in [-0.1, 0.1] | 003 III-B |
 | observation | [x, x_dot, theta, theta_dot], theta wrapped to [-pi, pi) | wrapping is our choice |
 | noise (`noisy`) | N(0, 0.05^2) added to all four observed states, every step; reward uses the true state | 003 III-B |
@@ -23,6 +23,15 @@ Evaluation: each run's policy is scored by the suite on 10 episodes (initial sta
 seeded from the protocol seed, run seed and episode index, so every algorithm with the same seed
 meets the same episodes), deterministic actions. There are no context parameters: the only
 context is the nominal one, so training and evaluation share it and differ in initial states.
+
+On termination: 003 does not say what ends an episode. We read its "maximum available reward of
+200" as no early end, which makes a failing policy score far below 0 (the pole swings, the cart
+drifts: `random` scores about -500). 003's own numbers for poor agents (direct SAC under noise
+30.0 +- 14.4, a stagnated PD agent 101.5 +- 15.6) lie between 0 and 200, which is what
+gymnasium-style termination (|x| > 2.4 or |theta| > 12 degrees) would give; 003 may have used it.
+The env offers it as `terminate_on_failure=True` (e.g. `gymnasium.make("benchsuite/noisy-cartpole-v0",
+terminate_on_failure=True)`); the v0 protocols keep it off, so v0 scores are not on 003's scale
+for failing agents.
 
 References: `random` (uniform actions) is the low reference, `lqr` the high one. The LQR knows
 the true parameters (as 003's does): discrete-time LQR on the exact Euler linearization about the

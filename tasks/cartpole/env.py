@@ -22,6 +22,7 @@ FORCE_MAX = 10.0
 GAIN_MAX = 300.0
 EPISODE_STEPS = 200
 INIT_RANGE = 0.1  # every state uniform in [-0.1, 0.1] at reset
+X_LIMIT, THETA_LIMIT = 2.4, 12 * 2 * math.pi / 360  # gymnasium CartPole's failure thresholds (optional here)
 TOTAL_MASS = MASS_CART + MASS_POLE
 POLE_MOMENT = MASS_POLE * HALF_LENGTH
 
@@ -59,16 +60,21 @@ def linear_model() -> dict:
 
 
 class NoisyCartPoleEnv(gym.Env):
-    """Observation [x, x_dot, theta, theta_dot] (+ N(0, obs_noise_std^2) noise); 200 steps, no early end."""
+    """Observation [x, x_dot, theta, theta_dot] (+ N(0, obs_noise_std^2) noise); 200 steps.
+
+    No early end by default; ``terminate_on_failure=True`` ends an episode, as gymnasium's CartPole
+    does, once |x| > 2.4 or |theta| > 12 degrees.
+    """
 
     metadata = {"render_modes": []}
 
     def __init__(self, context: dict | None = None, *, interface: str = "direct", obs_noise_std: float = 0.0,
-                 max_steps: int = EPISODE_STEPS):
+                 max_steps: int = EPISODE_STEPS, terminate_on_failure: bool = False):
         if interface not in ("direct", "pd"):
             raise ValueError(f"interface must be 'direct' or 'pd', not {interface!r}")
         self.set_context(context or {})
         self.interface, self.obs_noise_std, self.max_steps = interface, float(obs_noise_std), max_steps
+        self.terminate_on_failure = terminate_on_failure
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (4,), np.float32)
         bound, dim = (FORCE_MAX, 1) if interface == "direct" else (GAIN_MAX, 4)
         self.action_space = gym.spaces.Box(-bound, bound, (dim,), np.float32)
@@ -104,7 +110,9 @@ class NoisyCartPoleEnv(gym.Env):
         u = self.force(action)
         self.state = dynamics(self.state, u)
         self._t += 1
-        return self._observe(), reward(self.state, u), False, self._t >= self.max_steps, {"force": u}
+        failed = abs(self.state[0]) > X_LIMIT or abs(self.state[2]) > THETA_LIMIT
+        terminated = self.terminate_on_failure and failed
+        return self._observe(), reward(self.state, u), terminated, self._t >= self.max_steps, {"force": u}
 
 
 def make(context: dict | None = None, *, interface: str = "direct", **kwargs) -> NoisyCartPoleEnv:
