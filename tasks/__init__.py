@@ -5,8 +5,8 @@ from benchsuite import hookimpl
 
 @hookimpl
 def benchsuite_register_tasks(register):
-    from .cartpole import SPEC as cartpole
+    from .cartpole import SPEC, SPEC_V1
     from .cheetah import SPEC as cheetah
 
-    register(cartpole)
-    register(cheetah)
+    for task in (SPEC, SPEC_V1, cheetah):
+        register(task)

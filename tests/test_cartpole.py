@@ -50,6 +50,15 @@ def test_optional_termination_uses_gymnasiums_thresholds():
     assert abs(env.state[0]) > 2.4 or abs(env.state[2]) > 12 * np.pi / 180
 
 
+def test_v1_is_v0_with_termination_in_both_protocols():
+    v0, v1 = plugins.get_task("noisy-cartpole-v0"), plugins.get_task("noisy-cartpole-v1")
+    for p0, p1 in zip(v0.protocols, v1.protocols):
+        assert p1.env_kwargs == {**p0.env_kwargs, "terminate_on_failure": True}
+        assert v1.make_env(protocol=p1).unwrapped.terminate_on_failure
+        assert not v0.make_env(protocol=p0).unwrapped.terminate_on_failure
+    assert (v1.budgets, v1.published, v1.interfaces) == (v0.budgets, v0.published, v0.interfaces)
+
+
 def test_force_is_clipped_to_ten():
     env = cartpole.NoisyCartPoleEnv()
     env.reset(seed=0)

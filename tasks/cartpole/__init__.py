@@ -1,4 +1,10 @@
-"""The `noisy-cartpole-v0` task spec (003). Importing this module imports no simulation code."""
+"""The noisy cart-pole task specs (003). Importing this module imports no simulation code.
+
+`noisy-cartpole-v0` never ends an episode early; `noisy-cartpole-v1` is the same task with
+gymnasium's failure termination, which 003's own numbers suggest (see the card).
+"""
+
+import dataclasses
 
 from benchsuite.specs import Budget, Protocol, Published, TaskSpec
 
@@ -13,7 +19,7 @@ using policy modulated PD controller*).
 | action (`direct`) | force u in [-10, 10] N | 003 III-B |
 | action (`pd`) | four gains in [-300, 300]; u = clip(k_x x + k_xd xd + k_th th + k_thd thd, -10, 10) on the observed state | 003 III-B gives the +-300 bound; the law (P and D terms on x and theta, applied to the observation) is our choice |
 | reward | cos(theta) - x^2 - 1e-4 u^2, on the state after the step | 003 eq. (8); "after the step" is our choice |
-| episode | 200 steps, no early termination (max return 200) | 003 reports a maximum of 200; no termination is our reading (see below) |
+@EPISODE@
 | initial state | all four states uniform in [-0.1, 0.1] | 003 III-B |
 | observation | [x, x_dot, theta, theta_dot], theta wrapped to [-pi, pi) | wrapping is our choice |
 | noise (`noisy`) | N(0, 0.05^2) added to all four observed states, every step; reward uses the true state | 003 III-B |
@@ -29,9 +35,8 @@ On termination: 003 does not say what ends an episode. We read its "maximum avai
 drifts: `random` scores about -500). 003's own numbers for poor agents (direct SAC under noise
 30.0 +- 14.4, a stagnated PD agent 101.5 +- 15.6) lie between 0 and 200, which is what
 gymnasium-style termination (|x| > 2.4 or |theta| > 12 degrees) would give; 003 may have used it.
-The env offers it as `terminate_on_failure=True` (e.g. `gymnasium.make("benchsuite/noisy-cartpole-v0",
-terminate_on_failure=True)`); the v0 protocols keep it off, so v0 scores are not on 003's scale
-for failing agents.
+`noisy-cartpole-v0` keeps it off (its scores for failing agents are not on 003's scale);
+`noisy-cartpole-v1` turns it on in both protocols and is otherwise identical.
 
 References: `random` (uniform actions) is the low reference, `lqr` the high one. The LQR knows
 the true parameters (as 003's does): discrete-time LQR on the exact Euler linearization about the
@@ -39,6 +44,11 @@ upright state, Q = diag(1, 0, 0.5, 0) and R = 1e-4, the quadratic expansion of t
 (cos th ~ 1 - th^2/2); it acts on the observation every other agent sees. `lqg` puts a
 steady-state Kalman filter in front of the same gain: a row of its own.
 """
+
+EPISODE = {
+    0: "| episode | 200 steps, no early termination (max return 200) | 003 reports a maximum of 200; no termination is our reading (see below) |",
+    1: "| episode | 200 steps; ends early once abs(x) > 2.4 m or abs(theta) > 12 degrees (gymnasium's thresholds) | 003 is silent; its reported returns suggest it (see below) |",
+}
 
 SPEC = TaskSpec(
     id="noisy-cartpole-v0",
@@ -73,5 +83,14 @@ SPEC = TaskSpec(
         )
     ),
     source="003_3c35c13747ffbf41.txt",
-    card=CARD,
+    card=CARD.replace("@EPISODE@", EPISODE[0]),
+)
+
+SPEC_V1 = dataclasses.replace(
+    SPEC,
+    id="noisy-cartpole-v1",
+    summary="noisy-cartpole-v0 with gymnasium-style failure termination (abs(x) > 2.4, abs(theta) > 12 deg)",
+    protocols=tuple(dataclasses.replace(p, env_kwargs={**p.env_kwargs, "terminate_on_failure": True})
+                    for p in SPEC.protocols),
+    card=CARD.replace("@EPISODE@", EPISODE[1]),
 )
