@@ -68,6 +68,8 @@ class Evaluator:
         """``episodes`` episodes in each evaluation context."""
         index = [(ci, ei) for ci in range(len(self.contexts)) for ei in range(episodes)]
         envs = [env for ci in range(len(self.contexts)) for env in self._envs_for(ci, episodes)]
+        for (ci, _), env in zip(index, envs):  # envs are reused: undo a non-stationary protocol's drift
+            env.unwrapped.set_context(self.contexts[ci])
         seeds = [episode_seed(self.protocol.context_seed, self.seed, ci, ei) for ci, ei in index]
         returns, lengths = rollout(policy, envs, seeds)
         return [Episode(ci, ei, float(r), int(n)) for (ci, ei), r, n in zip(index, returns, lengths)]

@@ -95,3 +95,13 @@ def test_nonstationary_protocol_redraws_the_context_every_k_steps(toy):
 def test_an_oracle_cannot_run_where_the_task_offers_no_privileged_regime():
     spec = add_algorithm("oracle", lambda ctx: None, regime="privileged")
     assert "'privileged' regime" in spec.compatible(plugins.get_task("noisy-cartpole-v0"))
+
+
+def test_evaluation_of_a_nonstationary_protocol_is_the_same_at_every_checkpoint(toy):
+    from benchsuite.evaluation import Evaluator
+
+    protocol = toy.protocol("nonstationary")
+    evaluator = Evaluator(toy, protocol, context_sets(toy, protocol).eval, interface="direct",
+                          regime="proprioceptive", seed=0)
+    first = evaluator.run(Recorder(), 2)
+    assert evaluator.run(Recorder(), 2) == first  # the reused envs start again from their contexts
