@@ -1,4 +1,4 @@
-"""Hyper-parameters per algorithm x task, from YAML keyed by task id with a ``default`` section."""
+"""Hyper-parameters per algorithm x task, from YAML keyed by task family or id, with a ``default``."""
 
 from __future__ import annotations
 
@@ -30,6 +30,8 @@ def _table(source: Mapping[str, Any] | str) -> Mapping[str, Any]:
 
 
 def hyperparameters(algorithm: AlgorithmSpec, task_id: str) -> dict[str, Any]:
-    """The ``default`` section overlaid with the task's own section."""
+    """``default``, overlaid with the task family's section (the id without its version, e.g.
+    ``noisy-cartpole``, for every version), overlaid with the exact id's section."""
     table = _table(algorithm.hyperparameters)
-    return {**table.get("default", {}), **table.get(task_id, {})}
+    family = task_id.rsplit("-v", 1)[0]
+    return {**table.get("default", {}), **table.get(family, {}), **table.get(task_id, {})}

@@ -52,3 +52,15 @@ def test_builtin_pairs_on_cartpole():
 def test_duplicate_protocol_names_are_rejected():
     with pytest.raises(BenchsuiteError, match="declares a protocol twice"):
         make_task(protocols=(Protocol("p", "a"), Protocol("p", "b")))
+
+
+def test_hyperparameters_layer_default_family_and_exact_id():
+    from benchsuite.hyperparams import hyperparameters
+
+    spec = AlgorithmSpec("x", train=print, hyperparameters={
+        "default": {"a": 1, "b": 1, "c": 1}, "toy": {"b": 2, "c": 2}, "toy-v1": {"c": 3}})
+    assert hyperparameters(spec, "toy-v1") == {"a": 1, "b": 2, "c": 3}
+    assert hyperparameters(spec, "toy-v0") == {"a": 1, "b": 2, "c": 2}
+    assert hyperparameters(spec, "other-v0") == {"a": 1, "b": 1, "c": 1}
+    lqr = plugins.get_algorithm("lqr")
+    assert hyperparameters(lqr, "noisy-cartpole-v1") == hyperparameters(lqr, "noisy-cartpole-v0") != {}

@@ -1,10 +1,10 @@
-# stable-baselines3 PPO keyword arguments (plus n_envs), keyed by task id; `default` applies to every task.
+# stable-baselines3 PPO keyword arguments (plus n_envs and normalize, which the plugin consumes), keyed by task family (every version) or task id; `default` applies to every task.
 default: {}
-noisy-cartpole-v0:
+noisy-cartpole:  # every version of the task
   n_steps: 1024
   batch_size: 64
   policy_kwargs: {net_arch: [64, 64]}
-cheetah-v0:  # rl-baselines3-zoo's tuned PPO for HalfCheetah (its ppo.yml), with observation/reward normalization
+cheetah:  # every version; rl-baselines3-zoo's tuned PPO for HalfCheetah (its ppo.yml), with observation/reward normalization
   normalize: true
   n_envs: 1
   batch_size: 64

@@ -1,4 +1,4 @@
-# stable-baselines3 SAC keyword arguments, keyed by task id; `default` applies to every task.
+# stable-baselines3 SAC keyword arguments, keyed by task family (every version) or task id; `default` applies to every task.
 default: {}
-noisy-cartpole-v0:
+noisy-cartpole:  # every version of the task
   policy_kwargs: {net_arch: [64, 64]}   # 003 III-A: two 64-unit hidden layers for V, Q and pi
