@@ -156,7 +156,8 @@ def _curve_groups(records: Sequence[dict]) -> dict[tuple[str, str], list[dict]]:
 def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
     """Learning curves (mean ± SD across seeds), one panel per protocol, as deterministic SVG.
 
-    The task's references (e.g. random, LQR) appear as dashed lines at their final mean score.
+    The task's references (e.g. random, LQR) appear as dashed lines at their final mean score, and
+    frame the y axis when both are recorded.
     """
     import matplotlib
     from matplotlib.figure import Figure
@@ -176,10 +177,16 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
             sd = [statistics.stdev(v) if len(v) > 1 else 0.0 for v in values]
             ax.plot(steps, mean, label=f"{algorithm} ({len(curves)} seeds)")
             ax.fill_between(steps, [m - d for m, d in zip(mean, sd)], [m + d for m, d in zip(mean, sd)], alpha=0.2)
+        levels = {}
         for role, algorithm in sorted((task.references if task else {}).items()):
             finals = [r["metrics"][task.primary_metric] for r in runs if r["algorithm"] == algorithm]
-            if finals and role == "high":
-                ax.axhline(statistics.fmean(finals), linestyle="--", color="gray", label=f"{algorithm} (reference)")
+            if finals:
+                levels[role] = statistics.fmean(finals)
+                ax.axhline(levels[role], linestyle="--" if role == "high" else ":", color="gray",
+                           label=f"{algorithm} ({role} reference)")
+        if len(levels) == 2:  # frame the references; early curve points far below them are cut off
+            span = levels["high"] - levels["low"]
+            ax.set_ylim(min(levels.values()) - 0.1 * abs(span), max(levels.values()) + 0.1 * abs(span))
         ax.set(title=f"{task_id} · {protocol} · budget {budget}", xlabel="environment steps",
                ylabel=task.primary_metric if task else "score")
         ax.legend(fontsize="small", loc="lower right")
