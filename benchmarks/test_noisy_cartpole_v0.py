@@ -91,7 +91,7 @@ def test_sac_training(benchmark, task, variant):
             model.learn(TRAIN_STEPS, callback=ctx.sb3_callback())
 
     benchmark.group = "sac-training"
-    benchmark.pedantic(train, rounds=3, warmup_rounds=1)
+    benchmark.pedantic(train, rounds=5, warmup_rounds=1)
 
 
 def test_list_startup(benchmark):
