@@ -63,3 +63,16 @@ def test_privileged_rows_are_marked_as_oracles():
     for r in records:
         r.update(regime="privileged", algorithm="oracle", key=r["key"].replace("/lqr/", "/oracle/"))
     assert "| oracle | smoke | privileged (oracle) |" in leaderboard.render(records)["README.md"]
+
+
+def test_numbers_the_readme_quotes_are_the_leaderboards():
+    import re
+
+    from helpers import ROOT
+
+    board = (ROOT / "leaderboard" / "README.md").read_text()
+    quoted = [line for line in (ROOT / "README.md").read_text().splitlines() if "(ours)" in line]
+    assert quoted
+    for line in quoted:
+        for number in re.findall(r"-?\d+\.\d+ ± \d+\.\d+", line):
+            assert number in board, f"README quotes {number}, which the leaderboard does not show"
