@@ -128,7 +128,9 @@ def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(store_path)
 
     args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"),
             "evaluate", "-p", "lqr,sac", "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path)]
-    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    # pytest-xdist workers ignore SIGINT, and an ignored signal is inherited: restore the default.
+    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not (store_path.exists() and len(Store(store_path).done_keys()) >= 2):
         time.sleep(0.1)
