@@ -16,7 +16,7 @@ class UnknownIdError(BenchsuiteError, KeyError):
 
     def __init__(self, kind: str, wanted: str, available: Iterable[str], owner: str = ""):
         self.kind, self.wanted, self.available = kind, wanted, sorted(available)
-        close = difflib.get_close_matches(wanted, self.available, n=1, cutoff=0.5)
+        close = difflib.get_close_matches(wanted, self.available, n=1, cutoff=0.0)  # always the nearest
         hint = f"did you mean {close[0]!r}? " if close else ""
         listing = ", ".join(self.available) or "none registered"
         where = f" for {owner}" if owner else ""

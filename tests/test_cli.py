@@ -23,7 +23,7 @@ def test_list_imports_neither_torch_nor_mujoco_nor_gymnasium():
 def test_unknown_plugin_exits_2_with_did_you_mean():
     result = run_cli("evaluate", "--plugin", "nope", "--task", "noisy-cartpole-v0")
     assert result.returncode == 2
-    assert result.stderr.count("\n") == 1 and "unknown algorithm 'nope'" in result.stderr
+    assert result.stderr.count("\n") == 1 and "unknown algorithm 'nope': did you mean '" in result.stderr
     result = run_cli("evaluate", "--plugin", "lqrr", "--task", "noisy-cartpole-v0")
     assert "did you mean 'lqr'?" in result.stderr and result.returncode == 2
 
