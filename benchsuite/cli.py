@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -11,7 +12,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from . import plugins
-from .errors import BenchsuiteError
+from .errors import BenchsuiteError, UnknownIdError
 
 def _console(stderr: bool = False) -> Console:
     console = Console(stderr=stderr, highlight=False)
@@ -27,8 +28,7 @@ def _csv(value: str) -> list[str]:
 
 
 def _table(*columns: str) -> Table:
-    table = Table(*columns, box=None, header_style="bold", pad_edge=False)
-    return table
+    return Table(*columns, box=None, header_style="bold", pad_edge=False)
 
 
 def _warn_problems() -> None:
@@ -116,12 +116,7 @@ def cmd_runs(args) -> int:
     if args.key:
         record = store.get(args.key)
         if record is None:
-            keys = [r["key"] for r in store.runs()]
-            from .errors import UnknownIdError
-
-            raise UnknownIdError("run", args.key, keys)
-        import json
-
+            raise UnknownIdError("run", args.key, [r["key"] for r in store.runs()])
         out.print_json(json.dumps(record))
         return 0
     table = _table("key", "status", "metrics", "wall s", "started")

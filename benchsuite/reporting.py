@@ -17,8 +17,9 @@ class RichReporter:
         self.bars.start()
 
     def started(self, run) -> None:
-        steps = run_steps(run)
-        run.bar = self.bars.add_task(f"  {run.cell.key}", total=max(steps, 1))
+        from .runner import train_steps
+
+        run.bar = self.bars.add_task(f"  {run.cell.key}", total=max(train_steps(run.cell), 1))
 
     def progress(self, run) -> None:
         self.bars.update(run.bar, completed=run.steps)
@@ -46,10 +47,3 @@ class RichReporter:
     def close(self) -> None:
         self.bars.stop()
 
-
-def run_steps(run) -> int:
-    from . import plugins
-
-    task = plugins.get_task(run.cell.task)
-    trains = plugins.get_algorithm(run.cell.algorithm).trains
-    return task.budget(run.cell.budget).steps_for(run.cell.protocol) if trains else 0

@@ -100,6 +100,15 @@ def _resolve(cell: Cell) -> _Resolved:
                      context_sets(task, protocol))
 
 
+def _train_steps(resolved: _Resolved) -> int:
+    return resolved.budget.steps_for(resolved.protocol.name) if resolved.algorithm.trains else 0
+
+
+def train_steps(cell: Cell) -> int:
+    """Environment steps the cell's algorithm trains for (0 for fixed controllers)."""
+    return _train_steps(_resolve(cell))
+
+
 def _base_record(cell: Cell, resolved: _Resolved) -> dict:
     task, algorithm, protocol, budget, sets = (resolved.task, resolved.algorithm, resolved.protocol,
                                                resolved.budget, resolved.sets)
@@ -107,7 +116,7 @@ def _base_record(cell: Cell, resolved: _Resolved) -> dict:
         "key": cell.key, "task": task.id, "task_version": task.version, "protocol": protocol.name,
         "algorithm": algorithm.id, "budget": budget.name, "seed": cell.seed, "status": "failed",
         "regime": algorithm.regime, "interface": algorithm.interface,
-        "train_steps": budget.steps_for(protocol.name) if algorithm.trains else 0,
+        "train_steps": _train_steps(resolved),
         "eval_episodes": budget.eval_episodes, "n_train_contexts": len(sets.train),
         "n_eval_contexts": len(sets.eval), "train_contexts_hash": sets.train_hash,
         "eval_contexts_hash": sets.eval_hash, "hyperparameters": hyperparameters(algorithm, task.id),
