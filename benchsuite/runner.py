@@ -135,7 +135,8 @@ def _provenance(cell: Cell, started_at: str, wall_time: float) -> dict:
 
 
 def _failure(cell: Cell, status: str, error: str, started_at: str, wall_time: float) -> dict:
-    return {**_base_record(cell, _resolve(cell)), "status": status, "error": error, "provenance": _provenance(cell, started_at, wall_time)}
+    return {**_base_record(cell, _resolve(cell)), "status": status, "error": error,
+            "provenance": _provenance(cell, started_at, wall_time)}
 
 
 def _seed_everything(seed: int) -> None:
@@ -209,6 +210,7 @@ class _Running:
     conn: object
     started_at: str
     t0: float
+    timeout: float  # seconds before the worker is killed
     bar: int | None = None
     steps: int = 0
 
@@ -257,12 +259,12 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
                 process.start()
                 child_end.close()
                 run = _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                               time.monotonic())
+                               time.monotonic(), timeout or plugins.get_task(cell.task).budget(cell.budget).timeout)
                 running[cell.key] = run
                 reporter.started(run)
             wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()], timeout=0.2)
             for run in list(running.values()):
-                _poll(run, finish, timeout or plugins.get_task(run.cell.task).budget(run.cell.budget).timeout, reporter)
+                _poll(run, finish, reporter)
             reporter.refresh()
     except KeyboardInterrupt:
         for run in running.values():
@@ -272,7 +274,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     return summary
 
 
-def _poll(run: _Running, finish, timeout: float, reporter) -> None:
+def _poll(run: _Running, finish, reporter) -> None:
     try:
         while run.conn.poll():
             kind, payload = run.conn.recv()
@@ -288,9 +290,9 @@ def _poll(run: _Running, finish, timeout: float, reporter) -> None:
         why = f"killed by signal {-code}" if code and code < 0 else f"exit code {code}"
         finish(run, _failure(run.cell, "failed", f"worker process died ({why}) before reporting a result",
                              run.started_at, elapsed))
-    elif elapsed > timeout:
+    elif elapsed > run.timeout:
         run.process.kill()
-        finish(run, _failure(run.cell, "timeout", f"cell exceeded its timeout of {timeout:g} s and was killed",
+        finish(run, _failure(run.cell, "timeout", f"cell exceeded its timeout of {run.timeout:g} s and was killed",
                              run.started_at, elapsed))
 
 
