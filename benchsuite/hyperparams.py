@@ -31,7 +31,8 @@ def _table(source: Mapping[str, Any] | str) -> Mapping[str, Any]:
 
 def hyperparameters(algorithm: AlgorithmSpec, task_id: str) -> dict[str, Any]:
     """``default``, overlaid with the task family's section (the id without its version, e.g.
-    ``noisy-cartpole``, for every version), overlaid with the exact id's section."""
+    ``noisy-cartpole``, for every version), overlaid with the exact id's section, overlaid with
+    the algorithm's own ``overrides``."""
     table = _table(algorithm.hyperparameters)
     family = task_id.rsplit("-v", 1)[0]
-    return {**table.get("default", {}), **table.get(family, {}), **table.get(task_id, {})}
+    return {**table.get("default", {}), **table.get(family, {}), **table.get(task_id, {}), **algorithm.overrides}

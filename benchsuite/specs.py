@@ -218,6 +218,8 @@ class AlgorithmSpec:
     regime: str = "proprioceptive"
     requires: frozenset[str] = frozenset()
     hyperparameters: Mapping[str, Any] | str = field(default_factory=dict)  # by task id, or "pkg:file.yml"
+    overrides: Mapping[str, Any] = field(default_factory=dict)  # laid over every task's hyper-parameters: one
+    # plugin can register variants (rma, rma-intrinsic-reward) that differ in one hyper-parameter, a row each
     deterministic_eval: bool = True
     trains: bool = True  # False for fixed controllers (random, LQR): budgets' steps do not apply
 

@@ -17,7 +17,11 @@ Source: `shared/seeds/000_d4cf2b0ceeeba502.txt` (*Active Information Gathering A
 | contexts | 15 training and 5 evaluation contexts, uniform in the ranges, from a fixed seed | 000 "15 different environments ... 5 different testing environments" |
 | non-stationary | the context re-drawn from the same range every 200 steps | 000 evaluates "randomized and non-stationary" parameters; K = 200 is our choice (`nonstationary_period`) |
 | evaluation | 2 episodes per evaluation context (10 per run), deterministic actions | 000 is silent; our choice |
-| `paper` budget | 8M steps | 000 Table 2 (PPO baseline's samples) |
+| `paper` budget | 8M steps | 000 Table 2 (PPO baseline's samples; the RMA-like variants reach their asymptote at 2.5M and 4M) |
+| `cpu` budget | 1M steps, 3 seeds | ours: what 2 CPU cores record in a day (rl-baselines3-zoo's PPO runs ~600 steps/s on one core) |
+| published | PPO baseline ~1000 (8M samples), RMA-like state representation ~2000 (2.5M), intrinsic reward ~1500 (4M); policy change "–" (no number) | 000 Table 2, read as asymptotic returns on train-to-test |
+| published ordering | Normal PPO > Privilege PPO > PPO baseline and PPO in train range; PPO in test range "remarkably high" | 000 Main Results (no numbers given) |
+| references | low: `random`; high: `privileged-ppo` (the oracle that sees the context) | ours |
 
 Note on stiffness: HalfCheetah-v5 does not override the XML's stiffness; its joints are stiff
 (60-240 N m/rad), so Table 1's [2, 20] makes every actuated joint much softer than nominal. We
@@ -53,14 +57,19 @@ SPEC = TaskSpec(
         Budget("smoke", steps=1000, seeds=1, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
                summary="seconds; exercises every code path"),
         Budget("cpu", steps=1_000_000, seeds=3, eval_episodes=2, checkpoints=20, curve_episodes=1,
-               timeout=4 * 3600, summary="CPU scale: about 10 minutes per PPO cell"),
+               timeout=4 * 3600, summary="CPU scale: about 30 minutes per PPO cell on one core"),
         Budget("paper", steps=8_000_000, seeds=3, eval_episodes=2, checkpoints=40, curve_episodes=1,
                timeout=24 * 3600, summary="000 Table 2: the PPO baseline's 8M samples"),
     ),
     default_budget="cpu",
     regimes=("proprioceptive", "privileged", "privileged-training"),
-    references={"low": "random"},
-    published=(Published("train-to-test", "ppo", 1000, None, None, SOURCE, note="asymptotic, 8M samples"),),
+    references={"low": "random", "high": "privileged-ppo"},
+    published=(
+        Published("train-to-test", "ppo", 1000, None, None, SOURCE, note="asymptotic, 8M samples"),
+        Published("train-to-test", "rma", 2000, None, None, SOURCE, note="RMA-like, state representation; 2.5M samples"),
+        Published("train-to-test", "rma-intrinsic-reward", 1500, None, None, SOURCE,
+                  note="RMA-like, intrinsic reward; 4M samples"),
+    ),
     source="000_d4cf2b0ceeeba502.txt",
     card=CARD,
 )
