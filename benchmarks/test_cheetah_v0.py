@@ -19,35 +19,53 @@ def envs():
     task = plugins.get_task("cheetah-v0")
     protocol = task.protocol("train-to-test")
     contexts = context_sets(task, protocol).train
-    return {"bare": gymnasium.make("HalfCheetah-v5"),
-            "suite": task.make_env(contexts[0], protocol=protocol, split="train")}, contexts
+    bare = gymnasium.make("HalfCheetah-v5")
+    model = bare.unwrapped.model
+    nominal = (model.opt.gravity.copy(), model.geom_friction.copy(), model.jnt_stiffness.copy())
+    return {"bare": bare, "suite": task.make_env(contexts[0], protocol=protocol, split="train")}, contexts, nominal
+
+
+def write_by_hand(model, nominal, context):
+    """The bare env in a context: the three fields written directly, without the suite's code."""
+    gravity, friction, stiffness = nominal
+    model.opt.gravity[:], model.geom_friction[:], model.jnt_stiffness[:] = gravity, friction, stiffness
+    if context is None:
+        return
+    model.opt.gravity[2] = context["gravity"]
+    model.geom_friction[:, 0] = context["friction"]
+    model.jnt_stiffness[model.actuator_trnid[:, 0]] = context["stiffness"]
 
 
 @pytest.mark.parametrize("variant", ["bare", "suite"])
 @pytest.mark.parametrize("physics", ["nominal", "randomized"])
 def test_step(benchmark, envs, variant, physics):
-    """``nominal``: the same physics, so the ratio is the suite's overhead. ``randomized``: each
-    round in the next training context, so the ratio also holds the contexts' own physics cost
-    (e.g. more contacts under gravity -30)."""
-    by_variant, contexts = envs
+    """Both variants step the same physics, so each pair's ratio is the suite's overhead:
+    ``nominal`` the XML's model; ``randomized`` each round in the next training context, written
+    into the bare env by hand and into the suite's by ``set_context``. (Randomized contexts cost
+    MuJoCo itself more — about 4x the contacts under gravity -20 — which the two groups' bare
+    rows show.)"""
+    by_variant, contexts, nominal = envs
     env = by_variant[variant]
     index = iter(range(10**9))
     action = np.zeros(6)
 
     def steps():
+        context = contexts[next(index) % len(contexts)] if physics == "randomized" else None
         if variant == "suite":
-            env.unwrapped.set_context(contexts[next(index) % len(contexts)] if physics == "randomized" else {})
+            env.unwrapped.set_context(context or {})
+        else:
+            write_by_hand(env.unwrapped.model, nominal, context)
         env.reset(seed=0)
         for _ in range(STEPS):
             env.step(action)
 
     benchmark.group = f"cheetah-step-x1000-{physics}"
-    benchmark.pedantic(steps, rounds=15, warmup_rounds=1)
+    benchmark.pedantic(steps, rounds=30, warmup_rounds=1)
 
 
 @pytest.mark.parametrize("variant", ["bare", "suite"])
 def test_reset_into_a_new_context(benchmark, envs, variant):
-    by_variant, contexts = envs
+    by_variant, contexts, _ = envs
     env = by_variant[variant]
     index = iter(range(10**9))
 
