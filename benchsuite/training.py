@@ -125,5 +125,13 @@ class TrainContext:
 
         return SuiteCallback()
 
+    @staticmethod
+    def sb3_quiet(model):
+        """``model`` with a logger that writes nowhere (SB3 otherwise makes a folder in /tmp per learn)."""
+        from stable_baselines3.common.logger import Logger
+
+        model.set_logger(Logger(folder=None, output_formats=[]))
+        return model
+
     def policy_from_sb3(self, model) -> SB3Policy:
         return SB3Policy(model, deterministic=self.algorithm.deterministic_eval)

@@ -15,6 +15,6 @@ def train(ctx):
 
     hp = ctx.sb3_hyperparameters()
     env = ctx.make_vec_env(hp.pop("n_envs", 1), normalize=hp.pop("normalize", False), gamma=hp.get("gamma", 0.99))
-    model = PPO("MlpPolicy", env, seed=ctx.seed, device="cpu", verbose=0, **hp)
+    model = ctx.sb3_quiet(PPO("MlpPolicy", env, seed=ctx.seed, device="cpu", verbose=0, **hp))
     model.learn(ctx.steps, callback=ctx.sb3_callback())
     return ctx.policy_from_sb3(model)

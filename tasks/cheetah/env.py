@@ -15,6 +15,10 @@ force (stiffness as the mean over the actuated joints, so the nominal model repo
 
 from __future__ import annotations
 
+import warnings
+from contextlib import contextmanager
+
+import mujoco
 import numpy as np
 from gymnasium.envs.mujoco.half_cheetah_v5 import HalfCheetahEnv
 from gymnasium.wrappers import TimeLimit
@@ -23,9 +27,27 @@ EPISODE_STEPS = 1000
 PARAMETERS = ("gravity", "friction", "stiffness")
 
 
+@contextmanager
+def _without_settotalmass_warning():
+    """MuJoCo 3.3+ warns, on every compile, that HalfCheetah-v5's XML uses the deprecated
+    ``settotalmass``; drop that one message (the model is unchanged), pass any other to Python."""
+    previous = mujoco.get_mju_user_warning()
+
+    def handler(message: str) -> None:
+        if "settotalmass" not in message:
+            warnings.warn(f"MuJoCo: {message}", RuntimeWarning, stacklevel=2)
+
+    mujoco.set_mju_user_warning(handler)
+    try:
+        yield
+    finally:
+        mujoco.set_mju_user_warning(previous)
+
+
 class RandomizedHalfCheetah(HalfCheetahEnv):
     def __init__(self, context: dict | None = None, **kwargs):
-        super().__init__(**kwargs)
+        with _without_settotalmass_warning():
+            super().__init__(**kwargs)
         model = self.model
         self.actuated_joints = model.actuator_trnid[:, 0].copy()
         self._nominal = (model.opt.gravity.copy(), model.geom_friction.copy(), model.jnt_stiffness.copy())

@@ -305,7 +305,8 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
     policy_kwargs = {**ppo_kwargs.pop("policy_kwargs", {}), "features_extractor_class": ContextEncoder,
                      "features_extractor_kwargs": {"n_context": n_context, "z_dim": settings.z_dim,
                                                    "hidden": tuple(settings.encoder_hidden)}}
-    model = PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, policy_kwargs=policy_kwargs, **ppo_kwargs)
+    model = ctx.sb3_quiet(PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, policy_kwargs=policy_kwargs,
+                              **ppo_kwargs))
     student = Student(model, phi, settings)
     mu = model.policy.features_extractor.mu
 
