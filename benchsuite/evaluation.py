@@ -11,7 +11,7 @@ the same run seed meets the same initial states and the same observation noise.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,25 +27,33 @@ class Episode:
     episode: int
     ret: float
     length: int
+    trace: dict[str, list[float]] = field(default_factory=dict)  # the task's traces, step by step
 
 
-def rollout(policy: Policy, envs: Sequence, seeds: Sequence[int]) -> tuple[list[float], list[int]]:
-    """Run one episode in each env at once; returns (returns, lengths). Plain lists: this is the hot loop."""
+def rollout(policy: Policy, envs: Sequence, seeds: Sequence[int],
+            traces: Sequence[str] = ()) -> tuple[list[float], list[int], list[dict]]:
+    """Run one episode in each env at once; returns (returns, lengths, traces). ``traces`` names
+    ``reward`` or info keys to record at every step (info keys also at reset). Plain lists: this is
+    the hot loop."""
     n = len(envs)
-    obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
+    started = [env.reset(seed=int(s)) for env, s in zip(envs, seeds)]
+    obs = np.stack([o for o, _ in started])
+    recorded = [{k: [] if k == "reward" else [float(info[k])] for k in traces} for _, info in started]
     policy.reset(n)
     returns, lengths, active = [0.0] * n, [0] * n, list(range(n))
     while active:
         actions = policy.act(obs)
         still = []
         for i in active:
-            obs[i], reward, terminated, truncated, _ = envs[i].step(actions[i])
+            obs[i], reward, terminated, truncated, info = envs[i].step(actions[i])
             returns[i] += float(reward)
             lengths[i] += 1
+            for k in traces:
+                recorded[i][k].append(float(reward if k == "reward" else info[k]))
             if not (terminated or truncated):
                 still.append(i)
         active = still
-    return returns, lengths
+    return returns, lengths, recorded
 
 
 class Evaluator:
@@ -71,8 +79,8 @@ class Evaluator:
         for (ci, _), env in zip(index, envs):  # envs are reused: undo a non-stationary protocol's drift
             env.unwrapped.set_context(self.contexts[ci])
         seeds = [episode_seed(self.protocol.context_seed, self.seed, ci, ei) for ci, ei in index]
-        returns, lengths = rollout(policy, envs, seeds)
-        return [Episode(ci, ei, float(r), int(n)) for (ci, ei), r, n in zip(index, returns, lengths)]
+        returns, lengths, traces = rollout(policy, envs, seeds, self.task.traces)
+        return [Episode(ci, ei, float(r), int(n), t) for (ci, ei), r, n, t in zip(index, returns, lengths, traces)]
 
     def close(self) -> None:
         for envs in self._envs:

@@ -30,6 +30,7 @@ class Row:
     regime: str
     budget: str
     algorithm: str
+    interface: str
     metric: str
     higher_is_better: bool
     seeds: int
@@ -59,9 +60,9 @@ def _task(task_id: str):
         return None
 
 
-def _published(task, protocol: str, algorithm: str) -> tuple[str, str]:
+def _published(task, protocol: str, algorithm: str, interface: str) -> tuple[str, str]:
     for p in task.published if task else ():
-        if p.protocol == protocol and p.algorithm == algorithm:
+        if p.protocol == protocol and p.algorithm == algorithm and p.interface in ("", interface):
             sd = f" ± {p.sd}" if p.sd is not None else ""  # str(): the source's digits (3.0, not 3)
             seeds = f" ({p.seeds} seeds)" if p.seeds else ""
             return f"{p.mean}{sd}{seeds}", p.source
@@ -71,27 +72,34 @@ def _published(task, protocol: str, algorithm: str) -> tuple[str, str]:
 def build_rows(records: Sequence[dict]) -> list[Row]:
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for r in records:
-        groups[(r["task"], r["protocol"], r["regime"], r["budget"], r["algorithm"])].append(r)
+        groups[(r["task"], r["protocol"], r["regime"], r["budget"], r["algorithm"], r["interface"])].append(r)
     rows = []
-    for (task_id, protocol, regime, budget, algorithm), runs in groups.items():
+    for (task_id, protocol, regime, budget, algorithm, interface), runs in groups.items():
         task = _task(task_id)
         metric = task.primary_metric if task else "return"
         scores = [r["metrics"][metric] for r in runs]
-        higher = plugins.suite().metrics.get(metric).higher_is_better if metric in plugins.suite().metrics else True
-        published, source = _published(task, protocol, algorithm)
-        rows.append(Row(task_id, protocol, regime, budget, algorithm, metric, higher, len(runs),
+        published, source = _published(task, protocol, algorithm, interface)
+        rows.append(Row(task_id, protocol, regime, budget, algorithm, interface, metric, _higher(metric), len(runs),
                         statistics.fmean(scores), statistics.stdev(scores) if len(scores) > 1 else None,
                         runs[0]["eval_episodes"] * runs[0]["n_eval_contexts"], runs[0]["train_steps"],
                         published, source))
     for task_id in sorted({r.task for r in rows}):  # published numbers we have no runs for
         task = _task(task_id)
-        ran = {(r.protocol, r.algorithm) for r in rows if r.task == task_id}
+        ran = {(r.protocol, r.algorithm, r.interface) for r in rows if r.task == task_id}
         for p in task.published if task else ():
-            if (p.protocol, p.algorithm) not in ran:
-                published, source = _published(task, p.protocol, p.algorithm)
-                rows.append(Row(task_id, p.protocol, "proprioceptive", "—", p.algorithm, task.primary_metric, True,
-                                0, None, None, None, None, published, source))
+            interface = p.interface or (task.interfaces[0] if p.algorithm not in plugins.suite().algorithms.ids()
+                                        else plugins.get_algorithm(p.algorithm).default_interface(task))
+            if (p.protocol, p.algorithm, interface) not in ran:
+                published, source = _published(task, p.protocol, p.algorithm, interface)
+                rows.append(Row(task_id, p.protocol, "proprioceptive", "—", p.algorithm, interface,
+                                task.primary_metric, _higher(task.primary_metric), 0, None, None, None, None,
+                                published, source))
     return sorted(rows, key=_order)
+
+
+def _higher(metric: str) -> bool:
+    metrics = plugins.suite().metrics
+    return metrics.get(metric).higher_is_better if metric in metrics else True
 
 
 def _order(row: Row):
@@ -120,26 +128,31 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
             group = [r for r in rows if r.task == task_id and r.protocol == protocol]
             metric = group[0].metric
             arrow = "↑" if group[0].higher_is_better else "↓"
-            out += [f"### protocol `{protocol}`", "",
-                    f"| algorithm | budget | regime | {metric} {arrow} (mean ± SD) | seeds | episodes/seed | train steps | published |",
-                    "|---|---|---|---:|---:|---:|---:|---|"]
-            for r in group:
-                ours = "not run" if r.mean is None else _num(r.mean) + (f" ± {_num(r.sd)}" if r.sd is not None else "")
-                published = f"{r.published} — {r.source}" if r.published else ""
-                regime = "privileged (oracle)" if r.regime == "privileged" else r.regime
-                out.append(f"| {r.algorithm} | {r.budget} | {regime} | {ours} | {r.seeds} | "
-                           f"{r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | {published} |")
-            out.append("")
+            by_interface = task is not None and len(task.interfaces) > 1 and not isinstance(task.actions, str)
+            for interface in dict.fromkeys(r.interface for r in group) if by_interface else [None]:
+                title = f"### protocol `{protocol}`" + (f", `{interface}` actions" if interface else "")
+                out += [title, "",
+                        f"| algorithm | budget | regime | {metric} {arrow} (mean ± SD) | seeds | episodes/seed | train steps | published |",
+                        "|---|---|---|---:|---:|---:|---:|---|"]
+                out += [_markdown_row(r) for r in group if interface in (None, r.interface)] + [""]
     return "\n".join(out)
+
+
+def _markdown_row(r: Row) -> str:
+    ours = "not run" if r.mean is None else _num(r.mean) + (f" ± {_num(r.sd)}" if r.sd is not None else "")
+    published = f"{r.published} — {r.source}" if r.published else ""
+    regime = "privileged (oracle)" if r.regime == "privileged" else r.regime
+    return (f"| {r.algorithm} | {r.budget} | {regime} | {ours} | {r.seeds} | {r.episodes_per_seed or ''} | "
+            f"{r.train_steps if r.train_steps is not None else ''} | {published} |")
 
 
 def render_csv(rows: Sequence[Row]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["task", "protocol", "regime", "budget", "algorithm", "metric", "higher_is_better", "seeds",
+    writer.writerow(["task", "protocol", "regime", "budget", "algorithm", "interface", "metric", "higher_is_better", "seeds",
                      "mean", "sd", "episodes_per_seed", "train_steps", "published", "published_source"])
     for r in rows:
-        writer.writerow([r.task, r.protocol, r.regime, r.budget, r.algorithm, r.metric, r.higher_is_better,
+        writer.writerow([r.task, r.protocol, r.regime, r.budget, r.algorithm, r.interface, r.metric, r.higher_is_better,
                          r.seeds, _num(r.mean, ".4f"), _num(r.sd, ".4f"), r.episodes_per_seed or "",
                          "" if r.train_steps is None else r.train_steps, r.published, r.source])
     return buffer.getvalue()

@@ -27,6 +27,7 @@ class EpisodeRecord(_Strict):
     episode: int = Field(ge=0)
     ret: float
     length: int = Field(ge=0)
+    trace: dict[str, list[float]] = {}  # the task's per-step traces (e.g. map_error), if it declares any
 
 
 class CurvePoint(_Strict):

@@ -119,6 +119,7 @@ class Published:
     metric: str = "return"
     episodes: int | None = None
     note: str = ""
+    interface: str = ""  # the action interface the number is for, where the task has several
 
 
 @dataclass(frozen=True)
@@ -126,7 +127,9 @@ class TaskSpec:
     """A versioned task: environment factory, contexts, protocols, budgets, metrics and references.
 
     ``entry_point`` is a lazy ``"module:attr"`` callable ``make(context, *, interface, **env_kwargs)``
-    returning a gymnasium env whose ``unwrapped`` has ``set_context(dict)``.
+    returning a gymnasium env whose ``unwrapped`` has ``set_context(dict)``. ``actions`` is the
+    action kind of every interface, or a mapping interface -> kind when they differ. ``traces``
+    names what evaluation records at every step: ``reward``, or a key of the env's ``info``.
     """
 
     id: str
@@ -136,8 +139,9 @@ class TaskSpec:
     budgets: tuple[Budget, ...]
     context_space: ContextSpace = ContextSpace()
     metrics: tuple[str, ...] = ("return",)  # the first is the primary score
-    actions: Literal["continuous", "discrete"] = "continuous"
+    actions: Literal["continuous", "discrete"] | Mapping[str, str] = "continuous"
     interfaces: tuple[str, ...] = ("direct",)
+    traces: tuple[str, ...] = ()
     regimes: tuple[str, ...] = ("proprioceptive",)
     capabilities: Mapping[str, str] = field(default_factory=dict)  # e.g. linear_model -> "module:attr"
     references: Mapping[str, str] = field(default_factory=dict)  # {"low": algorithm id, "high": ...}
@@ -164,6 +168,9 @@ class TaskSpec:
     @property
     def primary_metric(self) -> str:
         return self.metrics[0]
+
+    def action_kind(self, interface: str) -> str:
+        return self.actions if isinstance(self.actions, str) else self.actions[interface]
 
     def protocol(self, name: str) -> Protocol:
         return _pick("protocol", name, {p.name: p for p in self.protocols}, self.id)
@@ -207,14 +214,15 @@ class AlgorithmSpec:
     """An algorithm as a plugin registers it. ``train(ctx: TrainContext) -> Policy``.
 
     ``requires`` names task capabilities the algorithm cannot run without (``linear_model``,
-    ``privileged_training``, ...); ``interface`` is the action interface it drives.
+    ``expert``, ...); ``interface`` is the action interface it drives by default, or None for
+    the task's first interface whose action kind it handles (a cell may pick another).
     """
 
     id: str
     train: Callable | str
     summary: str = ""
     actions: frozenset[str] = frozenset({"continuous"})
-    interface: str = "direct"
+    interface: str | None = "direct"
     regime: str = "proprioceptive"
     requires: frozenset[str] = frozenset()
     hyperparameters: Mapping[str, Any] | str = field(default_factory=dict)  # by task id, or "pkg:file.yml"
@@ -231,12 +239,25 @@ class AlgorithmSpec:
         if self.regime not in REGIMES:
             raise BenchsuiteError(f"algorithm {self.id!r}: unknown regime {self.regime!r}; known: {REGIMES}")
 
-    def compatible(self, task: TaskSpec) -> str | None:
-        """None when this algorithm can run on ``task``, else the reason it cannot."""
-        if task.actions not in self.actions:
-            return f"{self.id} handles {'/'.join(sorted(self.actions))} actions; {task.id} has {task.actions} actions"
-        if self.interface not in task.interfaces:
-            return f"{self.id} drives the {self.interface!r} interface; {task.id} offers {list(task.interfaces)}"
+    def default_interface(self, task: TaskSpec) -> str:
+        """The interface this algorithm drives on ``task`` unless a cell names another."""
+        if self.interface is not None:
+            return self.interface
+        handled = [i for i in task.interfaces if task.action_kind(i) in self.actions]
+        return handled[0] if handled else task.interfaces[0]
+
+    def compatible(self, task: TaskSpec, interface: str | None = None) -> str | None:
+        """None when this algorithm can run on ``task`` (through ``interface``, default its own),
+        else the reason it cannot."""
+        interface = interface or self.default_interface(task)
+        if interface not in task.interfaces:
+            return f"{self.id} drives the {interface!r} interface; {task.id} offers {list(task.interfaces)}"
+        if self.interface is not None and interface != self.interface:
+            return f"{self.id} drives only the {self.interface!r} interface, not {interface!r}"
+        kind = task.action_kind(interface)
+        if kind not in self.actions:
+            return (f"{self.id} handles {'/'.join(sorted(self.actions))} actions; {task.id}'s {interface!r} "
+                    f"interface has {kind} actions")
         if self.regime not in task.regimes:
             return f"{self.id} needs the {self.regime!r} regime; {task.id} offers {list(task.regimes)}"
         missing = sorted(self.requires - set(task.capabilities))

@@ -49,15 +49,17 @@ class TrainContext:
     on_progress: Callable[[int], None] = lambda steps: None
     on_checkpoint: Callable[[int, Policy], None] = lambda steps, policy: None
     checkpoint_steps: tuple[int, ...] = ()
+    interface: str | None = None  # the action interface this cell drives; None: the algorithm's default
 
     def __post_init__(self):
         self._pending = list(self.checkpoint_steps)
+        self.interface = self.interface or self.algorithm.default_interface(self.task)
 
     # -- environments over the training contexts -------------------------------------------
     def make_env(self, index: int = 0) -> gym.Env:
         """One training env; env ``index`` starts in training context ``index`` (mod their number)."""
         first = self.contexts[index % len(self.contexts)]
-        env = self.task.make_env(first, protocol=self.protocol, interface=self.algorithm.interface,
+        env = self.task.make_env(first, protocol=self.protocol, interface=self.interface,
                                  regime=self.algorithm.regime, split="train")
         return ContextSampler(env, self.contexts, seed=self.seed + index)
 
