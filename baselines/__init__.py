@@ -1,4 +1,4 @@
-"""Reference controllers (random, LQR, LQG), registered as algorithms that do not train.
+"""Reference controllers (random, LQR, LQG, the task's expert), registered as algorithms that do not train.
 
 The hyper-parameter tables of every algorithm x task live beside this file, in ``hyperparams/``.
 """
@@ -12,7 +12,7 @@ HYPERPARAMS = "benchsuite_baselines:hyperparams/{}.yml"
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(
         id="random", train="benchsuite_baselines.controllers:random_policy", trains=False,
-        actions={"continuous", "discrete"}, deterministic_eval=False,
+        actions={"continuous", "discrete"}, interface=None, deterministic_eval=False,
         summary="uniform random actions (the low reference)"))
     register(AlgorithmSpec(
         id="lqr", train="benchsuite_baselines.controllers:lqr", trains=False, requires={"linear_model"},
@@ -22,3 +22,7 @@ def benchsuite_register_algorithms(register):
         id="lqg", train="benchsuite_baselines.controllers:lqg", trains=False, requires={"linear_model"},
         hyperparameters=HYPERPARAMS.format("lqg"),
         summary="the LQR gain behind a steady-state Kalman filter of the observation"))
+    register(AlgorithmSpec(
+        id="expert", train="benchsuite_baselines.controllers:expert", trains=False, requires={"expert"},
+        regime="privileged", actions={"continuous", "discrete"}, interface=None,
+        summary="the task's expert on the ground truth (drone mapping: 002's Perfect agent); an oracle"))

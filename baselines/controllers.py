@@ -57,3 +57,20 @@ def lqg(ctx) -> Policy:
     prior = solve_discrete_are(model["A"].T, np.eye(n), process, measurement)
     kalman = prior @ np.linalg.inv(prior + measurement)
     return KalmanLQR(model, gain, kalman)
+
+
+class ExpertPolicy(Policy):
+    """The task's expert, ``expert(env) -> action``, acting on the attached evaluation envs."""
+
+    def __init__(self, expert):
+        self.expert, self.envs = expert, []
+
+    def attach(self, envs) -> None:
+        self.envs = list(envs)
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        return np.stack([np.asarray(self.expert(env)) for env in self.envs[:len(obs)]])
+
+
+def expert(ctx) -> Policy:
+    return ExpertPolicy(ctx.capability("expert"))

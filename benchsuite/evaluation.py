@@ -1,7 +1,9 @@
 """Runner-owned evaluation: roll a policy out on the protocol's held-out contexts.
 
 Evaluation envs never carry privileged information, unless the algorithm's regime is
-``privileged`` (an oracle, shown as such).
+``privileged`` (an oracle, shown as such): then the context is in the observation or, for a task
+whose ground truth is more than its context (``TaskSpec.privileged == "env"``), the policy is
+attached to the evaluation envs.
 
 All episodes of an evaluation run in lock-step, so a neural policy answers one batched call per
 step. Episode seeds derive from (protocol seed, run seed, context, episode): every algorithm with
@@ -78,6 +80,8 @@ class Evaluator:
         envs = [env for ci in range(len(self.contexts)) for env in self._envs_for(ci, episodes)]
         for (ci, _), env in zip(index, envs):  # envs are reused: undo a non-stationary protocol's drift
             env.unwrapped.set_context(self.contexts[ci])
+        if self.regime == "privileged" and self.task.privileged == "env":
+            policy.attach(envs)  # an oracle reading the ground truth (the row is marked as one)
         seeds = [episode_seed(self.protocol.context_seed, self.seed, ci, ei) for ci, ei in index]
         returns, lengths, traces = rollout(policy, envs, seeds, self.task.traces)
         return [Episode(ci, ei, float(r), int(n), t) for (ci, ei), r, n, t in zip(index, returns, lengths, traces)]

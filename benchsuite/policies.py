@@ -19,6 +19,10 @@ class Policy:
     def act(self, obs: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
+    def attach(self, envs) -> None:
+        """Oracles only: the envs of the next episodes, in the order of ``act``'s rows."""
+        raise TypeError(f"{type(self).__name__} is not an oracle: it cannot be attached to environments")
+
 
 class SB3Policy(Policy):
     """A stable-baselines3 model as a suite policy; observations pass through the model's

@@ -113,7 +113,9 @@ def _resolve(cell: Cell) -> _Resolved:
 
 
 def _train_steps(resolved: _Resolved) -> int:
-    return resolved.budget.steps_for(resolved.protocol.name) if resolved.algorithm.trains else 0
+    if not resolved.algorithm.trains:
+        return 0
+    return resolved.budget.steps_for(resolved.protocol.name, resolved.algorithm.id)
 
 
 def train_steps(cell: Cell) -> int:

@@ -91,6 +91,8 @@ class Budget:
 
     name: str
     steps: int | Mapping[str, int]  # one number, or one per protocol name
+    algorithm_steps: Mapping[str, int] = field(default_factory=dict)  # per algorithm id, where a source
+    # gives each agent its own budget (002: DQN 100k, PPO 300k, ...); wins over ``steps``
     seeds: int = 1
     eval_episodes: int = 10  # per evaluation context, for the final score
     checkpoints: int = 5  # evaluations during training, for learning curves
@@ -98,7 +100,9 @@ class Budget:
     timeout: float = 3600.0  # seconds per cell before its worker is killed
     summary: str = ""
 
-    def steps_for(self, protocol: str) -> int:
+    def steps_for(self, protocol: str, algorithm: str | None = None) -> int:
+        if algorithm in self.algorithm_steps:
+            return int(self.algorithm_steps[algorithm])
         if isinstance(self.steps, Mapping):
             if protocol not in self.steps:
                 raise BenchsuiteError(f"budget {self.name!r} names no steps for protocol {protocol!r}")
@@ -142,6 +146,8 @@ class TaskSpec:
     actions: Literal["continuous", "discrete"] | Mapping[str, str] = "continuous"
     interfaces: tuple[str, ...] = ("direct",)
     traces: tuple[str, ...] = ()
+    privileged: Literal["observation", "env"] = "observation"  # what an oracle gets: the normalized context
+    # appended to its observation, or (``env``) the evaluation envs themselves, to read the ground truth
     regimes: tuple[str, ...] = ("proprioceptive",)
     capabilities: Mapping[str, str] = field(default_factory=dict)  # e.g. linear_model -> "module:attr"
     references: Mapping[str, str] = field(default_factory=dict)  # {"low": algorithm id, "high": ...}
@@ -196,7 +202,7 @@ class TaskSpec:
         if protocol and protocol.nonstationary_period:
             distribution = protocol.train if split == "train" else protocol.eval
             env = envs.NonStationary(env, self.context_space, distribution, protocol.nonstationary_period)
-        if regime == "privileged":
+        if regime == "privileged" and self.privileged == "observation":
             env = envs.PrivilegedObservation(env, self.context_space)
         elif regime == "privileged-training" and split == "train":
             env = envs.PrivilegedInfo(env, self.context_space)

@@ -7,6 +7,15 @@ from benchsuite import hookimpl
 def benchsuite_register_tasks(register):
     from .cartpole import SPEC, SPEC_V1
     from .cheetah import SPEC as cheetah
+    from .drone import SPEC as drone
 
-    for task in (SPEC, SPEC_V1, cheetah):
+    for task in (SPEC, SPEC_V1, cheetah, drone):
         register(task)
+
+
+@hookimpl
+def benchsuite_register_metrics(register):
+    from .drone import METRICS
+
+    for metric in METRICS:
+        register(metric)

@@ -65,6 +65,7 @@ class DroneMappingEnv(gym.Env):
         self.drones = Drones(1, self.options.geometry, self.options.noise)
         self.interface = _Interface(self.options.interface, self.options.action_grid, self.drones)
         self.action_space, self.observation_space = self.interface.space, self.options.observation_space()
+        self.expert_centres = self.drones.cell_centres(self.options.action_grid)  # the expert's candidates
         self.set_context(context or {"map": 0})
         self.t = 0
 
@@ -75,7 +76,8 @@ class DroneMappingEnv(gym.Env):
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         self.drones.load_maps(np.array([0]), [int(self.context["map"])])
-        self.drones.position[0] = self.np_random.integers(self.options.geometry.cells, size=2)
+        if self.options.view == "centered":  # where the drone starts matters to this view only
+            self.drones.position[0] = self.np_random.integers(self.options.geometry.cells, size=2)
         self.t = 0
         return self._obs(), {"map_error": float(self.drones.map_error()[0])}
 
@@ -123,13 +125,14 @@ class DroneMappingVectorEnv(VectorEnv):
     def _reset_rows(self, rows: np.ndarray, maps=None) -> None:
         maps = self.maps[self._pool.integers(len(self.maps), size=len(rows))] if maps is None else maps
         self.drones.load_maps(rows, maps)
-        m = self.options.geometry.cells
-        self.drones.position[rows] = np.stack([self.rngs[i].integers(m, size=2) for i in rows])
+        if self.options.view == "centered":  # where the drone starts matters to this view only
+            m = self.options.geometry.cells
+            self.drones.position[rows] = np.stack([self.rngs[i].integers(m, size=2) for i in rows])
         self.t[rows] = 0
         self._ended[rows] = False
 
     def step(self, actions):
-        ended = self._ended
+        ended = self._ended.copy()
         if ended.any():  # next-step autoreset: these rows start a new episode instead of stepping
             self._reset_rows(np.flatnonzero(ended))
         live = np.flatnonzero(~ended)

@@ -46,10 +46,23 @@ class Geometry:
         return np.clip(index[:, ::-1], 0, self.cells - 1)
 
 
-def mixture_parameters(seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """A map's Gaussian means (4, 2) and axis variances (4, 2), from its seed alone."""
-    rng = np.random.default_rng(seed)
-    return rng.uniform(0.0, WORLD, (N_GAUSSIANS, 2)), rng.uniform(*VARIANCE_RANGE, (N_GAUSSIANS, 2))
+def _uniforms(seeds: np.ndarray, k: int) -> np.ndarray:
+    """(B, k) uniforms in [0, 1), a fixed function of each seed (splitmix64 of seed * k + j):
+    vectorized, so a batch of maps costs no Python loop."""
+    with np.errstate(over="ignore"):
+        z = seeds.astype(np.uint64)[:, None] * np.uint64(k) + np.arange(k, dtype=np.uint64)
+        z = z + np.uint64(0x9E3779B97F4A7C15)
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(np.float64) / 2.0**53
+
+
+def mixture_parameters(seeds) -> tuple[np.ndarray, np.ndarray]:
+    """The maps' Gaussian means (B, 4, 2) and axis variances (B, 4, 2), from their seeds alone."""
+    u = _uniforms(np.atleast_1d(np.asarray(seeds, dtype=np.int64)), 4 * N_GAUSSIANS).reshape(-1, 2, N_GAUSSIANS, 2)
+    low, high = VARIANCE_RANGE
+    return u[:, 0] * WORLD, low + (high - low) * u[:, 1]
 
 
 def _pdf_1d(coords: np.ndarray, mean: np.ndarray, var: np.ndarray) -> np.ndarray:
@@ -73,33 +86,50 @@ class Drones:
         self.mean = np.zeros((n, m, m))
         self.var = np.ones((n, m, m))
         self.error_sq = np.zeros((n, m, m))  # per cell: sum over its points of (belief - y)^2
+        self.total_sq = np.zeros(n)  # their sum, kept incrementally
         self.sum_y = np.zeros((n, m, m))
         self.sum_y2 = np.zeros((n, m, m))
         self.means = np.zeros((n, N_GAUSSIANS, 2))
         self.variances = np.ones((n, N_GAUSSIANS, 2))
         self.lo, self.hi = np.zeros(n), np.ones(n)  # raw density's min and max over X
         self.position = np.zeros((n, 2), dtype=np.int64)  # the drone's belief cell (row, column)
-        self.truth = np.zeros((n, geometry.points, geometry.points))  # y on X
 
     # -- maps -------------------------------------------------------------------------------
     def load_maps(self, rows: np.ndarray, seeds: Sequence[int]) -> None:
         """Generate the maps of ``seeds`` into ``rows`` and reset their beliefs to the prior."""
         g = self.geometry
-        params = [mixture_parameters(int(s)) for s in seeds]
-        means, variances = np.stack([p[0] for p in params]), np.stack([p[1] for p in params])
-        axis = np.broadcast_to(g.axis(), (len(rows), g.points))
-        gx = _pdf_1d(axis[:, None, :], means[..., 0], variances[..., 0])  # (B, G, P), separable
-        gy = _pdf_1d(axis[:, None, :], means[..., 1], variances[..., 1])
-        raw = np.einsum("bgi,bgj->bij", gy, gx)  # rows are y, columns are x
-        lo, hi = raw.min(axis=(1, 2)), raw.max(axis=(1, 2))
-        truth = self._scale(raw, lo[:, None, None], hi[:, None, None])
-        blocks = truth.reshape(len(rows), g.cells, g.points_per_cell, g.cells, g.points_per_cell)
+        means, variances = mixture_parameters(seeds)
+        axis = g.axis()
+        gx = _pdf_1d(axis, means[..., 0], variances[..., 0])  # (B, G, P): the mixture is separable
+        gy = _pdf_1d(axis, means[..., 1], variances[..., 1])
+        raw = np.matmul(gy.transpose(0, 2, 1), gx)  # (B, P, P), rows are y, columns are x
+        flat = raw.reshape(len(rows), -1)
+        lo, hi = flat.min(axis=1), flat.max(axis=1)
+        low, high = VALUE_RANGE
+        b = (high - low) / (hi - lo)  # y = a + b raw
+        a = low - b * lo
+        blocks = self._block_sums()
+        r1, r2 = blocks @ raw @ blocks.T, blocks @ (raw * raw) @ blocks.T  # per cell: sums of raw, raw^2
+        n, a3, b3 = g.points_per_cell**2, a[:, None, None], b[:, None, None]
         self.means[rows], self.variances[rows], self.lo[rows], self.hi[rows] = means, variances, lo, hi
-        self.truth[rows] = truth
-        self.sum_y[rows] = blocks.sum(axis=(2, 4))
-        self.sum_y2[rows] = (blocks**2).sum(axis=(2, 4))
+        self.sum_y[rows] = n * a3 + b3 * r1
+        self.sum_y2[rows] = n * a3**2 + 2 * a3 * b3 * r1 + b3**2 * r2
         self.mean[rows], self.var[rows] = 0.0, 1.0
         self.error_sq[rows] = self.sum_y2[rows]
+        self.total_sq[rows] = self.sum_y2[rows].sum(axis=(1, 2))
+
+    def _block_sums(self) -> np.ndarray:
+        """(M, P): row i sums the points of cell i along one axis."""
+        g = self.geometry
+        return np.kron(np.eye(g.cells), np.ones((1, g.points_per_cell)))
+
+    def truth(self, row: int) -> np.ndarray:
+        """y on X (P x P) for one drone's map: for tests and plots, not the hot path."""
+        g = self.geometry
+        axis = g.axis()
+        raw = raw_density(self.means[row:row + 1], self.variances[row:row + 1],
+                          np.tile(axis, g.points)[None], np.repeat(axis, g.points)[None])[0]
+        return self._scale(raw, self.lo[row], self.hi[row]).reshape(g.points, g.points)
 
     @staticmethod
     def _scale(raw, lo, hi):
@@ -108,13 +138,13 @@ class Drones:
 
     # -- the task ---------------------------------------------------------------------------
     def map_error(self) -> np.ndarray:
-        return np.sqrt(self.error_sq.sum(axis=(1, 2)))
+        return np.sqrt(self.total_sq)
 
     def visit(self, xy: np.ndarray, noise: np.ndarray | None = None, rows: np.ndarray | None = None) -> np.ndarray:
         """Fly drones ``rows`` (default all) to world points xy (len(rows), 2) and measure; returns
         their rewards R_t = L_{t-1} - L_t (002 eq. 3-4)."""
         rows = np.arange(self.n) if rows is None else rows
-        before = np.sqrt(self.error_sq[rows].sum(axis=(1, 2)))
+        before = np.sqrt(self.total_sq[rows])
         raw = raw_density(self.means[rows], self.variances[rows], xy[:, :1], xy[:, 1:])[:, 0]
         value = np.clip(self._scale(raw, self.lo[rows], self.hi[rows]), *VALUE_RANGE)
         if noise is not None:
@@ -123,9 +153,11 @@ class Drones:
         r, c = cell[:, 0], cell[:, 1]
         n_points = self.geometry.points_per_cell**2
         self.mean[rows, r, c], self.var[rows, r, c] = value, 0.0
-        self.error_sq[rows, r, c] = n_points * value**2 - 2 * value * self.sum_y[rows, r, c] + self.sum_y2[rows, r, c]
+        error = n_points * value**2 - 2 * value * self.sum_y[rows, r, c] + self.sum_y2[rows, r, c]
+        self.total_sq[rows] += error - self.error_sq[rows, r, c]
+        self.error_sq[rows, r, c] = error
         self.position[rows] = cell
-        return before - np.sqrt(self.error_sq[rows].sum(axis=(1, 2)))
+        return before - np.sqrt(self.total_sq[rows])
 
     def observe(self, centered: bool = False) -> np.ndarray:
         """(B, 2, M, M) float32: mean and variance scaled to [-1, 1] (2v - 1) and clipped. Centered:
@@ -154,7 +186,7 @@ class Drones:
         cell = self.geometry.cell_of(xy)  # (K, 2)
         s1, s2 = self.sum_y[:, cell[:, 0], cell[:, 1]], self.sum_y2[:, cell[:, 0], cell[:, 1]]
         new = self.geometry.points_per_cell**2 * value**2 - 2 * value * s1 + s2
-        total = self.error_sq.sum(axis=(1, 2))[:, None]
+        total = self.total_sq[:, None]
         old = self.error_sq[:, cell[:, 0], cell[:, 1]]
         return np.sqrt(total) - np.sqrt(np.maximum(total - old + new, 0.0))
 

@@ -1,0 +1,85 @@
+"""The `drone-mapping-v0` task spec (002) and its metrics. Importing this module imports no simulation code."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec
+
+SOURCE = "002 (Online Informative Path Planning), Sec. V-C"
+MAPS_PER_SPLIT = 1e9  # training maps have seeds in [0, 1e9), evaluation maps in [1e9, 2e9)
+CARD = """\
+Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planning for Drone Mapping*).
+
+| what | value | from |
+|---|---|---|
+| world | 20 x 20 units | 002 Sec. V-B |
+| ground truth | sum of 4 Gaussian PDFs, means uniform in the world, axis variances uniform in [3, 15]; min-max normalized over X, mapped to [0.5, 1] | 002 Sec. II-A |
+| map | a function of its seed alone; a context is `{"map": seed}` (floats floored to integers) | ours |
+| actions | `discrete`: the 7 x 7 grid of cells, the drone flies to the cell's centre; `continuous`: a point in [-1, 1]^2 scaled to the world | 002 Sec. II-B, IV-E, V-B |
+| belief | 7 x 7 cells of (mean, variance), prior (0, 1); a visit sets its cell's mean to the measurement and its variance to 0; a revisit replaces the mean | 002 Sec. II-D |
+| observation | the (mean, variance) grid as a 2 x 7 x 7 image, scaled by 2v - 1 and clipped to [-1, 1] | 002 Sec. II-D |
+| observation view | `global` (default): the grid covers the whole world. Option `view="centered"`: the grid shifted so the drone's cell is in the middle, cells off the world shown as known zeros (mean 0, variance 0) | 002 says both (Sec. II-E); our choice of default |
+| measurement | the ground truth at the drone's point, noise-free; option `measurement_noise` (Gaussian SD) | 002 Sec. II-B |
+| start | no measurement; for the centered view, a uniformly random cell (seeded by the episode) | ours |
+| X | a 70 x 70 grid of cell-centred points (10 x 10 per belief cell), option `points_per_cell` | ours: "denser than the grids" (002 Sec. III) |
+| belief at X | piecewise constant: a point takes its cell's mean | ours |
+| map error | L = \\|\\|B(theta, X) - y\\|\\|_2 over X (its scale grows with X's density: on the 100 evaluation maps the prior's L_0 is 43.7 on average, 40.4 to 48.4) | 002 eq. 1-2 |
+| reward | R_t = L_{t-1} - L_t, so the return is L_0 - L_T | 002 eq. 3-4 |
+| episode | 20 steps | 002 Sec. V-B |
+| evaluation | 100 held-out maps, 1 episode each, deterministic actions | 002 "100 trials" |
+| training maps | 20 000 maps drawn once from the training seeds; each episode draws one | ours |
+| metrics | `final_map_error` (primary, lower is better), `reward_per_step`, `return`; per-step traces of reward and map error | 002 Figs. 2-9 |
+| expert | 002's Perfect agent: the candidate cell centre whose visit lowers L most (ground truth, noise-free look-ahead) | 002 Sec. IV-D |
+| budgets | 002's per agent: PPO 300k, DQN 100k, TD3 300k, model-based 400k (40 x 10k random steps), BC 50k expert steps, DAgger 10k | 002 Sec. V-A |
+
+002's scale: it reports final map errors of 36.7 (model-based, discrete) and 38.3 (continuous)
+without saying how dense X is; with our X the prior's error L_0 is about 44 and a random agent
+ends near 36, so the two are comparable only in order, not in value.
+"""
+
+
+def _final(name: str):
+    return lambda eps: float(np.mean([e.trace[name][-1] for e in eps]))
+
+
+METRICS = (
+    MetricSpec("final_map_error", _final("map_error"), higher_is_better=False,
+               summary="the map error L after the episode's last step, mean over evaluation episodes"),
+    MetricSpec("reward_per_step", lambda eps: float(np.mean([e.ret / e.length for e in eps])),
+               summary="episode return over episode length, mean over evaluation episodes"),
+)
+
+SPEC = TaskSpec(
+    id="drone-mapping-v0",
+    entry_point="benchsuite_tasks.drone.env:make",
+    summary="A drone maps a 20 x 20 scalar field (4 Gaussians) in 20 measurements; discrete or continuous moves (002)",
+    context_space=ContextSpace((Parameter("map", 0, train=(0.0, MAPS_PER_SPLIT - 1), test=(MAPS_PER_SPLIT, 2 * MAPS_PER_SPLIT - 1),
+                                          doc="the map's seed"),)),
+    protocols=(Protocol("held-out-maps", "train on maps from the training seeds; evaluate on 100 held-out maps",
+                        train="train", eval="test", n_train=20_000, n_eval=100, context_seed=2000, disjoint=True),),
+    budgets=(
+        Budget("smoke", steps=200, seeds=1, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
+               summary="seconds; exercises every code path"),
+        Budget("paper", steps=300_000, seeds=3, eval_episodes=1, checkpoints=10, curve_episodes=1, timeout=6 * 3600,
+               algorithm_steps={"dqn": 100_000, "model-based": 400_000, "bc": 50_000, "dagger": 10_000},
+               summary="002's budget per agent (PPO, TD3 300k; DQN 100k; ...)"),
+    ),
+    default_budget="paper",
+    metrics=("final_map_error", "reward_per_step", "return"),
+    actions={"discrete": "discrete", "continuous": "continuous"},
+    interfaces=("discrete", "continuous"),
+    regimes=("proprioceptive", "privileged"),
+    privileged="env",
+    traces=("reward", "map_error"),
+    capabilities={"expert": "benchsuite_tasks.drone.experts:perfect_action"},
+    references={"low": "random", "high": "expert"},
+    published=(
+        Published("held-out-maps", "model-based", 36.7, None, None, SOURCE, metric="final_map_error",
+                  episodes=100, interface="discrete"),
+        Published("held-out-maps", "model-based", 38.3, None, None, SOURCE, metric="final_map_error",
+                  episodes=100, interface="continuous"),
+    ),
+    source="002_1bddc946b4d0b0ae.txt",
+    card=CARD,
+)
