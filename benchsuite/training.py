@@ -127,6 +127,16 @@ class TrainContext:
 
         return SuiteCallback()
 
+    def train_sb3(self, algorithm_class, policy: str = "MlpPolicy") -> SB3Policy:
+        """The whole train() of a stable-baselines3 plugin: the hyper-parameters (``n_envs`` and
+        ``normalize`` are ours, the rest the algorithm's keyword arguments), ``steps`` of learning
+        with progress and checkpoints reported, the trained model as a suite policy."""
+        hp = self.sb3_hyperparameters()
+        env = self.make_vec_env(hp.pop("n_envs", 1), normalize=hp.pop("normalize", False), gamma=hp.get("gamma", 0.99))
+        model = self.sb3_quiet(algorithm_class(policy, env, seed=self.seed, device="cpu", verbose=0, **hp))
+        model.learn(self.steps, callback=self.sb3_callback())
+        return self.policy_from_sb3(model)
+
     @staticmethod
     def sb3_quiet(model):
         """``model`` with a logger that writes nowhere (SB3 otherwise makes a folder in /tmp per learn)."""

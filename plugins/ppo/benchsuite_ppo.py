@@ -5,7 +5,7 @@ from benchsuite import AlgorithmSpec, hookimpl
 
 @hookimpl
 def benchsuite_register_algorithms(register):
-    register(AlgorithmSpec(id="ppo", train=train, actions={"continuous", "discrete"},
+    register(AlgorithmSpec(id="ppo", train=train, actions={"continuous", "discrete"}, interface=None,
                            hyperparameters="benchsuite_baselines:hyperparams/ppo.yml",
                            summary="Proximal Policy Optimization (stable-baselines3)"))
 
@@ -13,8 +13,4 @@ def benchsuite_register_algorithms(register):
 def train(ctx):
     from stable_baselines3 import PPO  # heavy imports inside: listing plugins stays instant
 
-    hp = ctx.sb3_hyperparameters()
-    env = ctx.make_vec_env(hp.pop("n_envs", 1), normalize=hp.pop("normalize", False), gamma=hp.get("gamma", 0.99))
-    model = ctx.sb3_quiet(PPO("MlpPolicy", env, seed=ctx.seed, device="cpu", verbose=0, **hp))
-    model.learn(ctx.steps, callback=ctx.sb3_callback())
-    return ctx.policy_from_sb3(model)
+    return ctx.train_sb3(PPO)

@@ -12,7 +12,4 @@ def benchsuite_register_algorithms(register):
 def train(ctx):
     from stable_baselines3 import SAC  # heavy imports inside: listing plugins stays instant
 
-    model = ctx.sb3_quiet(SAC("MlpPolicy", ctx.make_vec_env(), seed=ctx.seed, device="cpu", verbose=0,
-                              **ctx.hyperparameters))
-    model.learn(ctx.steps, callback=ctx.sb3_callback())
-    return ctx.policy_from_sb3(model)
+    return ctx.train_sb3(SAC)

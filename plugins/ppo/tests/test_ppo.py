@@ -28,3 +28,8 @@ def test_ppo_on_cheetah_normalizes_observations_in_training_and_evaluation():
     np.testing.assert_allclose(policy.act(obs), expected)
     record = runner.run_cell(runner.Cell("cheetah-v0", "normal", "ppo", "smoke", 0))
     assert record["status"] == "ok", record["error"]
+
+
+def test_ppo_runs_on_the_drone_tasks_discrete_interface_with_sb3_defaults():
+    (record,) = run_smoke("ppo", task="drone-mapping-v0")
+    assert record["interface"] == "discrete" and record["hyperparameters"] == {}
