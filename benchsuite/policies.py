@@ -25,12 +25,12 @@ class Policy:
 
 
 class SB3Policy(Policy):
-    """A stable-baselines3 model as a suite policy; observations pass through the model's
-    VecNormalize statistics, if it trained behind one."""
+    """A stable-baselines3 model (or a bare SB3 policy) as a suite policy; observations pass
+    through the model's VecNormalize statistics, if it trained behind one."""
 
     def __init__(self, model, deterministic: bool = True):
         self.model, self.deterministic = model, deterministic
-        self.normalizer = model.get_vec_normalize_env()
+        self.normalizer = model.get_vec_normalize_env() if hasattr(model, "get_vec_normalize_env") else None
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         if self.normalizer is not None:

@@ -43,18 +43,19 @@ def test_the_drones_rewards_sum_to_the_teams_error_reduction(interface):
     assert total == pytest.approx(first - infos["drone_0"]["map_error"])
 
 
-@pytest.mark.parametrize("second", [{"interface": "discrete"}, {"interface": "continuous"}])
-def test_a_drone_measuring_a_cell_another_measured_this_step_gets_nothing(second):
-    env = MultiDroneMappingEnv({"map": 5}, n_drones=2, **second)
+@pytest.mark.parametrize("interface, first, second", [("discrete", 10, 10),
+                                                     ("continuous", [0.05, 0.05], [0.1, 0.08])])  # 2 points, cell (3, 3)
+def test_a_drone_measuring_a_cell_another_measured_this_step_gets_nothing(interface, first, second):
+    env = MultiDroneMappingEnv({"map": 5}, n_drones=2, interface=interface)
     env.reset(seed=0)
-    a, b = (10, 10) if second["interface"] == "discrete" else (np.array([0.05, 0.05]), np.array([0.1, 0.08]))  # cell (3, 3)
-    _, rewards, *_ = env.step({"drone_0": a, "drone_1": b})
+    _, rewards, *_ = env.step({"drone_0": np.asarray(first), "drone_1": np.asarray(second)})
     assert rewards["drone_0"] > 0 and rewards["drone_1"] == 0.0
 
 
 @pytest.mark.parametrize("options", [{}, {"interface": "continuous", "measurement_noise": 0.1}])
 def test_one_drone_retraces_the_single_env(options):
-    multi, single = MultiDroneMappingEnv({"map": 7}, n_drones=1, **options), DroneMappingEnv({"map": 7}, **options)
+    multi = MultiDroneMappingEnv({"map": 7}, n_drones=1, **options)
+    single = DroneMappingEnv({"map": 7}, **options)
     _, infos = multi.reset(seed=3)
     _, info = single.reset(seed=3)
     errors = [(infos["drone_0"]["map_error"], info["map_error"])]

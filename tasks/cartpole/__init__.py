@@ -69,7 +69,8 @@ SPEC = TaskSpec(
     ),
     metrics=("return", "episode_length"),
     interfaces=("direct", "pd"),
-    capabilities={"linear_model": "benchsuite_tasks.cartpole.env:linear_model"},
+    capabilities={"linear_model": "benchsuite_tasks.cartpole.env:linear_model",
+                  "expert": "benchsuite_tasks.cartpole.env:expert"},
     references={"low": "random", "high": "lqr"},
     published=tuple(
         Published(protocol, algorithm, mean, sd, seeds, SOURCE, episodes=10, note=note)

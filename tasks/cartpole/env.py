@@ -11,6 +11,7 @@ with 003's reward and optional Gaussian observation noise. Two action interfaces
 
 from __future__ import annotations
 
+import functools
 import math
 
 import gymnasium as gym
@@ -57,6 +58,27 @@ def linear_model() -> dict:
     b = np.array([0.0, (1 + POLE_MOMENT / (TOTAL_MASS * d)) / TOTAL_MASS, 0.0, -1.0 / (TOTAL_MASS * d)])
     return {"A": np.eye(4) + TAU * a, "B": (TAU * b)[:, None], "dt": TAU,
             "u_low": np.array([-FORCE_MAX]), "u_high": np.array([FORCE_MAX])}
+
+
+@functools.cache
+def _expert_gain() -> np.ndarray:
+    """The LQR gain for the reward's own quadratic weights: x^2 (1), theta^2 (1/2, as cos theta is
+    about 1 - theta^2 / 2) and u^2 (1e-4); velocities unweighted."""
+    from scipy.linalg import solve_discrete_are
+
+    model = linear_model()
+    a, b, q, r = model["A"], model["B"], np.diag([1.0, 0.0, 0.5, 0.0]), np.array([[1e-4]])
+    p = solve_discrete_are(a, b, q, r)
+    return np.linalg.solve(r + b.T @ p @ b, b.T @ p @ a)
+
+
+def expert(env) -> np.ndarray:
+    """The cart-pole's expert (for imitation learning): LQR on the true state, not the noisy
+    observation; the ``direct`` interface's force."""
+    env = env.unwrapped
+    if env.interface != "direct":
+        raise ValueError(f"the cart-pole expert drives the 'direct' interface, not {env.interface!r}")
+    return np.clip(-_expert_gain() @ env.state, -FORCE_MAX, FORCE_MAX).astype(np.float32)
 
 
 class NoisyCartPoleEnv(gym.Env):

@@ -37,7 +37,8 @@ class MultiDroneMappingEnv(ParallelEnv):
         self.interface = _Interface(self.options.interface, self.options.action_grid, self.drones)
         self.expert_centres = self.drones.cell_centres(self.options.action_grid)  # the oracle's candidates
         m = self.options.geometry.cells
-        self._spaces = {a: (gym.spaces.Box(-1.0, 1.0, (3, m, m), dtype=np.float32), copy.deepcopy(self.interface.space))
+        obs_space = gym.spaces.Box(-1.0, 1.0, (3, m, m), dtype=np.float32)
+        self._spaces = {a: (copy.deepcopy(obs_space), copy.deepcopy(self.interface.space))
                         for a in self.possible_agents}  # one pair per agent, so each seeds its own
         ids = np.linspace(-1.0, 1.0, self.n_drones) if self.n_drones > 1 else np.zeros(1)
         self._id_planes = np.broadcast_to(ids[:, None, None, None], (self.n_drones, 1, m, m)).astype(np.float32)
@@ -107,7 +108,8 @@ def greedy_actions(env: MultiDroneMappingEnv) -> dict:
     for agent in env.agents:
         best = int(np.argmax(gains))
         gains[cells == cells[best]] = -np.inf  # exclude every candidate in the picked belief cell
-        actions[agent] = best if env.interface.kind == "discrete" else (centres[best] / WORLD * 2.0 - 1.0).astype(np.float32)
+        continuous = (centres[best] / WORLD * 2.0 - 1.0).astype(np.float32)
+        actions[agent] = best if env.interface.kind == "discrete" else continuous
     return actions
 
 
@@ -120,7 +122,8 @@ class TeamEnv(gym.Env):
     def __init__(self, context: dict | None = None, n_drones: int = 3, **options):
         self.parallel = MultiDroneMappingEnv(context, n_drones, **options)
         k, single = self.parallel.n_drones, self.parallel.interface.space
-        self.observation_space = gym.spaces.Box(-1.0, 1.0, (k,) + self.parallel.observation_space("drone_0").shape, dtype=np.float32)
+        m = self.parallel.options.geometry.cells
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (k, 3, m, m), dtype=np.float32)
         self.action_space = (gym.spaces.MultiDiscrete([single.n] * k) if self.parallel.interface.kind == "discrete"
                              else gym.spaces.Box(-1.0, 1.0, (k, 2), dtype=np.float32))
 

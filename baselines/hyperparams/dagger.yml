@@ -1,0 +1,8 @@
+# DAgger (benchsuite_imitation): the budget's steps are expert-labelled learner steps, in rounds.
+default:
+  round_steps: 2000       # 002 Sec. V-A: rollouts of 2000 steps per round
+  updates_per_round: 100  # 002 Sec. V-A
+  batch_size: 256         # 002 Sec. V-A
+  learning_rate: 1.0e-3
+  entropy_weight: 1.0e-3  # as the imitation library's BC
+  net_arch: [64, 64]      # SB3's default MlpPolicy

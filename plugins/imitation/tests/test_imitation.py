@@ -1,0 +1,63 @@
+"""bc and dagger: who acts, who labels, and both run end to end on the drone task and the cart-pole."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from benchsuite_imitation import train_bc, train_dagger
+from helpers import run_cli
+
+from benchsuite import plugins
+from benchsuite.contexts import context_sets
+from benchsuite.hyperparams import hyperparameters
+from benchsuite.store import Store
+from benchsuite.training import TrainContext
+
+
+def ctx_with_spy(algorithm: str, steps: int):
+    """A cart-pole training context whose expert records every call (and answers as the LQR expert)."""
+    task = plugins.get_task("noisy-cartpole-v0")
+    real, calls = task.capability("expert"), []
+
+    def spy(env):
+        calls.append(env.unwrapped.state.copy())
+        return real(env)
+
+    task = dataclasses.replace(task, capabilities={**task.capabilities, "expert": spy})
+    spec, protocol = plugins.get_algorithm(algorithm), task.protocol("noiseless")
+    hp = {**hyperparameters(spec, task.id), "round_steps": 100, "updates_per_round": 5, "epochs": 2}
+    ctx = TrainContext(task=task, protocol=protocol, algorithm=spec, budget=task.budget("smoke"), seed=0,
+                       steps=steps, contexts=context_sets(task, protocol).train, hyperparameters=hp)
+    return ctx, calls
+
+
+def test_bc_lets_the_expert_act_and_fits_its_actions():
+    ctx, calls = ctx_with_spy("bc", 300)
+    policy = train_bc(ctx)
+    assert len(calls) == 300
+    states = np.stack(calls)
+    assert np.abs(states[:, 2]).max() < 0.3  # the expert kept the pole up: it was the one acting
+    assert policy.act(states[:5].astype(np.float32)).shape == (5, 1)
+
+
+def test_dagger_lets_the_learner_act_and_the_expert_label_every_visited_state():
+    ctx, calls = ctx_with_spy("dagger", 300)
+    checkpoints = []
+    ctx.on_checkpoint = lambda steps, policy: checkpoints.append(steps)
+    ctx.checkpoint_steps, ctx._pending = (100, 200, 300), [100, 200, 300]
+    train_dagger(ctx)
+    assert len(calls) == 300 and checkpoints == [100, 200, 300]  # three rounds of 100
+    assert np.abs(np.stack(calls)[:100, 2]).max() > 0.3  # round one: an untrained learner drops the pole
+
+
+@pytest.mark.parametrize("task", ["drone-mapping-v0", "noisy-cartpole-v0"])
+def test_cli_records_bc_and_dagger(task, tmp_path):
+    db = tmp_path / "runs.sqlite"
+    result = run_cli("evaluate", "--plugin", "bc,dagger", "--task", task, "--budget", "smoke", "--store", str(db))
+    assert result.returncode == 0, result.stderr
+    assert {r["algorithm"] for r in Store(db).runs(status="ok")} == {"bc", "dagger"}
+
+
+def test_imitation_needs_an_expert():
+    reason = plugins.get_algorithm("dagger").compatible(plugins.get_task("cheetah-v0"))
+    assert "needs expert" in reason
