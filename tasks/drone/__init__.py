@@ -30,6 +30,7 @@ Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planni
 | evaluation | 100 held-out maps, 1 episode each, deterministic actions | 002 "100 trials" |
 | training maps | 20 000 maps drawn once from the training seeds; each episode draws one | ours |
 | metrics | `final_map_error` (primary, lower is better), `reward_per_step`, `return`; per-step traces of reward and map error | 002 Figs. 2-9 |
+| pseudo-reward | 002 eq. 5 for the model-based agent: the grid mean of mu - sigma^2 of a (predicted) observation, on the belief's scale ([0, 1]) | 002 Sec. IV-C |
 | expert | 002's Perfect agent: the candidate cell centre whose visit lowers L most (ground truth, noise-free look-ahead) | 002 Sec. IV-D |
 | budgets | 002's per agent: PPO 300k, DQN 100k, TD3 300k, model-based 400k (40 x 10k random steps), BC 50k expert steps, DAgger 10k | 002 Sec. V-A |
 
@@ -72,7 +73,8 @@ SPEC = TaskSpec(
     regimes=("proprioceptive", "privileged"),
     privileged="env",
     traces=("reward", "map_error"),
-    capabilities={"expert": "benchsuite_tasks.drone.experts:perfect_action"},
+    capabilities={"expert": "benchsuite_tasks.drone.experts:perfect_action",
+                  "pseudo_reward": "benchsuite_tasks.drone.env:pseudo_reward"},
     references={"low": "random", "high": "expert"},
     published=(
         Published("held-out-maps", "model-based", 36.7, None, None, SOURCE, metric="final_map_error",

@@ -149,5 +149,12 @@ class DroneMappingVectorEnv(VectorEnv):
         return self.drones.observe(self.options.view == "centered")
 
 
+def pseudo_reward(obs: np.ndarray) -> np.ndarray:
+    """002 eq. 5, the model-based agent's objective: the grid mean of mu - sigma^2 of (predicted)
+    observations (..., 2, M, M), read back from the observation's [-1, 1] scale to the belief's."""
+    mean, var = (obs[..., 0, :, :] + 1.0) / 2.0, (obs[..., 1, :, :] + 1.0) / 2.0
+    return (mean - var).mean(axis=(-2, -1))
+
+
 def make(context: dict | None = None, *, interface: str = "discrete", **options) -> DroneMappingEnv:
     return DroneMappingEnv(context, interface=interface, **options)
