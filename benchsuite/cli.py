@@ -261,7 +261,7 @@ def main(argv: list[str] | None = None) -> int:
             _warn_problems()
         return args.func(args)
     except BenchsuiteError as exc:
-        err.print(f"[red]error:[/] {escape(str(exc))}")
+        err.print(f"[red]error:[/] {escape(str(exc))}", soft_wrap=True)  # one line, however long
         return 2
 
 

@@ -1,8 +1,16 @@
-"""Render the leaderboard from recorded results only: `README.md`, `leaderboard.csv` and the
-records' JSON Schema, `schema.json`.
+"""Render the leaderboard from recorded results only: `README.md`, `leaderboard.csv`, the
+records' JSON Schema, `schema.json`, and SVG plots under `plots/`, per (task, budget):
 
-Generic over tasks: it reads each task's primary metric, the metric's direction and the task's
-published numbers from the registry, never a task by name. Same records in, same bytes out.
+- `<task>-<budget>-curves.svg`: learning curves, where some run recorded one;
+- `<task>-<budget>-distribution.svg`: the primary metric of every single evaluation episode, one box
+  per algorithm (seeds pooled), one panel per (protocol, interface);
+- `<task>-<budget>-traces.svg`: the per-step mean of each of the task's traces, a row per trace.
+
+The last two only for tasks that declare ``traces`` (their records carry per-step data; a task
+without traces keeps its leaderboard as it was).
+
+Generic over tasks: it reads each task's primary metric, the metric's direction, its traces and
+its published numbers from the registry, never a task by name. Same records in, same bytes out.
 """
 
 from __future__ import annotations
@@ -12,6 +20,7 @@ import io
 import json
 import math
 import statistics
+import types
 from collections import defaultdict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -21,6 +30,8 @@ from . import plugins
 from .errors import BenchsuiteError, UnknownIdError
 from .results import read_jsonl, schema
 
+PLOT_ALT = {"curves": "learning curves", "distribution": "per-episode distribution of the primary metric",
+            "traces": "per-step traces"}
 
 
 @dataclass(frozen=True)
@@ -123,7 +134,7 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
     for task_id in dict.fromkeys(r.task for r in rows):
         task = _task(task_id)
         out += [f"## {task_id}", "", (task.summary if task else ""), ""]
-        out += [f"![learning curves]({p})" for p in plots if p.startswith(f"plots/{task_id}-")] + [""]
+        out += [f"![{_plot_alt(p)}]({p})" for p in plots if p.startswith(f"plots/{task_id}-")] + [""]
         for protocol in dict.fromkeys(r.protocol for r in rows if r.task == task_id):
             group = [r for r in rows if r.task == task_id and r.protocol == protocol]
             metric = group[0].metric
@@ -158,12 +169,42 @@ def render_csv(rows: Sequence[Row]) -> str:
     return buffer.getvalue()
 
 
-def _curve_groups(records: Sequence[dict]) -> dict[tuple[str, str], list[dict]]:
-    """(task, budget) -> records, for every task and budget where some run has a learning curve."""
+def _plot_alt(path: str) -> str:
+    return PLOT_ALT.get(path.removesuffix(".svg").rsplit("-", 1)[-1], "plot")
+
+
+def plot_path(task_id: str, budget: str, kind: str) -> str:
+    return f"plots/{task_id}-{budget}-{kind}.svg"
+
+
+def curve_path(task_id: str, budget: str) -> str:
+    return plot_path(task_id, budget, "curves")
+
+
+def _by_task_budget(records: Sequence[dict]) -> dict[tuple[str, str], list[dict]]:
+    """(task, budget) -> its records by key, both sorted (the plots do not depend on record order)."""
     groups: dict[tuple[str, str], list[dict]] = defaultdict(list)
     for r in records:
         groups[(r["task"], r["budget"])].append(r)
-    return {k: v for k, v in sorted(groups.items()) if any(r["curve"] for r in v)}
+    return {k: sorted(v, key=lambda r: r["key"]) for k, v in sorted(groups.items())}
+
+
+def _figure(rows: int, cols: int, width: float, height: float, title: str | None = None):
+    """A figure of rows x cols panels (each ``width`` x ``height`` inches) set up for deterministic SVG."""
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    matplotlib.rcParams.update({"svg.hashsalt": "benchsuite", "svg.fonttype": "none"})
+    figure = Figure(figsize=(width * cols, height * rows), layout="constrained")
+    if title:
+        figure.suptitle(title)
+    return figure, figure.subplots(rows, cols, squeeze=False)
+
+
+def _svg(figure) -> str:
+    buffer = io.StringIO()
+    figure.savefig(buffer, format="svg", metadata={"Date": None, "Creator": None})
+    return buffer.getvalue()
 
 
 def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
@@ -172,14 +213,10 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
     The task's references (e.g. random, LQR) appear as dashed lines at their final mean score, and
     frame the y axis when both are recorded.
     """
-    import matplotlib
-    from matplotlib.figure import Figure
-
-    matplotlib.rcParams.update({"svg.hashsalt": "benchsuite", "svg.fonttype": "none"})
     task = _task(task_id)
     protocols = list(dict.fromkeys(r["protocol"] for r in records if r["curve"]))
-    figure = Figure(figsize=(5 * len(protocols), 3.6), layout="constrained")
-    for ax, protocol in zip(figure.subplots(1, len(protocols), squeeze=False)[0], protocols):
+    figure, axes = _figure(1, len(protocols), 5, 3.6)
+    for ax, protocol in zip(axes[0], protocols):
         runs = [r for r in records if r["protocol"] == protocol]
         for algorithm in sorted({r["algorithm"] for r in runs if r["curve"]}):
             curves = [r["curve"] for r in runs if r["algorithm"] == algorithm and r["curve"]]
@@ -203,22 +240,111 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
         ax.set(title=f"{task_id} · {protocol} · budget {budget}", xlabel="environment steps",
                ylabel=task.primary_metric if task else "score")
         ax.legend(fontsize="small", loc="lower right")
-    buffer = io.StringIO()
-    figure.savefig(buffer, format="svg", metadata={"Date": None, "Creator": None})
-    return buffer.getvalue()
+    return _svg(figure)
 
 
-def curve_path(task_id: str, budget: str) -> str:
-    return f"plots/{task_id}-{budget}-curves.svg"
+def _panels(task, records: Sequence[dict]) -> dict[tuple[str, str], dict[str, list[dict]]]:
+    """(protocol, interface) -> algorithm -> records with episodes; in the task's order of protocols
+    and interfaces, algorithms by name."""
+    panels: dict[tuple[str, str], dict[str, list[dict]]] = defaultdict(lambda: defaultdict(list))
+    for r in records:
+        if r["episodes"]:
+            panels[(r["protocol"], r["interface"])][r["algorithm"]].append(r)
+    protocols, interfaces = [p.name for p in task.protocols], list(task.interfaces)
+
+    def rank(key):
+        protocol, interface = key
+        return _index(protocols, protocol), protocol, _index(interfaces, interface), interface
+
+    return {k: dict(sorted(panels[k].items())) for k in sorted(panels, key=rank)}
+
+
+def _index(names: Sequence[str], name: str) -> int:
+    return names.index(name) if name in names else len(names)
+
+
+def distributions(task, records: Sequence[dict]) -> dict[tuple[str, str], list[tuple[str, int, list[float]]]]:
+    """(protocol, interface) -> [(algorithm, seeds, the primary metric of each single episode)], the
+    best median first (in the metric's direction; ties by name)."""
+    metric = plugins.suite().metrics.get(task.primary_metric)
+    sign = -1.0 if metric.higher_is_better else 1.0
+    out = {}
+    for panel, algorithms in _panels(task, records).items():
+        boxes = [(algorithm, len(runs), [float(metric.fn([types.SimpleNamespace(**e)]))
+                                         for r in runs for e in r["episodes"]])
+                 for algorithm, runs in algorithms.items()]
+        out[panel] = sorted(boxes, key=lambda box: (sign * statistics.median(box[2]), box[0]))
+    return out
+
+
+def render_distribution(task_id: str, budget: str, records: Sequence[dict]) -> str:
+    """Box plots of the primary metric per evaluation episode, as deterministic SVG."""
+    task = _task(task_id)
+    panels = distributions(task, records)
+    widest = max(len(boxes) for boxes in panels.values())
+    figure, axes = _figure(1, len(panels), max(5.0, 0.6 * widest), 3.8, f"{task_id} · budget {budget}")
+    arrow = "↑" if _higher(task.primary_metric) else "↓"
+    for ax, ((protocol, interface), boxes) in zip(axes[0], panels.items()):
+        ax.boxplot([values for _, _, values in boxes])
+        ax.set_xticks(range(1, len(boxes) + 1), [f"{a} ({n} seeds)" for a, n, _ in boxes],
+                      rotation=30, ha="right", fontsize="small")
+        ax.set(title=f"{protocol} · {interface} actions", ylabel=f"{task.primary_metric} per episode {arrow}")
+    return _svg(figure)
+
+
+def step_means(runs: Sequence[dict], name: str) -> tuple[list[int], list[float]]:
+    """(steps, mean of trace ``name`` over the episodes of ``runs`` that reach each step). A trace with
+    a value at reset (T + 1 values, e.g. an info key) starts at step 0, one without (T values, e.g.
+    reward) at step 1."""
+    at: dict[int, list[float]] = defaultdict(list)
+    for r in runs:
+        for e in r["episodes"]:
+            values = e["trace"].get(name, [])
+            first = 1 if len(values) == e["length"] else 0
+            for i, v in enumerate(values):
+                at[first + i].append(v)
+    steps = sorted(at)
+    return steps, [statistics.fmean(at[s]) for s in steps]
+
+
+def render_traces(task_id: str, budget: str, records: Sequence[dict]) -> str:
+    """The per-step mean of each trace, a row per trace and a column per (protocol, interface), a line
+    per algorithm (all episodes of all its seeds), as deterministic SVG."""
+    task = _task(task_id)
+    panels = _panels(task, records)
+    figure, axes = _figure(len(task.traces), len(panels), 5, 3, f"{task_id} · budget {budget}")
+    for row, name in zip(axes, task.traces):
+        for ax, ((protocol, interface), algorithms) in zip(row, panels.items()):
+            for algorithm, runs in algorithms.items():
+                ax.plot(*step_means(runs, name), label=f"{algorithm} ({len(runs)} seeds)")
+            ax.set(title=f"{protocol} · {interface} actions", xlabel="step", ylabel=f"{name} (mean over episodes)")
+            ax.xaxis.get_major_locator().set_params(integer=True)
+            ax.legend(fontsize="small")
+    return _svg(figure)
+
+
+def _has_curves(task_id: str, runs: Sequence[dict]) -> bool:
+    return any(r["curve"] for r in runs)
+
+
+def _has_traces(task_id: str, runs: Sequence[dict]) -> bool:
+    task = _task(task_id)
+    return bool(task and task.traces) and any(r["episodes"] for r in runs)
+
+
+PLOTS = {"curves": (_has_curves, render_curves), "distribution": (_has_traces, render_distribution),
+         "traces": (_has_traces, render_traces)}  # kind -> (whether a (task, budget) gets it, how to draw it)
 
 
 def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> dict[str, str]:
     rows = build_rows(records)
-    curves = _curve_groups(records)
-    files = {"README.md": render_markdown(rows, len(records), [curve_path(*k) for k in curves], sources),
+    plots = {plot_path(task_id, budget, kind): draw(task_id, budget, runs)
+             for (task_id, budget), runs in _by_task_budget(records).items()
+             for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}
+    files = {"README.md": render_markdown(rows, len(records), list(plots), sources),
              "leaderboard.csv": render_csv(rows),
              "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}
-    files.update((curve_path(*key), render_curves(*key, runs)) for key, runs in curves.items())
+    files.update(plots)
     return files
 
 

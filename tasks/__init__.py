@@ -7,9 +7,10 @@ from benchsuite import hookimpl
 def benchsuite_register_tasks(register):
     from .cartpole import SPEC, SPEC_V1
     from .cheetah import SPEC as cheetah
+    from .drone import MULTI_SPEC as drone_multi
     from .drone import SPEC as drone
 
-    for task in (SPEC, SPEC_V1, cheetah, drone):
+    for task in (SPEC, SPEC_V1, cheetah, drone, drone_multi):
         register(task)
 
 

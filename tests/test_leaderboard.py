@@ -3,6 +3,8 @@
 import copy
 import statistics
 
+import pytest
+
 from benchsuite import leaderboard, runner
 
 
@@ -76,3 +78,91 @@ def test_numbers_the_readme_quotes_are_the_leaderboards():
     for line in quoted:
         for number in re.findall(r"-?\d+\.\d+ ± \d+\.\d+", line):
             assert number in board, f"README quotes {number}, which the leaderboard does not show"
+
+
+PROVENANCE = dict(suite_version="0", task_plugin="t==0", algorithm_plugin="a==0", git_sha=None, python="3",
+                  packages={}, hardware={}, started_at="2024-01-01T00:00:00Z", wall_time_s=0.0)
+
+
+def _traced_record(task_id, algorithm, seed, finals, interface, protocol="held-out-maps"):
+    """A valid record whose episodes' traces fall linearly from 44 to each of ``finals`` in 3 steps:
+    map error-like traces have 4 values (one at reset), reward 3 (the drops); the return is 44 - final."""
+    from types import SimpleNamespace
+
+    from benchsuite import plugins, results
+
+    task = plugins.get_task(task_id)
+    episodes = []
+    for i, final in enumerate(finals):
+        level = [44.0 - (44.0 - final) * t / 3 for t in range(4)]
+        trace = {n: [a - b for a, b in zip(level, level[1:])] if n == "reward" else level for n in task.traces}
+        episodes.append(dict(context=i, episode=0, ret=44.0 - final, length=3, trace=trace))
+    metrics = {m: plugins.suite().metrics.get(m).fn([SimpleNamespace(**e) for e in episodes]) for m in task.metrics}
+    return results.validate(dict(
+        key=f"{task_id}/{protocol}/{algorithm}/smoke/{seed}@{interface}", task=task_id, task_version=0,
+        protocol=protocol, algorithm=algorithm, budget="smoke", seed=seed, status="ok", regime="proprioceptive",
+        interface=interface, train_steps=0, eval_episodes=1, n_train_contexts=1, n_eval_contexts=len(finals),
+        train_contexts_hash="x", eval_contexts_hash="x", metrics=metrics, episodes=episodes, provenance=PROVENANCE))
+
+
+def _traced_records(task_id="drone-mapping-v0", interfaces=("discrete", "continuous"), protocol="held-out-maps"):
+    """random ends worst (40), dqn (2 seeds) best (30, 34), expert in between (35); ppo on the other interface."""
+    first, other = interfaces
+    return [_traced_record(task_id, "random", 0, [39.0, 41.0], first, protocol),
+            _traced_record(task_id, "dqn", 0, [29.0, 31.0], first, protocol),
+            _traced_record(task_id, "dqn", 1, [33.0, 35.0], first, protocol),
+            _traced_record(task_id, "expert", 0, [35.0, 35.0], first, protocol),
+            _traced_record(task_id, "ppo", 0, [38.0, 38.0], other, protocol)]
+
+
+DISTRIBUTION, TRACES = "plots/drone-mapping-v0-smoke-distribution.svg", "plots/drone-mapping-v0-smoke-traces.svg"
+
+
+def test_a_task_with_traces_gets_a_distribution_and_a_traces_plot_in_its_section():
+    records = _traced_records()
+    files = leaderboard.render(records)
+    assert files == leaderboard.render(list(reversed(records)))  # same records, same bytes
+    for path in (DISTRIBUTION, TRACES):
+        assert files[path].startswith("<?xml") and "</svg>" in files[path]
+    section = files["README.md"].split("## drone-mapping-v0")[1]
+    assert f"![per-episode distribution of the primary metric]({DISTRIBUTION})" in section
+    assert f"![per-step traces]({TRACES})" in section
+    assert "discrete" in files[TRACES] and "continuous" in files[TRACES] and "map_error" in files[TRACES]
+
+
+def test_a_task_without_traces_gets_neither_plot():
+    files = leaderboard.render(_records())  # noisy-cartpole-v0 declares no traces (and lqr records no curve)
+    assert [p for p in files if p.startswith("plots/")] == []
+    assert "distribution" not in files["README.md"] and "traces" not in files["README.md"]
+
+
+def _toy_traced_task():
+    from helpers import ThrowawayPlugin, make_task
+
+    from benchsuite import Protocol, plugins
+
+    task = make_task(id="toy-traced-v0", protocols=(Protocol("p", "p"),), traces=("reward",))  # metric: return ↑
+    plugins.suite().add_plugin(ThrowawayPlugin(task), "test-toy-traced")
+    return task.id
+
+
+@pytest.mark.parametrize("toy", [False, True], ids=["lower-is-better", "higher-is-better"])
+def test_boxes_are_ordered_best_median_first_in_the_metrics_direction(toy):
+    from benchsuite import plugins
+
+    # drone: final map error ↓, the final value; toy: return ↑, 44 minus it. The same order either way
+    task_id, panel = (_toy_traced_task(), ("p", "direct")) if toy else ("drone-mapping-v0", ("held-out-maps", "discrete"))
+    records = _traced_records(task_id, (panel[1], "other"), panel[0])
+    boxes = leaderboard.distributions(plugins.get_task(task_id), records)[panel]
+    assert [(a, n, len(v)) for a, n, v in boxes] == [("dqn", 2, 4), ("expert", 1, 2), ("random", 1, 2)]
+    svg = leaderboard.render(records)[f"plots/{task_id}-smoke-distribution.svg"]
+    ticks = [svg.index(f"{a} ({n} seeds)") for a, n, _ in boxes]
+    assert ticks == sorted(ticks)
+
+
+def test_step_means_put_reset_values_at_step_zero_and_rewards_from_step_one():
+    dqn = [r for r in _traced_records() if r["algorithm"] == "dqn"]
+    steps, errors = leaderboard.step_means(dqn, "map_error")  # 4 episodes, mean final error 32
+    assert steps == [0, 1, 2, 3] and errors == pytest.approx([44.0, 40.0, 36.0, 32.0])
+    steps, rewards = leaderboard.step_means(dqn, "reward")
+    assert steps == [1, 2, 3] and rewards == pytest.approx([4.0, 4.0, 4.0])

@@ -10,7 +10,8 @@ from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm
 
 def test_builtins_load_through_entry_points_with_versions():
     suite = plugins.suite()
-    assert suite.plugins["tasks"].registered == {"task": ["noisy-cartpole-v0", "noisy-cartpole-v1", "cheetah-v0", "drone-mapping-v0"],
+    assert suite.plugins["tasks"].registered == {"task": ["noisy-cartpole-v0", "noisy-cartpole-v1", "cheetah-v0", "drone-mapping-v0",
+                                                          "drone-mapping-multi-v0"],
                                                  "metric": ["final_map_error", "reward_per_step"]}
     assert suite.plugins["sac"].distribution == "benchsuite-sac" and suite.plugins["sac"].version == "0.1.0"
     assert {"random", "lqr", "lqg", "ppo", "sac", "pd-sac"} <= set(suite.algorithms.ids())

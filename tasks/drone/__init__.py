@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec
@@ -84,4 +86,31 @@ SPEC = TaskSpec(
     ),
     source="002_1bddc946b4d0b0ae.txt",
     card=CARD,
+)
+
+MULTI_CARD = """\
+The multi-drone variant of `drone-mapping-v0` (same maps, protocol, belief, reward and metrics; see
+its card). K = 3 drones share one belief; each step they fly in agent order (drone_0 first) and
+each drone's reward is its own error reduction given the visits before it, so the rewards sum to
+the team's; a cell already measured this step is not measured again (the later drone gets 0).
+
+| what | value | from |
+|---|---|---|
+| drones | 3 (`n_drones`) | ours (002 has one drone) |
+| per-drone observation | the shared (mean, variance) planes plus a constant identity plane (2i/(K-1) - 1), 3 x 7 x 7 | ours: lets one shared policy tell the drones apart |
+| suite view | `TeamEnv`: observations stacked (3, 3, 7, 7), joint action (MultiDiscrete 3 x 49, or 3 x 2 continuous), team reward; the PettingZoo `ParallelEnv` is `env.unwrapped.parallel` | ours |
+| expert | greedy oracle: drones in order each take the best cell (ground truth), never one an earlier drone took | ours, extending 002's Perfect agent |
+| `paper` budget | 300k team steps for PPO with parameter sharing (900k drone transitions) | ours: 002's single-drone PPO budget |
+"""
+
+MULTI_SPEC = dataclasses.replace(
+    SPEC,
+    id="drone-mapping-multi-v0",
+    entry_point="benchsuite_tasks.drone.multi:make_team",
+    summary="Three drones map one field with a shared belief (PettingZoo ParallelEnv inside); 002's task, multi-agent",
+    budgets=(SPEC.budgets[0], dataclasses.replace(SPEC.budgets[1], algorithm_steps={})),
+    capabilities={"expert": "benchsuite_tasks.drone.multi:team_expert",
+                  "team": "benchsuite_tasks.drone.multi:MultiDroneMappingEnv"},  # a team task: ParallelEnv inside
+    published=(),
+    card=MULTI_CARD,
 )

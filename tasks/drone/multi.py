@@ -137,9 +137,16 @@ class TeamEnv(gym.Env):
 
     def step(self, action):
         _, rewards, _, truncations, infos = self.parallel.step(dict(zip(self.parallel.possible_agents, action)))
-        info = infos[self.parallel.possible_agents[0]]
+        info = {**infos[self.parallel.possible_agents[0]], "agent_rewards": list(rewards.values())}
         return self.parallel.stacked_obs(), float(sum(rewards.values())), False, any(truncations.values()), info
 
 
 def make_team(context: dict | None = None, *, interface: str = "discrete", **options) -> TeamEnv:
     return TeamEnv(context, interface=interface, **options)
+
+
+def team_expert(env) -> np.ndarray:
+    """The greedy oracle's joint action for a `TeamEnv` (the multi task's ``expert`` capability)."""
+    parallel = env.unwrapped.parallel
+    actions = greedy_actions(parallel)
+    return np.stack([np.asarray(actions[a]) for a in parallel.possible_agents])
