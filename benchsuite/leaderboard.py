@@ -146,7 +146,37 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
                         f"| algorithm | budget | regime | {metric} {arrow} (mean ± SD) | seeds | episodes/seed | train steps | published |",
                         "|---|---|---|---:|---:|---:|---:|---|"]
                 out += [_markdown_row(r) for r in group if interface in (None, r.interface)] + [""]
+        out += _gap_table(task, [r for r in rows if r.task == task_id])
     return "\n".join(out)
+
+
+def generalization_pairs(task) -> list[tuple[str, str]]:
+    """(in-distribution, out-of-distribution) protocol pairs: the same training contexts (same seed,
+    distribution and count), one evaluated on its training distribution, the other on another."""
+    pairs = []
+    for inside in task.protocols if task else ():
+        for outside in task.protocols:
+            same_training = (inside.train, inside.context_seed, inside.n_train, inside.nonstationary_period) == (
+                outside.train, outside.context_seed, outside.n_train, outside.nonstationary_period)
+            if same_training and inside.eval == inside.train != outside.eval:
+                pairs.append((inside.name, outside.name))
+    return pairs
+
+
+def _gap_table(task, rows: Sequence[Row]) -> list[str]:
+    """Each algorithm's generalization gap: its in-distribution score minus its out-of-distribution one."""
+    by = {(r.protocol, r.algorithm, r.budget, r.regime, r.interface): r for r in rows if r.mean is not None}
+    out = []
+    for inside, outside in generalization_pairs(task):
+        lines = [f"| {algorithm} | {budget} | {regime} | {_num(r.mean)} | {_num(r_out.mean)} | {_num(r.mean - r_out.mean)} |"
+                 for (protocol, algorithm, budget, regime, interface), r in sorted(by.items())
+                 if protocol == inside and (r_out := by.get((outside, algorithm, budget, regime, interface)))]
+        if lines:
+            out += [f"### generalization gap: `{inside}` − `{outside}`", "",
+                    "The in-distribution score minus the out-of-distribution one, same training contexts (seed means).",
+                    "", f"| algorithm | budget | regime | `{inside}` | `{outside}` | gap |", "|---|---|---|---:|---:|---:|",
+                    *lines, ""]
+    return out
 
 
 def _markdown_row(r: Row) -> str:

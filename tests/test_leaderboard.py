@@ -166,3 +166,17 @@ def test_step_means_put_reset_values_at_step_zero_and_rewards_from_step_one():
     assert steps == [0, 1, 2, 3] and errors == pytest.approx([44.0, 40.0, 36.0, 32.0])
     steps, rewards = leaderboard.step_means(dqn, "reward")
     assert steps == [1, 2, 3] and rewards == pytest.approx([4.0, 4.0, 4.0])
+
+
+def test_generalization_gap_is_the_in_distribution_score_minus_the_out_of_distribution_one():
+    from benchsuite import plugins
+    from benchsuite.leaderboard import Row, build_rows, generalization_pairs, render_markdown
+
+    task = plugins.get_task("cheetah-v0")
+    assert generalization_pairs(task) == [("train-to-train", "train-to-test")]
+    rows = [Row("cheetah-v0", protocol, "proprioceptive", "cpu", "ppo", "direct", "return", True, 3, mean, 1.0, 10,
+                1000, "", "") for protocol, mean in (("train-to-train", 900.0), ("train-to-test", 650.5))]
+    text = render_markdown(rows, 6)
+    assert "### generalization gap: `train-to-train` − `train-to-test`" in text
+    assert "| ppo | cpu | proprioceptive | 900.00 | 650.50 | 249.50 |" in text
+    assert "generalization gap" not in render_markdown(build_rows([]), 0)
