@@ -87,7 +87,7 @@ def cmd_evaluate(args) -> int:
     algorithms = _csv(args.plugin)
     plan = runner.plan(algorithms, tasks, protocols=_csv(args.protocol) if args.protocol else None,
                        budget=args.budget, seeds=seeds, interfaces=_csv(args.interface) if args.interface else None,
-                       done=store.done_keys())
+                       regimes=_csv(args.regime) if args.regime else None, done=store.done_keys())
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
@@ -219,6 +219,8 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--seeds", type=int, help="number of seeds 0..N-1 (default: the budget's)")
     c.add_argument("--seed", type=int, action="append", help="run exactly this seed (repeatable)")
     c.add_argument("--interface", help="action interface(s), comma-separated (default: each algorithm's own)")
+    c.add_argument("--regime", help="observation regime(s), comma-separated: the task's own ablations such as "
+                                    "no-obstacle-obs (default: each algorithm's own)")
     c.add_argument("--workers", "-w", type=int, default=1, help="cells run in parallel, one process each")
     c.add_argument("--timeout", type=float, help="seconds per cell before it is killed (default: the budget's)")
     store_option(c)

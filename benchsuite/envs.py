@@ -8,6 +8,9 @@ floats); the core turns that into the three observation regimes and the non-stat
   (an oracle row on the leaderboard).
 * ``privileged-training``: training envs carry the normalized context in ``info["privileged"]``;
   evaluation envs are plain (the runner builds them with the ``proprioceptive`` regime).
+
+A task may add its own observation regimes (``TaskSpec.observations``): env options applied in
+training and evaluation alike, such as the obstacle course's ``no-obstacle-obs``.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from .specs import ContextSpace
 
 def evaluation_regime(regime: str) -> str:
     """What the runner shows a policy at evaluation: privileged information only to oracles."""
-    return "privileged" if regime == "privileged" else "proprioceptive"
+    return "proprioceptive" if regime == "privileged-training" else regime
 
 
 class PrivilegedObservation(gym.ObservationWrapper):

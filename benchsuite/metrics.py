@@ -14,3 +14,6 @@ def benchsuite_register_metrics(register):
                         summary="undiscounted episode return, mean over evaluation episodes"))
     register(MetricSpec("episode_length", lambda eps: float(np.mean([e.length for e in eps])),
                         summary="steps per evaluation episode, mean"))
+    register(MetricSpec("success_rate", lambda eps: float(np.mean([bool(e.trace["success"][-1]) for e in eps])),
+                        summary="fraction of evaluation episodes whose last step reports info['success'] "
+                                "(for tasks that trace 'success')"))

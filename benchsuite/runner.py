@@ -1,7 +1,7 @@
 """Plan a sweep into cells and run each cell in its own worker process.
 
-A cell is one (task, protocol, algorithm, budget, seed), and the action interface when it is not
-the algorithm's default one. Its worker trains the plugin through a
+A cell is one (task, protocol, algorithm, budget, seed), plus the action interface and the
+observation regime when they are not the algorithm's own. Its worker trains the plugin through a
 `TrainContext`, then the suite evaluates the returned policy on the protocol's held-out contexts
 and sends back one `RunResult` record. The parent is the only writer of the store: it records
 each result as it arrives, so an interrupted sweep resumes with exactly the missing cells. A
@@ -47,10 +47,12 @@ class Cell:
     budget: str
     seed: int
     interface: str = ""  # "": the algorithm's default interface on the task
+    regime: str = ""  # "": the algorithm's own; else one of the task's observation regimes
 
     @property
     def key(self) -> str:
-        algorithm = f"{self.algorithm}@{self.interface}" if self.interface else self.algorithm
+        algorithm = self.algorithm + (f"@{self.interface}" if self.interface else "") + (
+            f"+{self.regime}" if self.regime else "")
         return f"{self.task}/{self.protocol}/{algorithm}/{self.budget}/seed{self.seed}"
 
 
@@ -63,15 +65,19 @@ class Plan:
 
 def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence[str] | None = None,
          budget: str | None = None, seeds: Sequence[int] | None = None, interfaces: Sequence[str] | None = None,
-         done: Iterable[str] = ()) -> Plan:
-    """Every compatible algorithm x task x interface x protocol x seed at one budget (interfaces:
-    default each algorithm's own); raises on unknown ids."""
+         regimes: Sequence[str] | None = None, done: Iterable[str] = ()) -> Plan:
+    """Every compatible algorithm x task x interface x regime x protocol x seed at one budget
+    (interfaces and regimes: default each algorithm's own); raises on unknown ids."""
     done, result = set(done), Plan()
     specs = [plugins.get_algorithm(a) for a in algorithms]
     offered = {i for t in tasks for i in plugins.get_task(t).interfaces}
     for interface in interfaces or ():
         if interface not in offered:
             raise UnknownIdError("interface", interface, offered, ", ".join(tasks))
+    offered = {r for t in tasks for r in plugins.get_task(t).regimes}
+    for regime in regimes or ():
+        if regime not in offered:
+            raise UnknownIdError("regime", regime, offered, ", ".join(tasks))
     for task_id in tasks:
         task = plugins.get_task(task_id)
         chosen = task.budget(budget or task.default_budget)
@@ -82,15 +88,17 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
             plugins.suite().metrics.get(metric)  # a task naming an unregistered metric fails before any cell
         for spec in specs:
             for interface in interfaces or [None]:
-                if reason := spec.compatible(task, interface):
-                    result.incompatible.append((spec.id, task.id, reason))
-                    continue
-                hyperparameters(spec, task.id)  # a broken hyper-parameter file fails here, not in every cell
-                explicit = "" if interface in (None, spec.default_interface(task)) else interface
-                for protocol in chosen_protocols:
-                    for seed in seeds if seeds is not None else range(chosen.seeds):
-                        cell = Cell(task.id, protocol.name, spec.id, chosen.name, seed, explicit)
-                        (result.recorded if cell.key in done else result.cells).append(cell)
+                for regime in regimes or [None]:
+                    if reason := spec.compatible(task, interface, regime):
+                        result.incompatible.append((spec.id, task.id, reason))
+                        continue
+                    hyperparameters(spec, task.id)  # a broken hyper-parameter file fails here, not in every cell
+                    explicit = "" if interface in (None, spec.default_interface(task)) else interface
+                    own = "" if regime in (None, spec.regime) else regime
+                    for protocol in chosen_protocols:
+                        for seed in seeds if seeds is not None else range(chosen.seeds):
+                            cell = Cell(task.id, protocol.name, spec.id, chosen.name, seed, explicit, own)
+                            (result.recorded if cell.key in done else result.cells).append(cell)
     return result
 
 
@@ -103,13 +111,14 @@ class _Resolved:
     budget: Budget
     sets: ContextSets
     interface: str
+    regime: str
 
 
 def _resolve(cell: Cell) -> _Resolved:
     task = plugins.get_task(cell.task)
     protocol, algorithm = task.protocol(cell.protocol), plugins.get_algorithm(cell.algorithm)
     return _Resolved(task, algorithm, protocol, task.budget(cell.budget), context_sets(task, protocol),
-                     cell.interface or algorithm.default_interface(task))
+                     cell.interface or algorithm.default_interface(task), cell.regime or algorithm.regime)
 
 
 def _train_steps(resolved: _Resolved) -> int:
@@ -129,7 +138,7 @@ def _base_record(cell: Cell, resolved: _Resolved) -> dict:
     return {
         "key": cell.key, "task": task.id, "task_version": task.version, "protocol": protocol.name,
         "algorithm": algorithm.id, "budget": budget.name, "seed": cell.seed, "status": "failed",
-        "regime": algorithm.regime, "interface": resolved.interface,
+        "regime": resolved.regime, "interface": resolved.interface,
         "train_steps": _train_steps(resolved),
         "eval_episodes": budget.eval_episodes, "n_train_contexts": len(sets.train),
         "n_eval_contexts": len(sets.eval), "train_contexts_hash": sets.train_hash,
@@ -172,7 +181,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -
     task, algorithm, protocol, budget, sets = (resolved.task, resolved.algorithm, resolved.protocol,
                                                resolved.budget, resolved.sets)
     record = _base_record(cell, resolved)
-    evaluator = Evaluator(task, protocol, sets.eval, interface=resolved.interface, regime=algorithm.regime,
+    evaluator = Evaluator(task, protocol, sets.eval, interface=resolved.interface, regime=resolved.regime,
                           seed=cell.seed)
     curve: list[dict] = []
     last_sent = [0.0]
@@ -189,6 +198,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -
     steps = record["train_steps"]
     n_checkpoints = budget.checkpoints if steps else 0
     ctx = TrainContext(task=task, protocol=protocol, algorithm=algorithm, interface=resolved.interface,
+                       regime=resolved.regime,
                        budget=budget, seed=cell.seed,
                        steps=steps, contexts=sets.train, hyperparameters=copy.deepcopy(record["hyperparameters"]),
                        on_progress=on_progress, on_checkpoint=on_checkpoint,

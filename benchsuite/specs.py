@@ -149,6 +149,9 @@ class TaskSpec:
     privileged: Literal["observation", "env"] = "observation"  # what an oracle gets: the normalized context
     # appended to its observation, or (``env``) the evaluation envs themselves, to read the ground truth
     regimes: tuple[str, ...] = ("proprioceptive",)
+    observations: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)  # the task's own observation
+    # regimes (listed in ``regimes`` too): name -> env options, in training and evaluation. An ablation of
+    # what the policy sees (``no-obstacle-obs``); any proprioceptive algorithm can run under one
     capabilities: Mapping[str, str] = field(default_factory=dict)  # e.g. linear_model -> "module:attr"
     references: Mapping[str, str] = field(default_factory=dict)  # {"low": algorithm id, "high": ...}
     published: tuple[Published, ...] = ()
@@ -163,9 +166,13 @@ class TaskSpec:
             names = [i.name for i in items]
             if len(set(names)) != len(names):
                 raise BenchsuiteError(f"task {self.id!r} declares a {kind} twice: {names}")
-        bad = set(self.regimes) - set(REGIMES)
+        bad = set(self.regimes) - set(REGIMES) - set(self.observations)
         if bad:
-            raise BenchsuiteError(f"task {self.id!r}: unknown regimes {sorted(bad)}; known: {REGIMES}")
+            raise BenchsuiteError(f"task {self.id!r}: unknown regimes {sorted(bad)}; known: {REGIMES}, "
+                                  "or declare a task regime in `observations`")
+        unlisted = set(self.observations) - set(self.regimes)
+        if unlisted:
+            raise BenchsuiteError(f"task {self.id!r}: observation regimes {sorted(unlisted)} must be in `regimes` too")
 
     @property
     def version(self) -> int:
@@ -196,7 +203,7 @@ class TaskSpec:
         non-stationary protocol, the context re-drawn from the ``split``'s distribution every K steps."""
         from . import envs
 
-        options = {**(protocol.env_kwargs if protocol else {}), **kwargs}
+        options = {**(protocol.env_kwargs if protocol else {}), **self.observations.get(regime, {}), **kwargs}
         env = load_object(self.entry_point)(dict(context or self.context_space.default()),
                                              interface=interface, **options)
         if protocol and protocol.nonstationary_period:
@@ -252,10 +259,12 @@ class AlgorithmSpec:
         handled = [i for i in task.interfaces if task.action_kind(i) in self.actions]
         return handled[0] if handled else task.interfaces[0]
 
-    def compatible(self, task: TaskSpec, interface: str | None = None) -> str | None:
-        """None when this algorithm can run on ``task`` (through ``interface``, default its own),
-        else the reason it cannot."""
+    def compatible(self, task: TaskSpec, interface: str | None = None, regime: str | None = None) -> str | None:
+        """None when this algorithm can run on ``task`` (through ``interface``, default its own, and in
+        ``regime``, default its own; another only if it is one of the task's observation regimes and
+        this algorithm is proprioceptive), else the reason it cannot."""
         interface = interface or self.default_interface(task)
+        regime = regime or self.regime
         if interface not in task.interfaces:
             return f"{self.id} drives the {interface!r} interface; {task.id} offers {list(task.interfaces)}"
         if self.interface is not None and interface != self.interface:
@@ -264,8 +273,11 @@ class AlgorithmSpec:
         if kind not in self.actions:
             return (f"{self.id} handles {'/'.join(sorted(self.actions))} actions; {task.id}'s {interface!r} "
                     f"interface has {kind} actions")
-        if self.regime not in task.regimes:
-            return f"{self.id} needs the {self.regime!r} regime; {task.id} offers {list(task.regimes)}"
+        if regime != self.regime and (self.regime != "proprioceptive" or regime not in task.observations):
+            return (f"{self.id} runs in the {self.regime!r} regime; it can take only {task.id}'s own observation "
+                    f"regimes {sorted(task.observations)}, and only if it is proprioceptive")
+        if regime not in task.regimes:
+            return f"{self.id} needs the {regime!r} regime; {task.id} offers {list(task.regimes)}"
         missing = sorted(self.requires - set(task.capabilities))
         if missing:
             return f"{self.id} needs {', '.join(missing)}, which {task.id} does not offer"

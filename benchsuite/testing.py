@@ -8,15 +8,15 @@ from . import plugins, runner
 
 
 def run_smoke(algorithm: str, task: str = "noisy-cartpole-v0", protocols: Sequence[str] | None = None,
-              interface: str | None = None) -> list[dict]:
+              interface: str | None = None, regime: str = "") -> list[dict]:
     """Train and evaluate ``algorithm`` on every protocol of ``task`` (through ``interface``, default
-    the algorithm's own) at the smoke budget, in this process; assert each cell succeeded and was
-    scored by the suite, and return the records."""
+    the algorithm's own, in the observation ``regime``, default its own) at the smoke budget, in this
+    process; assert each cell succeeded and was scored by the suite, and return the records."""
     spec = plugins.get_task(task)
     explicit = "" if interface in (None, plugins.get_algorithm(algorithm).default_interface(spec)) else interface
     records = []
     for protocol in protocols or [p.name for p in spec.protocols]:
-        record = runner.run_cell(runner.Cell(task, protocol, algorithm, "smoke", 0, explicit))
+        record = runner.run_cell(runner.Cell(task, protocol, algorithm, "smoke", 0, explicit, regime))
         assert record["status"] == "ok", record["error"]
         assert record["episodes"] and spec.primary_metric in record["metrics"]
         records.append(record)

@@ -20,6 +20,16 @@ from .policies import Policy, SB3Policy
 from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec
 
 
+def _schedule(name: str, value: Any) -> Any:
+    if not (isinstance(value, str) and value.startswith("lin_")):
+        return value
+    try:
+        start = float(value[4:])
+    except ValueError:
+        raise ValueError(f"{name}: {value!r} is not a linear schedule; write lin_<number>, e.g. lin_4.5e-4") from None
+    return lambda progress_remaining: progress_remaining * start  # SB3's progress goes from 1 to 0
+
+
 class ContextSampler(gym.Wrapper):
     """Each episode runs in a context drawn uniformly from the training set (seeded)."""
 
@@ -50,17 +60,19 @@ class TrainContext:
     on_checkpoint: Callable[[int, Policy], None] = lambda steps, policy: None
     checkpoint_steps: tuple[int, ...] = ()
     interface: str | None = None  # the action interface this cell drives; None: the algorithm's default
+    regime: str | None = None  # the observation regime of this cell; None: the algorithm's own
 
     def __post_init__(self):
         self._pending = list(self.checkpoint_steps)
         self.interface = self.interface or self.algorithm.default_interface(self.task)
+        self.regime = self.regime or self.algorithm.regime
 
     # -- environments over the training contexts -------------------------------------------
     def make_env(self, index: int = 0) -> gym.Env:
         """One training env; env ``index`` starts in training context ``index`` (mod their number)."""
         first = self.contexts[index % len(self.contexts)]
         env = self.task.make_env(first, protocol=self.protocol, interface=self.interface,
-                                 regime=self.algorithm.regime, split="train")
+                                 regime=self.regime, split="train")
         return ContextSampler(env, self.contexts, seed=self.seed + index)
 
     def make_vec_env(self, n_envs: int = 1, *, normalize: bool = False, gamma: float = 0.99):
@@ -73,11 +85,12 @@ class TrainContext:
         return VecNormalize(venv, gamma=gamma) if normalize else venv
 
     def sb3_hyperparameters(self) -> dict[str, Any]:
-        """The hyper-parameters with ``policy_kwargs.activation_fn`` names ("relu", "tanh") resolved to torch
-        modules, as YAML cannot hold a class."""
+        """The hyper-parameters with what YAML cannot hold resolved: ``policy_kwargs.activation_fn`` names
+        ("relu", "tanh") to torch modules, and rl-baselines3-zoo's ``lin_<value>`` (a learning rate or
+        clip range decaying linearly to 0 over training) to SB3 schedules."""
         from torch import nn
 
-        hp = dict(self.hyperparameters)
+        hp = {k: _schedule(k, v) for k, v in self.hyperparameters.items()}
         policy_kwargs = dict(hp.get("policy_kwargs", {}))
         if isinstance(policy_kwargs.get("activation_fn"), str):
             names = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}

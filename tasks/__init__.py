@@ -7,16 +7,18 @@ from benchsuite import hookimpl
 def benchsuite_register_tasks(register):
     from .cartpole import SPEC, SPEC_V1
     from .cheetah import SPEC as cheetah
+    from .course import HUMANOID_SPEC, WALKER_SPEC
     from .drone import MULTI_SPEC as drone_multi
     from .drone import SPEC as drone
 
-    for task in (SPEC, SPEC_V1, cheetah, drone, drone_multi):
+    for task in (SPEC, SPEC_V1, cheetah, drone, drone_multi, HUMANOID_SPEC, WALKER_SPEC):
         register(task)
 
 
 @hookimpl
 def benchsuite_register_metrics(register):
-    from .drone import METRICS
+    from .course import METRICS as course
+    from .drone import METRICS as drone
 
-    for metric in METRICS:
+    for metric in (*drone, *course):
         register(metric)

@@ -62,17 +62,18 @@ def make_task(**kwargs) -> TaskSpec:
 class ToyContextEnv:
     """A one-dimensional contextual env for the core's tests: a mass falling under gravity ``g``.
 
-    Observation [height, velocity]; action a thrust in [-1, 1]; reward -|height - 1|; 50 steps.
+    Observation [height, velocity] ([height] with ``observe_velocity=False``); action a thrust in
+    [-1, 1]; reward -|height - 1|; 50 steps.
     """
 
     @staticmethod
-    def make(context, *, interface="direct", **kwargs):
+    def make(context, *, interface="direct", observe_velocity=True, **kwargs):
         import gymnasium as gym
         import numpy as np
 
         class Env(gym.Env):
             def __init__(self):
-                self.observation_space = gym.spaces.Box(-np.inf, np.inf, (2,), np.float64)
+                self.observation_space = gym.spaces.Box(-np.inf, np.inf, (1 + observe_velocity,), np.float64)
                 self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
                 self.context = dict(context)
                 self.state = np.zeros(2)
@@ -84,13 +85,16 @@ class ToyContextEnv:
             def reset(self, *, seed=None, options=None):
                 super().reset(seed=seed)
                 self.state, self.t = np.array([1.0, 0.0]) + self.np_random.uniform(-0.1, 0.1, 2), 0
-                return self.state.copy(), {}
+                return self.observe(), {}
+
+            def observe(self):
+                return self.state[:1 + observe_velocity].copy()
 
             def step(self, action):
                 self.state[1] += 0.05 * (self.context["g"] + 20.0 * float(action[0]))
                 self.state[0] += 0.05 * self.state[1]
                 self.t += 1
-                return self.state.copy(), -abs(self.state[0] - 1.0), False, self.t >= 50, {}
+                return self.observe(), -abs(self.state[0] - 1.0), False, self.t >= 50, {}
 
         return Env()
 
@@ -105,7 +109,8 @@ def toy_task(**kwargs) -> TaskSpec:
     defaults = dict(id="toy-context-v0", entry_point="helpers:ToyContextEnv.make", summary="toy with gravity",
                     protocols=protocols, budgets=(Budget("smoke", steps=100, eval_episodes=2, checkpoints=1,
                                                          curve_episodes=1),),
-                    context_space=space, regimes=("proprioceptive", "privileged", "privileged-training"),
+                    context_space=space, regimes=("proprioceptive", "privileged", "privileged-training", "no-velocity"),
+                    observations={"no-velocity": {"observe_velocity": False}},
                     default_budget="smoke")
     return TaskSpec(**{**defaults, **kwargs})
 

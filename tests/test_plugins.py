@@ -11,8 +11,10 @@ from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm
 def test_builtins_load_through_entry_points_with_versions():
     suite = plugins.suite()
     assert suite.plugins["tasks"].registered == {"task": ["noisy-cartpole-v0", "noisy-cartpole-v1", "cheetah-v0", "drone-mapping-v0",
-                                                          "drone-mapping-multi-v0"],
-                                                 "metric": ["final_map_error", "reward_per_step"]}
+                                                          "drone-mapping-multi-v0", "obstacle-course-humanoid-v0",
+                                                          "obstacle-course-walker-v0"],
+                                                 "metric": ["final_map_error", "reward_per_step", "obstacles_cleared",
+                                                            "cleared_fraction", "distance"]}
     assert suite.plugins["sac"].distribution == "benchsuite-sac" and suite.plugins["sac"].version == "0.1.0"
     assert {"random", "lqr", "lqg", "ppo", "sac", "pd-sac"} <= set(suite.algorithms.ids())
     assert not suite.problems

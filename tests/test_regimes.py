@@ -28,7 +28,7 @@ class Recorder(Policy):
         return np.zeros((len(obs), 1))
 
 
-def _train_and_peek(regime):
+def _train_and_peek(regime, cell_regime=""):
     observed = {}
 
     def train(ctx):
@@ -40,9 +40,10 @@ def _train_and_peek(regime):
         return Recorder()
 
     add_algorithm(f"peek-{regime}", train, regime=regime, trains=False)
-    record = runner.run_cell(runner.Cell("toy-context-v0", "train-to-test", f"peek-{regime}", "smoke", 0))
+    cell = runner.Cell("toy-context-v0", "train-to-test", f"peek-{regime}", "smoke", 0, regime=cell_regime)
+    record = runner.run_cell(cell)
     assert record["status"] == "ok", record["error"]
-    assert record["regime"] == regime
+    assert record["regime"] == (cell_regime or regime) and record["key"] == cell.key
     return observed, {w for w in Recorder.seen if isinstance(w, int)}
 
 
@@ -105,3 +106,29 @@ def test_evaluation_of_a_nonstationary_protocol_is_the_same_at_every_checkpoint(
                           regime="proprioceptive", seed=0)
     first = evaluator.run(Recorder(), 2)
     assert evaluator.run(Recorder(), 2) == first  # the reused envs start again from their contexts
+
+
+def test_a_task_observation_regime_applies_its_env_options_in_training_and_evaluation(toy):
+    observed, eval_widths = _train_and_peek("proprioceptive", cell_regime="no-velocity")
+    assert observed["obs"].shape == (1,) and eval_widths == {1}
+    assert runner.Cell("toy-context-v0", "p", "ppo", "smoke", 0, regime="no-velocity").key.endswith(
+        "/ppo+no-velocity/smoke/seed0")
+
+
+def test_only_proprioceptive_algorithms_take_a_task_observation_regime(toy):
+    oracle = add_algorithm("oracle", lambda ctx: None, regime="privileged")
+    plain = add_algorithm("plain", lambda ctx: None)
+    assert "only if it is proprioceptive" in oracle.compatible(toy, regime="no-velocity")
+    assert plain.compatible(toy, regime="no-velocity") is None
+    assert "only if it is proprioceptive" in plain.compatible(toy, regime="privileged")
+    made = runner.plan(["plain", "oracle"], ["toy-context-v0"], protocols=["train-to-test"],
+                       regimes=["proprioceptive", "no-velocity"])
+    assert [(c.algorithm, c.regime) for c in made.cells] == [("plain", ""), ("plain", "no-velocity")]
+    assert {a for a, _, _ in made.incompatible} == {"oracle"}  # asked for regimes it cannot take
+    with pytest.raises(Exception, match="did you mean 'no-velocity'"):
+        runner.plan(["plain"], ["toy-context-v0"], regimes=["no-velocty"])
+
+
+def test_a_task_must_list_its_observation_regimes():
+    with pytest.raises(Exception, match="must be in `regimes`"):
+        toy_task(regimes=("proprioceptive",), observations={"blind": {}})

@@ -20,3 +20,21 @@ cheetah:  # every version; rl-baselines3-zoo's tuned PPO for HalfCheetah (its pp
   max_grad_norm: 0.8
   vf_coef: 0.58096
   policy_kwargs: {log_std_init: -2, ortho_init: false, activation_fn: relu, net_arch: {pi: [256, 256], vf: [256, 256]}}
+# 001 Fig. 4.13 (ML-Agents' trainer config) mapped onto SB3: batch_size 2048 -> batch_size; buffer_size
+# 20480 -> n_steps x n_envs = 2048 x 10 (the thesis trains 10 agents that share experience); learning_rate
+# 4.5e-4 with a linear schedule -> lin_4.5e-4; beta (entropy) 0.005 -> ent_coef; epsilon 0.2 -> clip_range;
+# lambda 0.95 -> gae_lambda; num_epoch 3 -> n_epochs; gamma 0.995. 001 is silent on the network and
+# normalization: ours are two 256-unit layers and VecNormalize (observations and rewards).
+obstacle-course-humanoid: &obstacle-course
+  n_envs: 10
+  n_steps: 2048
+  batch_size: 2048
+  learning_rate: lin_4.5e-4
+  ent_coef: 0.005
+  clip_range: 0.2
+  gae_lambda: 0.95
+  n_epochs: 3
+  gamma: 0.995
+  normalize: true
+  policy_kwargs: {net_arch: [256, 256]}
+obstacle-course-walker: *obstacle-course

@@ -2,3 +2,5 @@
 default: {}
 noisy-cartpole:  # every version of the task
   policy_kwargs: {net_arch: [64, 64]}   # 003 III-A: two 64-unit hidden layers for V, Q and pi
+obstacle-course-humanoid: &obstacle-course {}  # SB3's defaults; 001 trains only PPO
+obstacle-course-walker: *obstacle-course

@@ -1,0 +1,120 @@
+"""The obstacle-course task specs (001, ch. 4) and their metrics. Importing this module imports no
+simulation code."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec
+
+from .course import BODIES
+
+SOURCE = "001 (Obstacle overcoming with a 3-D humanoid), Sec. 4.4.2"
+COURSES_PER_SPLIT = 1e9  # training courses have seeds in [0, 1e9), evaluation courses in [1e9, 2e9)
+CARD = """\
+Source: `shared/seeds/001_0ced9115f97385f7.txt` (a thesis: a Unity ML-Agents humanoid learns an
+obstacle course with PPO). We rebuild its course in MuJoCo around a gymnasium body.
+
+| what | value | from |
+|---|---|---|
+| body | {body_line} | {body_source} |
+| track | straight, along +x from x = 0: 10 slots of 1.5 m from x = 2 m, the final obstacle at {final_x} m, the goal at {goal_x} m | 001 Sec. 4.1.2, 4.5 (10 randomized obstacles, 1 static final one); lengths ours |
+| low obstacles | boxes on the ground, 0.3 m deep, top {low[0]}-{low[1]} m | 001 Figs. 4.1, 4.7 (to be jumped); heights ours, within the body's reach |
+| high obstacles | bars 0.1 m deep, 1 m thick above a clearance of {high[0]}-{high[1]} m (to be passed under, not jumped) | 001 Figs. 4.2, 4.8; heights ours |
+| width | {width} m across the track | ours |
+| final obstacle | a bar at clearance {final_height} m: the lowest a body passes without falling | 001 Sec. 4.5 ("the height that our agent is not able to surpass") |
+| random course | per slot: kind low or high (even odds), height uniform in its kind's range, centre uniform in the slot less 0.4 m at both ends (so facing edges stay >= 0.5 m apart) | 001 Sec. 4.5 ("positions and heights randomized"); distributions ours |
+| static course | the thesis's first course: low and high alternating at the slot centres, lows rising and bars dropping from easiest to hardest (context `{{"course": -1}}`) | 001 Sec. 4.1.2 |
+| context | `{{"course": seed}}`: the course is a function of its seed (floored) | ours |
+| reward | lookAtTarget x matchSpeed x distanceTraveled (see the env's docstring for the MuJoCo quantities) | 001 Sec. 4.3.1 |
+| target speed | {target_speed} m/s (env option `target_speed`) | {speed_source} |
+| observation | the body env's observation, distance to the goal (1), next uncleared obstacle's position along and across the track relative to the torso and its height (3; the goal and 0 once all are cleared) | 001 Sec. 4.4.1 |
+| regime `no-obstacle-obs` | drops the 3 obstacle values (env option `obstacle_obs=False`) | 001 Sec. 4.4.2's ablation |
+| termination | fall: {fall}; goal reached (torso x >= goal); {episode_steps} steps | ours, chosen with the bar heights |
+| metrics | return (primary), success_rate (goal reached), obstacles_cleared (count of 11), cleared_fraction, distance (torso x at the end) | the issue |
+| protocols | `static`: one fixed course; `randomized`: each training episode draws one of 20 000 courses (nearly every episode new at our budgets), evaluation on 20 held-out courses from disjoint seeds | 001 Sec. 4.4, 4.5 |
+| evaluation | {eval_line}, deterministic actions | ours |
+| `cpu` budget | 1M steps (SAC 200k: it trains at ~150 steps/s here), 3 seeds | ours |
+| `paper` budget | 5M steps static, 80M randomized | 001 Sec. 4.4.2 (5M to ~500 reward with obstacle observations, 13M without), Sec. 4.3.2 (80M, its longest run) |
+| published | ~500 reward on the static course after 5M (obstacle observations) and 13M steps (without) | 001 Sec. 4.4.2, Figs. 4.9-4.10; Unity's humanoid, Unity's episode length: comparable only in kind |
+"""
+
+
+def _final(name: str):
+    return lambda eps: float(np.mean([e.trace[name][-1] for e in eps]))
+
+
+METRICS = (
+    MetricSpec("obstacles_cleared", _final("cleared"),
+               summary="obstacles whose far edge the torso passed, at the episode's end; mean over episodes"),
+    MetricSpec("cleared_fraction", _final("cleared_fraction"),
+               summary="obstacles cleared over the course's 11; mean over episodes"),
+    MetricSpec("distance", _final("distance"), summary="the torso's distance along the track at the episode's end"),
+)
+
+PROTOCOLS = (
+    Protocol("static", "one fixed course (001's first): the same for training and evaluation", context_seed=4000),
+    Protocol("randomized", "a new course every training episode; evaluation on 20 held-out courses",
+             train="train", eval="test", n_train=20_000, n_eval=20, context_seed=4001, disjoint=True),
+)
+
+
+def _budgets(eval_episodes: int) -> tuple[Budget, ...]:
+    return (
+        Budget("smoke", steps=300, seeds=1, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
+               summary="seconds; exercises every code path"),
+        Budget("cpu", steps=1_000_000, algorithm_steps={"sac": 200_000}, seeds=3, eval_episodes=eval_episodes,
+               checkpoints=10, curve_episodes=1, timeout=6 * 3600,
+               summary="CPU scale: 1M steps (SAC 200k)"),
+        Budget("paper", steps={"static": 5_000_000, "randomized": 80_000_000}, seeds=3, eval_episodes=eval_episodes,
+               checkpoints=40, curve_episodes=1, timeout=7 * 24 * 3600,
+               summary="001: 5M steps on the static course (Sec. 4.4.2), 80M its longest run (Sec. 4.3.2)"),
+    )
+
+
+def _spec(body: str, **card) -> TaskSpec:
+    profile = BODIES[body]
+    layout = profile.layout
+    return TaskSpec(
+        id=f"obstacle-course-{body}-v0",
+        entry_point=f"benchsuite_tasks.course.env:make_{body}",
+        summary=card.pop("summary"),
+        context_space=ContextSpace((Parameter("course", -1, train=(0.0, COURSES_PER_SPLIT - 1),
+                                              test=(COURSES_PER_SPLIT, 2 * COURSES_PER_SPLIT - 1),
+                                              doc="the course's seed; -1 is the thesis's static course"),)),
+        protocols=PROTOCOLS,
+        budgets=_budgets(eval_episodes=5),
+        default_budget="cpu",
+        metrics=("return", "success_rate", "obstacles_cleared", "cleared_fraction", "distance"),
+        traces=("success", "cleared", "cleared_fraction", "distance"),
+        regimes=("proprioceptive", "no-obstacle-obs"),
+        observations={"no-obstacle-obs": {"obstacle_obs": False}},
+        references={"low": "random"},
+        published=card.pop("published", ()),
+        source="001_0ced9115f97385f7.txt",
+        card=CARD.format(final_x=layout.final_x, goal_x=layout.goal_x, low=layout.low, high=layout.high,
+                         width=layout.width, final_height=layout.final[1], target_speed=profile.target_speed,
+                         episode_steps=profile.episode_steps,
+                         eval_line="5 episodes per evaluation course (5 static, 100 randomized per run)", **card),
+    )
+
+
+HUMANOID_SPEC = _spec(
+    "humanoid", summary="Humanoid-v5 on a randomized obstacle course: jump the low ones, pass under the bars (001)",
+    body_line="gymnasium `Humanoid-v5` (17 actuators; the thesis's Unity humanoid has 39 actions and 26 DOFs)",
+    body_source="001 Sec. 4.1.2",
+    speed_source="001 Sec. 4.3.1 (5 m/s)",
+    fall="torso z outside (0.7, 2.5) m (Humanoid-v5: below 1.0 m, which forbids crouching; the thesis's humanoid moved on its knees)",
+    published=(Published("static", "ppo", 500, None, None, SOURCE,
+                         note="~500 after 5M steps with obstacle observations (13M without); Unity's humanoid"),),
+)
+
+WALKER_SPEC = _spec(
+    "walker", summary="Walker2d-v5 on the same obstacle course: CPU-trainable (ours, after 001)",
+    body_line="gymnasium `Walker2d-v5` (planar, 6 actuators): the course scaled to its reach",
+    body_source="ours: a body this machine's CPUs can train",
+    speed_source="ours (Walker2d's PPO gaits run at 2-4 m/s)",
+    fall="Walker2d-v5's own: torso z outside (0.8, 2.0) m or pitch outside (-1, 1) rad",
+)
