@@ -51,6 +51,7 @@ class Row:
     train_steps: int | None
     published: str  # "196.2 ± 3.0 (3 seeds)" or ""
     source: str
+    shown: tuple[tuple[str, float, float | None], ...] = ()  # (metric, mean, sd) of the task's shown metrics
 
 
 def load_records(results_dir: Path, extra: Iterable[dict] = ()) -> list[dict]:
@@ -91,9 +92,9 @@ def build_rows(records: Sequence[dict]) -> list[Row]:
         scores = [r["metrics"][metric] for r in runs]
         published, source = _published(task, protocol, algorithm, interface)
         rows.append(Row(task_id, protocol, regime, budget, algorithm, interface, metric, _higher(metric), len(runs),
-                        statistics.fmean(scores), statistics.stdev(scores) if len(scores) > 1 else None,
-                        runs[0]["eval_episodes"] * runs[0]["n_eval_contexts"], runs[0]["train_steps"],
-                        published, source))
+                        *_mean_sd(scores), runs[0]["eval_episodes"] * runs[0]["n_eval_contexts"],
+                        runs[0]["train_steps"], published, source,
+                        tuple((m, *_mean_sd([r["metrics"][m] for r in runs])) for m in (task.shown if task else ()))))
     for task_id in sorted({r.task for r in rows}):  # published numbers we have no runs for
         task = _task(task_id)
         ran = {(r.protocol, r.algorithm, r.interface) for r in rows if r.task == task_id}
@@ -106,6 +107,10 @@ def build_rows(records: Sequence[dict]) -> list[Row]:
                                 task.primary_metric, _higher(task.primary_metric), 0, None, None, None, None,
                                 published, source))
     return sorted(rows, key=_order)
+
+
+def _mean_sd(scores: Sequence[float]) -> tuple[float, float | None]:
+    return statistics.fmean(scores), statistics.stdev(scores) if len(scores) > 1 else None
 
 
 def _higher(metric: str) -> bool:
@@ -142,9 +147,11 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
             by_interface = task is not None and len(task.interfaces) > 1 and not isinstance(task.actions, str)
             for interface in dict.fromkeys(r.interface for r in group) if by_interface else [None]:
                 title = f"### protocol `{protocol}`" + (f", `{interface}` actions" if interface else "")
+                shown = "".join(f" {m} |" for m in task.shown) if task else ""
                 out += [title, "",
-                        f"| algorithm | budget | regime | {metric} {arrow} (mean ± SD) | seeds | episodes/seed | train steps | published |",
-                        "|---|---|---|---:|---:|---:|---:|---|"]
+                        f"| algorithm | budget | regime | {metric} {arrow} (mean ± SD) |{shown} seeds | episodes/seed | "
+                        "train steps | published |",
+                        "|---|---|---|---:|" + "---:|" * len(task.shown if task else ()) + "---:|---:|---:|---|"]
                 out += [_markdown_row(r) for r in group if interface in (None, r.interface)] + [""]
         out += _gap_table(task, [r for r in rows if r.task == task_id])
     return "\n".join(out)
@@ -179,23 +186,31 @@ def _gap_table(task, rows: Sequence[Row]) -> list[str]:
     return out
 
 
+def _mean_pm_sd(mean: float | None, sd: float | None) -> str:
+    return "not run" if mean is None else _num(mean) + (f" ± {_num(sd)}" if sd is not None else "")
+
+
 def _markdown_row(r: Row) -> str:
-    ours = "not run" if r.mean is None else _num(r.mean) + (f" ± {_num(r.sd)}" if r.sd is not None else "")
     published = f"{r.published} — {r.source}" if r.published else ""
     regime = "privileged (oracle)" if r.regime == "privileged" else r.regime
-    return (f"| {r.algorithm} | {r.budget} | {regime} | {ours} | {r.seeds} | {r.episodes_per_seed or ''} | "
-            f"{r.train_steps if r.train_steps is not None else ''} | {published} |")
+    task = _task(r.task)
+    values = dict((m, (mean, sd)) for m, mean, sd in r.shown)
+    shown = "".join(f" {_mean_pm_sd(*values[m]) if m in values else ''} |" for m in (task.shown if task else ()))
+    return (f"| {r.algorithm} | {r.budget} | {regime} | {_mean_pm_sd(r.mean, r.sd)} |{shown} {r.seeds} | "
+            f"{r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | {published} |")
 
 
 def render_csv(rows: Sequence[Row]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["task", "protocol", "regime", "budget", "algorithm", "interface", "metric", "higher_is_better", "seeds",
-                     "mean", "sd", "episodes_per_seed", "train_steps", "published", "published_source"])
+                     "mean", "sd", "episodes_per_seed", "train_steps", "published", "published_source", "shown"])
     for r in rows:
         writer.writerow([r.task, r.protocol, r.regime, r.budget, r.algorithm, r.interface, r.metric, r.higher_is_better,
                          r.seeds, _num(r.mean, ".4f"), _num(r.sd, ".4f"), r.episodes_per_seed or "",
-                         "" if r.train_steps is None else r.train_steps, r.published, r.source])
+                         "" if r.train_steps is None else r.train_steps, r.published, r.source,
+                         "; ".join(f"{m}={_num(mean, '.4f')}" + (f"±{_num(sd, '.4f')}" if sd is not None else "")
+                                   for m, mean, sd in r.shown)])
     return buffer.getvalue()
 
 

@@ -143,6 +143,7 @@ class TaskSpec:
     budgets: tuple[Budget, ...]
     context_space: ContextSpace = ContextSpace()
     metrics: tuple[str, ...] = ("return",)  # the first is the primary score
+    shown: tuple[str, ...] = ()  # metrics the leaderboard's tables show beside the primary (success_rate)
     actions: Literal["continuous", "discrete"] | Mapping[str, str] = "continuous"
     interfaces: tuple[str, ...] = ("direct",)
     traces: tuple[str, ...] = ()
@@ -170,6 +171,9 @@ class TaskSpec:
         if bad:
             raise BenchsuiteError(f"task {self.id!r}: unknown regimes {sorted(bad)}; known: {REGIMES}, "
                                   "or declare a task regime in `observations`")
+        if not set(self.shown) <= set(self.metrics):
+            raise BenchsuiteError(f"task {self.id!r}: shown metrics {sorted(set(self.shown) - set(self.metrics))} "
+                                  "must be among its metrics")
         unlisted = set(self.observations) - set(self.regimes)
         if unlisted:
             raise BenchsuiteError(f"task {self.id!r}: observation regimes {sorted(unlisted)} must be in `regimes` too")

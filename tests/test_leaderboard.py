@@ -180,3 +180,20 @@ def test_generalization_gap_is_the_in_distribution_score_minus_the_out_of_distri
     assert "### generalization gap: `train-to-train` − `train-to-test`" in text
     assert "| ppo | cpu | proprioceptive | 900.00 | 650.50 | 249.50 |" in text
     assert "generalization gap" not in render_markdown(build_rows([]), 0)
+
+
+def test_a_tasks_shown_metrics_sit_beside_the_primary_in_its_table():
+    base = runner.run_cell(runner.Cell("obstacle-course-walker-v0", "static", "random", "smoke", 0))
+    assert base["status"] == "ok", base["error"]
+    records = []
+    for seed, success in enumerate([0.0, 1.0]):
+        r = copy.deepcopy(base)
+        r.update(seed=seed, key=base["key"][:-1] + str(seed))
+        r["metrics"]["success_rate"] = success
+        records.append(r)
+    row = next(r for r in leaderboard.build_rows(records) if r.mean is not None)
+    assert row.shown[0] == ("success_rate", 0.5, statistics.stdev([0.0, 1.0]))
+    table = leaderboard.render_markdown(leaderboard.build_rows(records), len(records))
+    assert "| return ↑ (mean ± SD) | success_rate | obstacles_cleared | seeds |" in table
+    assert "| 0.50 ± 0.71 |" in table
+    assert "success_rate=0.5000±0.7071" in leaderboard.render_csv(leaderboard.build_rows(records))

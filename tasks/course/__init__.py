@@ -88,6 +88,7 @@ def _spec(body: str, **card) -> TaskSpec:
         budgets=_budgets(eval_episodes=5),
         default_budget="cpu",
         metrics=("return", "success_rate", "obstacles_cleared", "cleared_fraction", "distance"),
+        shown=("success_rate", "obstacles_cleared"),
         traces=("success", "cleared", "cleared_fraction", "distance"),
         regimes=("proprioceptive", "no-obstacle-obs"),
         observations={"no-obstacle-obs": {"obstacle_obs": False}},
