@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -100,7 +101,8 @@ def cmd_evaluate(args) -> int:
     err.print(f"running {len(plan.cells)} cell(s) with {args.workers} worker(s); results -> {store.path}")
     reporter = RichReporter(len(plan.cells), err)
     try:
-        summary = runner.execute(plan.cells, store.put, workers=args.workers, timeout=args.timeout, reporter=reporter)
+        summary = runner.execute(plan.cells, store.put, workers=args.workers, timeout=args.timeout, reporter=reporter,
+                                 media_dir=store.media_dir if args.render else None)
     except KeyboardInterrupt:
         return 130
     finally:
@@ -133,12 +135,14 @@ def cmd_export(args) -> int:
     from .results import read_jsonl, write_jsonl
     from .store import Store
 
-    records = Store(args.store).runs(task=args.task, status="ok")
+    store = Store(args.store)
+    records = store.runs(task=args.task, status="ok")
     by_task: dict[str, list[dict]] = {}
     for r in records:
         by_task.setdefault(r["task"], []).append(r)
     for task, new in sorted(by_task.items()):
         path = Path(args.out) / f"{task}.jsonl"
+        _copy_media(new, store.media_dir, Path(args.out).parent / "media")
         merged = {r["key"]: r for r in (read_jsonl(path) if path.exists() else [])}
         merged.update((r["key"], r) for r in new)
         write_jsonl(path, merged.values())
@@ -146,6 +150,16 @@ def cmd_export(args) -> int:
     if not records:
         err.print("no successful runs in the store to export")
     return 0
+
+
+def _copy_media(records: list[dict], source: Path, target: Path) -> None:
+    """The records' rollout pictures, from the store's media folder to the leaderboard's."""
+    for name in {n for r in records for n in r.get("media", {}).values()}:
+        if (source / name).exists():
+            target.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(source / name, target / name)
+        else:
+            err.print(f"[yellow]warning[/] {escape(name)} is not in {source}: the leaderboard will link a missing file")
 
 
 def cmd_import(args) -> int:
@@ -223,6 +237,8 @@ def parser() -> argparse.ArgumentParser:
                                     "no-obstacle-obs (default: each algorithm's own)")
     c.add_argument("--workers", "-w", type=int, default=1, help="cells run in parallel, one process each")
     c.add_argument("--timeout", type=float, help="seconds per cell before it is killed (default: the budget's)")
+    c.add_argument("--render", action="store_true", help="also save a GIF of one evaluation episode per run, for "
+                                                         "tasks that render (into media/ beside the store)")
     store_option(c)
 
     c = command("runs", cmd_runs, "list recorded runs, or show one in full")

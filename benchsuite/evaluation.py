@@ -12,6 +12,7 @@ the same run seed meets the same initial states and the same observation noise.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -85,6 +86,22 @@ class Evaluator:
         seeds = [episode_seed(self.protocol.context_seed, self.seed, ci, ei) for ci, ei in index]
         returns, lengths, traces = rollout(policy, envs, seeds, self.task.traces)
         return [Episode(ci, ei, float(r), int(n), t) for (ci, ei), r, n, t in zip(index, returns, lengths, traces)]
+
+    def record_rollout(self, policy: Policy, path) -> None:
+        """One episode in the first evaluation context (the first episode's seed), as a GIF at ``path``."""
+        from . import media
+
+        os.environ.setdefault("MUJOCO_GL", "egl")  # headless MuJoCo rendering (OSMesa does not render here)
+        width, height = media.SIZE
+        env = self.task.make_env(self.contexts[0], protocol=self.protocol, interface=self.interface,
+                                 regime=self.regime, split="eval", render_mode="rgb_array", width=width, height=height)
+        try:
+            if self.regime == "privileged" and self.task.privileged == "env":
+                policy.attach([env])
+            frames = media.render_episode(env, policy, episode_seed(self.protocol.context_seed, self.seed, 0, 0))
+        finally:
+            env.close()
+        media.write_gif(frames, path)
 
     def close(self) -> None:
         for envs in self._envs:

@@ -52,6 +52,7 @@ class Row:
     published: str  # "196.2 ± 3.0 (3 seeds)" or ""
     source: str
     shown: tuple[tuple[str, float, float | None], ...] = ()  # (metric, mean, sd) of the task's shown metrics
+    rollout: str = ""  # the GIF of the lowest seed that has one, in the media folder beside the results
 
 
 def load_records(results_dir: Path, extra: Iterable[dict] = ()) -> list[dict]:
@@ -94,7 +95,9 @@ def build_rows(records: Sequence[dict]) -> list[Row]:
         rows.append(Row(task_id, protocol, regime, budget, algorithm, interface, metric, _higher(metric), len(runs),
                         *_mean_sd(scores), runs[0]["eval_episodes"] * runs[0]["n_eval_contexts"],
                         runs[0]["train_steps"], published, source,
-                        tuple((m, *_mean_sd([r["metrics"][m] for r in runs])) for m in (task.shown if task else ()))))
+                        tuple((m, *_mean_sd([r["metrics"][m] for r in runs])) for m in (task.shown if task else ())),
+                        next((r["media"]["rollout"] for r in sorted(runs, key=lambda r: r["seed"])
+                              if r.get("media", {}).get("rollout")), "")))
     for task_id in sorted({r.task for r in rows}):  # published numbers we have no runs for
         task = _task(task_id)
         ran = {(r.protocol, r.algorithm, r.interface) for r in rows if r.task == task_id}
@@ -148,11 +151,13 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
             for interface in dict.fromkeys(r.interface for r in group) if by_interface else [None]:
                 title = f"### protocol `{protocol}`" + (f", `{interface}` actions" if interface else "")
                 shown = "".join(f" {m} |" for m in task.shown) if task else ""
+                rollouts = any(r.rollout for r in group)
                 out += [title, "",
                         f"| algorithm | budget | regime | {metric} {arrow} (mean ± SD) |{shown} seeds | episodes/seed | "
-                        "train steps | published |",
-                        "|---|---|---|---:|" + "---:|" * len(task.shown if task else ()) + "---:|---:|---:|---|"]
-                out += [_markdown_row(r) for r in group if interface in (None, r.interface)] + [""]
+                        "train steps | published |" + (" rollout |" if rollouts else ""),
+                        "|---|---|---|---:|" + "---:|" * len(task.shown if task else ()) + "---:|---:|---:|---|"
+                        + ("---|" if rollouts else "")]
+                out += [_markdown_row(r, rollouts) for r in group if interface in (None, r.interface)] + [""]
         out += _gap_table(task, [r for r in rows if r.task == task_id])
     return "\n".join(out)
 
@@ -190,14 +195,15 @@ def _mean_pm_sd(mean: float | None, sd: float | None) -> str:
     return "not run" if mean is None else _num(mean) + (f" ± {_num(sd)}" if sd is not None else "")
 
 
-def _markdown_row(r: Row) -> str:
+def _markdown_row(r: Row, rollouts: bool = False) -> str:
     published = f"{r.published} — {r.source}" if r.published else ""
     regime = "privileged (oracle)" if r.regime == "privileged" else r.regime
     task = _task(r.task)
     values = dict((m, (mean, sd)) for m, mean, sd in r.shown)
     shown = "".join(f" {_mean_pm_sd(*values[m]) if m in values else ''} |" for m in (task.shown if task else ()))
     return (f"| {r.algorithm} | {r.budget} | {regime} | {_mean_pm_sd(r.mean, r.sd)} |{shown} {r.seeds} | "
-            f"{r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | {published} |")
+            f"{r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | {published} |"
+            + (f" {f'![{r.algorithm} rollout](media/{r.rollout})' if r.rollout else ''} |" if rollouts else ""))
 
 
 def render_csv(rows: Sequence[Row]) -> str:

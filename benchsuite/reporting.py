@@ -24,6 +24,9 @@ class RichReporter:
     def progress(self, run) -> None:
         self.bars.update(run.bar, completed=run.steps)
 
+    def warning(self, run, text: str) -> None:
+        self.console.print(f"[yellow]warning[/] {escape(text)}")
+
     def finished(self, run, result: dict) -> None:
         self.bars.remove_task(run.bar)
         self.bars.advance(self.sweep)

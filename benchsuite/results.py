@@ -69,6 +69,7 @@ class RunResult(_Strict):
     episodes: list[EpisodeRecord] = []
     curve: list[CurvePoint] = []
     hyperparameters: dict[str, Any] = {}
+    media: dict[str, str] = {}  # e.g. {"rollout": file name of a GIF in the media folder beside the results}
     error: str | None = None
     provenance: Provenance
 

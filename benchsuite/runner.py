@@ -23,6 +23,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from multiprocessing.connection import wait
+from pathlib import Path
 
 import numpy as np
 
@@ -142,7 +143,7 @@ def _base_record(cell: Cell, resolved: _Resolved) -> dict:
         "train_steps": _train_steps(resolved),
         "eval_episodes": budget.eval_episodes, "n_train_contexts": len(sets.train),
         "n_eval_contexts": len(sets.eval), "train_contexts_hash": sets.train_hash,
-        "eval_contexts_hash": sets.eval_hash, "hyperparameters": hyperparameters(algorithm, task.id),
+        "eval_contexts_hash": sets.eval_hash, "hyperparameters": hyperparameters(algorithm, task.id), "media": {},
     }
 
 
@@ -173,8 +174,9 @@ def _score(metric: str, episodes) -> float:
     return float(plugins.suite().metrics.get(metric).fn(episodes))
 
 
-def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -> dict:
-    """Train and evaluate one cell in this process; returns its record (status ok or failed)."""
+def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, media_dir: Path | None = None) -> dict:
+    """Train and evaluate one cell in this process; returns its record (status ok or failed). With
+    ``media_dir``, a task that renders also gets a GIF of one evaluation episode there."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.monotonic()
     resolved = _resolve(cell)
@@ -211,6 +213,8 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -
         episodes = evaluator.run(policy, budget.eval_episodes)
         record.update(status="ok", metrics={m: _score(m, episodes) for m in task.metrics},
                       episodes=[vars(e) for e in episodes], curve=curve)
+        if media_dir is not None and task.renders:
+            record["media"] = _rollout(cell, evaluator, policy, Path(media_dir), send)
     except Exception:
         record.update(status="failed", error=traceback.format_exc(limit=20))
     finally:
@@ -219,12 +223,25 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None) -
     return record
 
 
+def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, send) -> dict:
+    """{"rollout": file name}, or {} and a warning: a picture that fails never fails its run."""
+    from .media import file_name
+
+    name = file_name(cell.key)
+    try:
+        evaluator.record_rollout(policy, media_dir / name)
+    except Exception as exc:  # no GL on this machine, a policy that cannot act on one observation, ...
+        send(("warning", f"{cell.key}: no rollout picture ({type(exc).__name__}: {exc})".splitlines()[0]))
+        return {}
+    return {"rollout": name}
+
+
 # -- many cells, one process each ------------------------------------------------------------
-def _worker(cell: Cell, conn) -> None:
+def _worker(cell: Cell, conn, media_dir: Path | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ[var] = "1"  # one core per cell; --workers sets the parallelism
-    conn.send(("done", run_cell(cell, conn.send)))
+    conn.send(("done", run_cell(cell, conn.send, media_dir)))
     conn.close()
 
 
@@ -256,8 +273,9 @@ def start_method() -> str:
 
 
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: int = 1,
-            timeout: float | None = None, reporter=None) -> Summary:
-    """Run ``cells`` in at most ``workers`` processes; ``record`` gets each result as it arrives."""
+            timeout: float | None = None, reporter=None, media_dir: Path | None = None) -> Summary:
+    """Run ``cells`` in at most ``workers`` processes; ``record`` gets each result as it arrives
+    (with ``media_dir``: rollout GIFs of the tasks that render go there)."""
     if workers < 1:
         raise BenchsuiteError(f"--workers must be at least 1 (got {workers})")
     provenance.environment()  # gather once here, so forked workers inherit it
@@ -280,7 +298,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
             while pending and len(running) < workers:
                 cell = pending.popleft()
                 parent_end, child_end = mp.Pipe(duplex=False)
-                process = mp.Process(target=_worker, args=(cell, child_end), name=cell.key, daemon=True)
+                process = mp.Process(target=_worker, args=(cell, child_end, media_dir), name=cell.key, daemon=True)
                 process.start()
                 child_end.close()
                 run = _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
@@ -305,6 +323,9 @@ def _poll(run: _Running, finish, reporter) -> None:
             kind, payload = run.conn.recv()
             if kind == "done":
                 return finish(run, payload)
+            if kind == "warning":
+                reporter.warning(run, payload)
+                continue
             run.steps = payload
             reporter.progress(run)
     except (EOFError, OSError):
@@ -324,6 +345,7 @@ def _poll(run: _Running, finish, reporter) -> None:
 class NullReporter:
     def started(self, run): ...
     def progress(self, run): ...
+    def warning(self, run, text): ...
     def finished(self, run, result): ...
     def refresh(self): ...
     def interrupted(self, recorded, left): ...

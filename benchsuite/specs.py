@@ -147,6 +147,7 @@ class TaskSpec:
     actions: Literal["continuous", "discrete"] | Mapping[str, str] = "continuous"
     interfaces: tuple[str, ...] = ("direct",)
     traces: tuple[str, ...] = ()
+    renders: bool = False  # its env takes render_mode="rgb_array", width, height: rollout GIFs (--render)
     privileged: Literal["observation", "env"] = "observation"  # what an oracle gets: the normalized context
     # appended to its observation, or (``env``) the evaluation envs themselves, to read the ground truth
     regimes: tuple[str, ...] = ("proprioceptive",)

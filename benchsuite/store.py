@@ -34,7 +34,9 @@ def default_path() -> Path:
 
 class Store:
     def __init__(self, path: str | os.PathLike | None = None):
+        """The SQLite file at ``path``; rollout pictures go to ``media_dir``, ``<stem>-media/`` beside it."""
         self.path = Path(path) if path else default_path()
+        self.media_dir = self.path.with_name(f"{self.path.stem}-media")
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self.conn = sqlite3.connect(self.path, timeout=30)

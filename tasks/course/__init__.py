@@ -89,6 +89,7 @@ def _spec(body: str, **card) -> TaskSpec:
         default_budget="cpu",
         metrics=("return", "success_rate", "obstacles_cleared", "cleared_fraction", "distance"),
         shown=("success_rate", "obstacles_cleared"),
+        renders=True,
         traces=("success", "cleared", "cleared_fraction", "distance"),
         regimes=("proprioceptive", "no-obstacle-obs"),
         observations={"no-obstacle-obs": {"obstacle_obs": False}},

@@ -42,6 +42,8 @@ from benchsuite.specs import load_object
 from .course import BODIES, LOW, STATIC, Body, Course, generate
 
 N_OBSTACLES = 11
+CAMERA = {"trackbodyid": 1, "distance": 6.0, "lookat": np.array([0.0, 0.0, 1.0]), "elevation": -10.0,
+          "azimuth": 90.0}  # follows the torso from the side, the obstacles ahead in view
 COLOURS = np.array([[0.85, 0.45, 0.2, 1.0], [0.25, 0.45, 0.85, 1.0]])  # by kind: LOW, HIGH
 
 
@@ -98,7 +100,7 @@ class ObstacleCourseEnv(gym.Env):
         self.obstacle_obs = obstacle_obs
         self.body = load_object(self.profile.env_class)(
             xml_file=_course_xml(self.profile), terminate_when_unhealthy=False, render_mode=render_mode,
-            **{**self.profile.kwargs, **body_kwargs})
+            **{"default_camera_config": CAMERA, **self.profile.kwargs, **body_kwargs})
         self.render_mode = render_mode
         self._goal_x, self._planar = self.layout.goal_x, self.profile.planar
         model = self.body.model

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# System packages beyond Python 3.11/pip/venv: EGL and Mesa's drivers, with which MuJoCo renders
+# rollout pictures headless (MUJOCO_GL=egl; OSMesa does not render on these machines). Idempotent;
+# installs through apt-get only what is missing (needs root, or run it with sudo).
+set -euo pipefail
+PACKAGES=(libegl1 libegl-mesa0 libgl1-mesa-dri libgles2)
+missing=()
+for p in "${PACKAGES[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+if ((${#missing[@]})); then
+  echo "installing ${missing[*]}"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
+fi
