@@ -168,14 +168,16 @@ def test_randomized_protocol_evaluates_on_held_out_courses_and_static_on_one():
 @pytest.mark.slow
 def test_ppo_sac_and_random_run_every_variant_and_regime_through_the_cli(tmp_path):
     store = tmp_path / "course.sqlite"
-    result = run_cli("evaluate", "--plugin", "ppo,sac,random", "--task", ",".join(TASKS), "--protocol", "randomized",
+    result = run_cli("evaluate", "--plugin", "ppo,sac,random", "--task", ",".join((*TASKS, "maze-course-v0")),
+                     "--protocol", "randomized",
                      "--budget", "smoke", "--regime", "proprioceptive,no-obstacle-obs", "--workers", "2",
                      "--store", str(store))
     assert result.returncode == 0, result.stderr
     runs = Store(store).runs()
-    assert len(runs) == 12 and {r["status"] for r in runs} == {"ok"}
+    assert len(runs) == 15 and {r["status"] for r in runs} == {"ok"}
     assert {(r["task"], r["algorithm"], r["regime"]) for r in runs} == {
-        (t, a, g) for t in TASKS for a in ("ppo", "sac", "random") for g in ("proprioceptive", "no-obstacle-obs")}
+        (t, a, g) for t in TASKS for a in ("ppo", "sac", "random") for g in ("proprioceptive", "no-obstacle-obs")} | {
+        ("maze-course-v0", a, "proprioceptive") for a in ("ppo", "sac", "random")}  # the maze has no obstacle regime
     for r in runs:
-        assert 0.0 <= r["metrics"]["success_rate"] <= 1.0 and r["metrics"]["obstacles_cleared"] >= 0
-        assert len(r["episodes"]) == 20  # one per held-out course
+        assert 0.0 <= r["metrics"]["success_rate"] <= 1.0 and len(r["episodes"]) == 20  # one per held-out course
+        assert r["task"] == "maze-course-v0" or r["metrics"]["obstacles_cleared"] >= 0

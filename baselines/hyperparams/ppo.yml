@@ -38,3 +38,11 @@ obstacle-course-humanoid: &obstacle-course
   normalize: true
   policy_kwargs: {net_arch: [256, 256]}
 obstacle-course-walker: *obstacle-course
+maze-course:  # ours (001 gives none for its future-work maze): 8 envs, short rollouts; an unrecorded check solved `static` by 60k steps
+  n_envs: 8
+  n_steps: 256
+  batch_size: 256
+  gamma: 0.99
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  policy_kwargs: {net_arch: [256, 256]}
