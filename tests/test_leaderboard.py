@@ -33,7 +33,7 @@ def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
     first = leaderboard.render(records)
     assert first == leaderboard.render(list(reversed(records)))
-    assert "| lqr | smoke | proprioceptive | 195.00 ± 4.58 | 3 | 2 | 0 | 199.2 ± 0.05 —" in first["README.md"]
+    assert "| 196.00 | 195.00 ± 4.58 | 3 | 1 | 2 | 0 | 199.2 ± 0.05 —" in first["README.md"]  # median, mean ± SD, ...
     assert first["leaderboard.csv"].splitlines()[0].startswith("task,protocol,regime,budget,algorithm")
 
 
@@ -194,6 +194,18 @@ def test_a_tasks_shown_metrics_sit_beside_the_primary_in_its_table():
     row = next(r for r in leaderboard.build_rows(records) if r.mean is not None)
     assert row.shown[0] == ("success_rate", 0.5, statistics.stdev([0.0, 1.0]))
     table = leaderboard.render_markdown(leaderboard.build_rows(records), len(records))
-    assert "| return ↑ (mean ± SD) | success_rate | obstacles_cleared | seeds |" in table
+    assert "| mean ± SD | success_rate | obstacles_cleared | seeds |" in table
     assert "| 0.50 ± 0.71 |" in table
     assert "success_rate=0.5000±0.7071" in leaderboard.render_csv(leaderboard.build_rows(records))
+
+
+def test_rows_carry_iqm_and_mean_with_bootstrap_intervals_and_the_median():
+    rows = leaderboard.build_rows(_records())
+    ours = next(r for r in rows if r.algorithm == "lqr" and r.budget == "smoke")
+    # With 3 seeds the IQM trims nothing (a quarter of 3 rounds down to 0): it is the mean.
+    assert ours.iqm.point == ours.mean_ci.point == pytest.approx(statistics.fmean([190, 196, 199]))
+    assert 190 <= ours.iqm.low < ours.iqm.point < ours.iqm.high <= 199 and ours.median == 196.0
+    table = leaderboard.render_markdown(rows, 3)
+    assert f"| lqr | smoke | proprioceptive | 195.00 [{ours.iqm.low:.2f}, {ours.iqm.high:.2f}] |" in table
+    single = leaderboard.build_rows(_records()[:1])
+    assert next(r for r in single if r.budget == "smoke").iqm is None  # one seed: no interval to show
