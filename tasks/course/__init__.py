@@ -3,8 +3,6 @@ simulation code."""
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec

@@ -39,7 +39,7 @@ from gymnasium.wrappers import TimeLimit
 
 from benchsuite.specs import load_object
 
-from .course import BODIES, LOW, STATIC, Body, Course, generate
+from .course import BODIES, STATIC, Body, Course, generate
 
 N_OBSTACLES = 11
 CAMERA = {"trackbodyid": 1, "distance": 6.0, "lookat": np.array([0.0, 0.0, 1.0]), "elevation": -10.0,

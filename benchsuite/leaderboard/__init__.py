@@ -1,0 +1,54 @@
+"""Render the leaderboard from recorded results only: `README.md`, `leaderboard.csv`, the
+records' JSON Schema, `schema.json`, and SVG plots under `plots/`, per (task, budget):
+
+- `<task>-<budget>-curves.svg`: learning curves, where some run recorded one;
+- `<task>-<budget>-distribution.svg`: the primary metric of every single evaluation episode, one box
+  per algorithm (seeds pooled), one panel per (protocol, interface);
+- `<task>-<budget>-traces.svg`: the per-step mean of each of the task's traces, a row per trace.
+
+The last two only for tasks that declare ``traces`` (their records carry per-step data; a task
+without traces keeps its leaderboard as it was).
+
+Generic over tasks: it reads each task's primary metric, the metric's direction, its traces and
+its published numbers from the registry, never a task by name. Same records in, same bytes out.
+"""
+
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+
+from ..results import schema
+from .markdown import render_markdown
+from .plots import PLOTS, _by_task_budget, curve_path, distributions, plot_path, step_means
+from .rows import Row, build_rows, generalization_pairs, load_records
+from .tables import render_csv
+
+__all__ = ["Row", "build_rows", "curve_path", "distributions", "generalization_pairs", "load_records", "plot_path",
+           "render", "render_csv", "render_markdown", "stale", "step_means", "write"]
+
+
+def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> dict[str, str]:
+    rows = build_rows(records)
+    plots = {plot_path(task_id, budget, kind): draw(task_id, budget, runs)
+             for (task_id, budget), runs in _by_task_budget(records).items()
+             for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}
+    files = {"README.md": render_markdown(rows, len(records), list(plots), sources),
+             "leaderboard.csv": render_csv(rows),
+             "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}
+    files.update(plots)
+    return files
+
+
+def write(files: dict[str, str], out: Path) -> None:
+    for name, text in files.items():
+        (out / name).parent.mkdir(parents=True, exist_ok=True)
+        (out / name).write_text(text)
+
+
+def stale(files: dict[str, str], out: Path) -> list[str]:
+    """The generated files whose committed copy under ``out`` differs (or is missing)."""
+    return [name for name, text in files.items()
+            if not (out / name).exists() or (out / name).read_text() != text]
