@@ -1,6 +1,8 @@
 """The leaderboard: statistics from records only, deterministic bytes, published numbers beside ours."""
 
 import copy
+import csv
+import io
 import statistics
 
 import pytest
@@ -24,16 +26,21 @@ def test_rows_have_mean_sd_seeds_and_the_published_number():
     ours = next(r for r in rows if r.algorithm == "lqr" and r.budget == "smoke")
     assert ours.seeds == 3 and ours.mean == statistics.fmean([190, 196, 199])
     assert ours.sd == statistics.stdev([190, 196, 199])
-    assert ours.published == "199.2 ± 0.05" and "Table II" in ours.source
-    not_run = [r for r in rows if r.mean is None]
-    assert {(r.protocol, r.algorithm) for r in not_run} >= {("noisy", "sac"), ("noisy", "pd-sac")}
+    assert not ours.published and ours.source == ""
+    published = {(r.protocol, r.algorithm): r for r in rows if r.published}  # the source's numbers: rows of their own
+    assert (published[("noisy", "lqr")].mean, published[("noisy", "lqr")].sd) == (199.2, 0.05)
+    assert "Table II" in published[("noisy", "lqr")].source and published[("noisy", "sac")].seeds == 3
+    assert {("noisy", "sac"), ("noisy", "pd-sac")} <= set(published)
+    noisy = [r for r in rows if r.protocol == "noisy"]
+    assert [r.published for r in noisy] == sorted(r.published for r in noisy)  # ours first, then the published
 
 
 def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
     first = leaderboard.render(records)
     assert first == leaderboard.render(list(reversed(records)))
-    assert "| 196.00 | 195.00 ± 4.58 | 3 | 1 | 2 | 0 | 199.2 ± 0.05 —" in first["README.md"]  # median, mean ± SD, ...
+    assert "| 196.00 | 195.00 ± 4.58 | 3 | 1 | 2 | 0 |  |" in first["README.md"]  # median, mean ± SD, ...
+    assert "| lqr | **published** | — |  | 199.20 |  | 199.20 ± 0.05 |" in first["README.md"]
     assert first["leaderboard.csv"].splitlines()[0].startswith("task,protocol,regime,budget,algorithm")
 
 
@@ -209,3 +216,24 @@ def test_rows_carry_iqm_and_mean_with_bootstrap_intervals_and_the_median():
     assert f"| lqr | smoke | proprioceptive | 195.00 [{ours.iqm.low:.2f}, {ours.iqm.high:.2f}] |" in table
     single = leaderboard.build_rows(_records()[:1])
     assert next(r for r in single if r.budget == "smoke").iqm is None  # one seed: no interval to show
+
+
+def test_hostile_plugin_text_is_escaped_in_markdown_and_csv():
+    hostile = "<script>alert(1)</script>x|y\n=cmd()"
+    records = _records()
+    for r in records:
+        r.update(algorithm=hostile, key=r["key"].replace("/lqr/", "/hostile/"))
+    files = leaderboard.render(records)
+    readme = files["README.md"]
+    assert "<script>" not in readme and "&lt;script&gt;alert(1)&lt;/script&gt;x\\|y =cmd()" in readme
+    line = next(x for x in readme.splitlines() if x.startswith("| &lt;script"))
+    header = next(x for x in readme.splitlines() if x.startswith("| algorithm | budget"))
+    assert line.replace("\\|", "").count("|") == header.count("|")  # still one cell: the table keeps its shape
+    rows = list(csv.reader(io.StringIO(files["leaderboard.csv"])))
+    cells = [row[4] for row in rows[1:] if "script" in row[4]]
+    assert cells and all(c == hostile for c in cells)  # the CSV keeps the text (quoted), it starts with "<"
+    evil = [r for r in records]
+    for r in evil:
+        r.update(algorithm="=HYPERLINK(1)", key=r["key"].replace("/hostile/", "/evil/"))
+    rows = list(csv.reader(io.StringIO(leaderboard.render(evil)["leaderboard.csv"])))
+    assert {row[4] for row in rows[1:] if "HYPERLINK" in row[4]} == {"'=HYPERLINK(1)"}

@@ -38,7 +38,7 @@ def test_the_leaderboard_shows_the_lowest_seeds_rollout_beside_its_row():
         r.update(seed=seed, key=base["key"][:-1] + str(seed), media={"rollout": f"seed{seed}.gif"})
         records.append(r)
     table = leaderboard.render_markdown(leaderboard.build_rows(records), 2)
-    assert "| published | rollout |" in table and "![random rollout](media/seed0.gif) |" in table
+    assert "| source | rollout |" in table and "![random rollout](media/seed0.gif) |" in table
     assert "rollout" not in leaderboard.render_markdown(leaderboard.build_rows([base]), 1)
 
 

@@ -24,7 +24,7 @@ from ..results import schema
 from .markdown import render_markdown
 from .plots import PLOTS, _by_task_budget, curve_path, distributions, plot_path, step_means
 from .rows import Row, build_rows, generalization_pairs, load_records
-from .tables import render_csv
+from .tables import json_schema, render_csv, render_json
 
 __all__ = ["Row", "build_rows", "curve_path", "distributions", "generalization_pairs", "load_records", "plot_path",
            "render", "render_csv", "render_markdown", "stale", "step_means", "write"]
@@ -36,7 +36,8 @@ def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> d
              for (task_id, budget), runs in _by_task_budget(records).items()
              for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}
     files = {"README.md": render_markdown(rows, len(records), list(plots), sources),
-             "leaderboard.csv": render_csv(rows),
+             "leaderboard.csv": render_csv(rows), "leaderboard.json": render_json(rows),
+             "leaderboard.schema.json": json_schema(),
              "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}
     files.update(plots)
     return files

@@ -22,10 +22,12 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
            "its evaluation episodes, then across seeds: the interquartile mean (IQM) and the mean, each with a "
            "stratified-bootstrap 95% interval (rliable's definitions; 2000 resamples, fixed seed; from 2 seeds "
            "on, and crude with 3), the median, and mean ± SD (sample SD) for comparison with papers. "
-           "*Published* quotes the source document; it is not our measurement.", ""]
+           "Rows marked **published** quote a source document (its number and the seeds it states); they are not "
+           "our measurement. Oracle rows (privileged information at evaluation) come after the rows they are "
+           "not comparable with.", ""]
     for task_id in dict.fromkeys(r.task for r in rows):
         task = _task(task_id)
-        out += [f"## {task_id}", "", (task.summary if task else ""), ""]
+        out += [f"## {cell(task_id)}", "", cell(task.summary) if task else "", ""]
         out += [f"![{_plot_alt(p)}]({p})" for p in plots if p.startswith(f"plots/{task_id}-")] + [""]
         for protocol in dict.fromkeys(r.protocol for r in rows if r.task == task_id):
             group = [r for r in rows if r.task == task_id and r.protocol == protocol]
@@ -33,12 +35,12 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
             arrow = "↑" if group[0].higher_is_better else "↓"
             by_interface = task is not None and len(task.interfaces) > 1 and not isinstance(task.actions, str)
             for interface in dict.fromkeys(r.interface for r in group) if by_interface else [None]:
-                title = f"### protocol `{protocol}`" + (f", `{interface}` actions" if interface else "")
-                shown = "".join(f" {m} |" for m in task.shown) if task else ""
+                title = f"### protocol `{cell(protocol)}`" + (f", `{cell(interface)}` actions" if interface else "")
+                shown = "".join(f" {cell(m)} |" for m in task.shown) if task else ""
                 rollouts = any(r.rollout for r in group)
                 out += [title, "",
-                        f"| algorithm | budget | regime | {metric} {arrow} IQM [95% CI] | mean [95% CI] | median | "
-                        f"mean ± SD |{shown} seeds | contexts | episodes/seed | train steps | published |"
+                        f"| algorithm | budget | regime | {cell(metric)} {arrow} IQM [95% CI] | mean [95% CI] | median | "
+                        f"mean ± SD |{shown} seeds | contexts | episodes/seed | train steps | source |"
                         + (" rollout |" if rollouts else ""),
                         "|---|---|---|---:|---:|---:|---:|" + "---:|" * len(task.shown if task else ())
                         + "---:|---:|---:|---:|---|" + ("---|" if rollouts else "")]
@@ -49,10 +51,12 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
 
 def _gap_table(task, rows: Sequence[Row]) -> list[str]:
     """Each algorithm's generalization gap: its in-distribution score minus its out-of-distribution one."""
-    by = {(r.protocol, r.algorithm, r.budget, r.regime, r.interface): r for r in rows if r.mean is not None}
+    by = {(r.protocol, r.algorithm, r.budget, r.regime, r.interface): r for r in rows
+          if r.mean is not None and not r.published}
     out = []
     for inside, outside in generalization_pairs(task):
-        lines = [f"| {algorithm} | {budget} | {regime} | {_num(r.mean)} | {_num(r_out.mean)} | {_num(r.mean - r_out.mean)} |"
+        lines = [f"| {cell(algorithm)} | {cell(budget)} | {cell(regime)} | {_num(r.mean)} | {_num(r_out.mean)} | "
+                 f"{_num(r.mean - r_out.mean)} |"
                  for (protocol, algorithm, budget, regime, interface), r in sorted(by.items())
                  if protocol == inside and (r_out := by.get((outside, algorithm, budget, regime, interface)))]
         if lines:
@@ -71,19 +75,26 @@ def _interval(interval: stats.Interval | None, mean: float | None) -> str:
 
 
 def _mean_pm_sd(mean: float | None, sd: float | None) -> str:
-    return "not run" if mean is None else _num(mean) + (f" ± {_num(sd)}" if sd is not None else "")
+    return "" if mean is None else _num(mean) + (f" ± {_num(sd)}" if sd is not None else "")
+
+
+def cell(text) -> str:
+    """Plugin-supplied text as one Markdown table cell: pipes escaped, no line breaks, no raw HTML."""
+    text = " ".join(str(text).split())
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace("|", "\\|")
 
 
 def _markdown_row(r: Row, rollouts: bool = False) -> str:
-    published = f"{r.published} — {r.source}" if r.published else ""
     regime = "privileged (oracle)" if r.regime == "privileged" else r.regime
     task = _task(r.task)
     values = dict((m, (mean, sd)) for m, mean, sd in r.shown)
     shown = "".join(f" {_mean_pm_sd(*values[m]) if m in values else ''} |" for m in (task.shown if task else ()))
-    return (f"| {r.algorithm} | {r.budget} | {regime} | {_interval(r.iqm, r.mean)} | {_interval(r.mean_ci, r.mean)} | "
-            f"{_num(r.median)} | {_mean_pm_sd(r.mean, r.sd)} |{shown} {r.seeds} | {r.contexts or ''} | "
-            f"{r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | {published} |"
-            + (f" {f'![{r.algorithm} rollout](media/{r.rollout})' if r.rollout else ''} |" if rollouts else ""))
+    budget = "**published**" if r.published else cell(r.budget)
+    rollout = f"![{cell(r.algorithm)} rollout](media/{r.rollout})" if r.rollout else ""
+    return (f"| {cell(r.algorithm)} | {budget} | {cell(regime)} | {_interval(r.iqm, None)} | "
+            f"{_interval(r.mean_ci, r.mean)} | {_num(r.median)} | {_mean_pm_sd(r.mean, r.sd)} |{shown} {r.seeds or ''} | "
+            f"{r.contexts or ''} | {r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | "
+            f"{cell(r.source)} |" + (f" {rollout} |" if rollouts else ""))
 
 
 def _plot_alt(path: str) -> str:

@@ -6,7 +6,7 @@ import math
 import statistics
 from collections import defaultdict
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import plugins, stats
@@ -29,14 +29,15 @@ class Row:
     sd: float | None
     episodes_per_seed: int | None
     train_steps: int | None
-    published: str  # "196.2 ± 3.0 (3 seeds)" or ""
-    source: str
+    published: bool = False  # a number a source document reports (its own row), not our measurement
+    source: str = ""  # of a published row: the document and its note
     shown: tuple[tuple[str, float, float | None], ...] = ()  # (metric, mean, sd) of the task's shown metrics
     rollout: str = ""  # the GIF of the lowest seed that has one, in the media folder beside the results
     iqm: stats.Interval | None = None  # across seeds, with its stratified-bootstrap 95% interval (2+ seeds)
     mean_ci: stats.Interval | None = None
     median: float | None = None  # of the seeds' scores
     contexts: int | None = None  # evaluation contexts per seed
+    provenance: dict[str, str] = field(default_factory=dict)  # what the runs were made with (distinct values)
 
 
 def load_records(results_dir: Path, extra: Iterable[dict] = ()) -> list[dict]:
@@ -57,44 +58,54 @@ def _task(task_id: str):
         return None
 
 
-def _published(task, protocol: str, algorithm: str, interface: str) -> tuple[str, str]:
-    for p in task.published if task else ():
-        if p.protocol == protocol and p.algorithm == algorithm and p.interface in ("", interface):
-            sd = f" ± {p.sd}" if p.sd is not None else ""  # str(): the source's digits (3.0, not 3)
-            seeds = f" ({p.seeds} seeds)" if p.seeds else ""
-            return f"{p.mean}{sd}{seeds}", p.source
-    return "", ""
-
-
 def build_rows(records: Sequence[dict]) -> list[Row]:
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for r in records:
         groups[(r["task"], r["protocol"], r["regime"], r["budget"], r["algorithm"], r["interface"])].append(r)
-    rows = []
-    for (task_id, protocol, regime, budget, algorithm, interface), runs in groups.items():
-        task = _task(task_id)
-        metric = task.primary_metric if task else "return"
-        scores = [r["metrics"][metric] for r in runs]
-        published, source = _published(task, protocol, algorithm, interface)
-        rows.append(Row(task_id, protocol, regime, budget, algorithm, interface, metric, _higher(metric), len(runs),
-                        *_mean_sd(scores), runs[0]["eval_episodes"] * runs[0]["n_eval_contexts"],
-                        runs[0]["train_steps"], published, source,
-                        tuple((m, *_mean_sd([r["metrics"][m] for r in runs])) for m in (task.shown if task else ())),
-                        next((r["media"]["rollout"] for r in sorted(runs, key=lambda r: r["seed"])
-                              if r.get("media", {}).get("rollout")), ""),
-                        *_intervals(scores), statistics.median(scores), runs[0]["n_eval_contexts"]))
-    for task_id in sorted({r.task for r in rows}):  # published numbers we have no runs for
-        task = _task(task_id)
-        ran = {(r.protocol, r.algorithm, r.interface) for r in rows if r.task == task_id}
-        for p in task.published if task else ():
-            interface = p.interface or (task.interfaces[0] if p.algorithm not in plugins.suite().algorithms.ids()
-                                        else plugins.get_algorithm(p.algorithm).default_interface(task))
-            if (p.protocol, p.algorithm, interface) not in ran:
-                published, source = _published(task, p.protocol, p.algorithm, interface)
-                rows.append(Row(task_id, p.protocol, "proprioceptive", "—", p.algorithm, interface,
-                                task.primary_metric, _higher(task.primary_metric), 0, None, None, None, None,
-                                published, source))
+    rows = [_row(sorted(runs, key=lambda r: r["seed"]), _task(runs[0]["task"])) for runs in groups.values()]
+    for task in filter(None, map(_task, sorted({r.task for r in rows}))):
+        rows += [_published_row(task, p) for p in task.published]
     return sorted(rows, key=_order)
+
+
+def _published_row(task, p) -> Row:
+    """A source document's number as its own row: the seeds it states, no intervals (we have no runs)."""
+    interface = p.interface or (plugins.get_algorithm(p.algorithm).default_interface(task)
+                                if p.algorithm in plugins.suite().algorithms.ids() else task.interfaces[0])
+    return Row(task.id, p.protocol, "—", "published", p.algorithm, interface, p.metric, _higher(p.metric),
+               p.seeds or 0, p.mean, p.sd, p.episodes, None, published=True,
+               source=p.source + (f" ({p.note})" if p.note else ""))
+
+
+def _row(runs: list[dict], task) -> Row:
+    """The row of one group's runs (sorted by seed)."""
+    first = runs[0]
+    metric = task.primary_metric if task else "return"
+    scores = [r["metrics"][metric] for r in runs]
+    iqm, mean_ci = _intervals(scores)
+    return Row(first["task"], first["protocol"], first["regime"], first["budget"], first["algorithm"],
+               first["interface"], metric, _higher(metric), len(runs), *_mean_sd(scores),
+               episodes_per_seed=first["eval_episodes"] * first["n_eval_contexts"], train_steps=first["train_steps"],
+               shown=tuple((m, *_mean_sd([r["metrics"][m] for r in runs])) for m in (task.shown if task else ())),
+               rollout=next((r["media"]["rollout"] for r in runs if r.get("media", {}).get("rollout")), ""),
+               iqm=iqm, mean_ci=mean_ci, median=statistics.median(scores), contexts=first["n_eval_contexts"],
+               provenance=_provenance(runs))
+
+
+def _provenance(runs: list[dict]) -> dict[str, str]:
+    """What the runs were made with: each field's distinct values (joined, sorted), mean wall time."""
+    def distinct(values) -> str:
+        return ", ".join(sorted({str(v) for v in values}))
+
+    p = [r["provenance"] for r in runs]
+    return {"suite": distinct(x["suite_version"] for x in p), "task plugin": distinct(x["task_plugin"] for x in p),
+            "algorithm plugin": distinct(x["algorithm_plugin"] for x in p),
+            "git sha": distinct((x["git_sha"] or "unknown")[:12] for x in p),
+            "train contexts": distinct(r["train_contexts_hash"] for r in runs),
+            "eval contexts": distinct(r["eval_contexts_hash"] for r in runs),
+            "hardware": distinct(", ".join(f"{k}={v}" for k, v in sorted(x["hardware"].items())) for x in p),
+            "wall time per seed": f"{statistics.fmean(x['wall_time_s'] for x in p):.0f} s",
+            "seeds": ", ".join(str(r["seed"]) for r in runs)}
 
 
 def _intervals(scores: Sequence[float]) -> tuple[stats.Interval | None, stats.Interval | None]:
@@ -119,7 +130,8 @@ def _order(row: Row):
     protocols = [p.name for p in task.protocols] if task else []
     rank = protocols.index(row.protocol) if row.protocol in protocols else len(protocols)
     score = -math.inf if row.mean is None else (row.mean if row.higher_is_better else -row.mean)
-    return (row.task, rank, row.protocol, row.budget, -score, row.algorithm)
+    oracle = row.regime == "privileged"  # oracles and published rows are never ranked among ours
+    return (row.task, rank, row.protocol, row.published, row.budget, oracle, -score, row.algorithm)
 
 
 def generalization_pairs(task) -> list[tuple[str, str]]:

@@ -1,30 +1,53 @@
-"""The leaderboard as data: CSV, a row per leaderboard row."""
+"""The leaderboard as data: `leaderboard.csv` and `leaderboard.json`, a row per leaderboard row with
+every statistic and its provenance; `leaderboard.schema.json` describes the JSON."""
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
+import json
 from collections.abc import Sequence
+
+from pydantic import TypeAdapter
 
 from .markdown import _num
 from .rows import Row
+
+FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
+def csv_text(text: str) -> str:
+    """A text cell a spreadsheet will not run: a leading =, +, -, @, tab or CR gets a quote (OWASP's advice)."""
+    return "'" + text if str(text).startswith(FORMULA_START) else str(text)
 
 
 def render_csv(rows: Sequence[Row]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["task", "protocol", "regime", "budget", "algorithm", "interface", "metric", "higher_is_better", "seeds",
-                     "mean", "sd", "episodes_per_seed", "train_steps", "published", "published_source", "shown",
+                     "mean", "sd", "episodes_per_seed", "train_steps", "published", "source", "shown",
                      "iqm", "iqm_low", "iqm_high", "mean_low", "mean_high", "median", "contexts"])
     for r in rows:
-        writer.writerow([r.task, r.protocol, r.regime, r.budget, r.algorithm, r.interface, r.metric, r.higher_is_better,
-                         r.seeds, _num(r.mean, ".4f"), _num(r.sd, ".4f"), r.episodes_per_seed or "",
-                         "" if r.train_steps is None else r.train_steps, r.published, r.source,
-                         "; ".join(f"{m}={_num(mean, '.4f')}" + (f"±{_num(sd, '.4f')}" if sd is not None else "")
-                                   for m, mean, sd in r.shown),
+        text = [csv_text(x) for x in (r.task, r.protocol, r.regime, r.budget, r.algorithm, r.interface, r.metric)]
+        writer.writerow([*text, r.higher_is_better, r.seeds, _num(r.mean, ".4f"), _num(r.sd, ".4f"),
+                         r.episodes_per_seed or "", "" if r.train_steps is None else r.train_steps, r.published,
+                         csv_text(r.source),
+                         csv_text("; ".join(f"{m}={_num(mean, '.4f')}" + (f"±{_num(sd, '.4f')}" if sd is not None else "")
+                                            for m, mean, sd in r.shown)),
                          *(_num(getattr(r.iqm, f, None), ".4f") for f in ("point", "low", "high")),
                          *(_num(getattr(r.mean_ci, f, None), ".4f") for f in ("low", "high")),
                          _num(r.median, ".4f"), r.contexts or ""])
     return buffer.getvalue()
 
 
+def row_dicts(rows: Sequence[Row]) -> list[dict]:
+    return [dataclasses.asdict(r) for r in rows]
+
+
+def render_json(rows: Sequence[Row]) -> str:
+    return json.dumps(row_dicts(rows), indent=1, sort_keys=True, allow_nan=False) + "\n"
+
+
+def json_schema() -> str:
+    return json.dumps(TypeAdapter(list[Row]).json_schema(), indent=2, sort_keys=True) + "\n"
