@@ -1,5 +1,5 @@
 # `make run`: set up .venv and run the main job on the embedded default store.
-# `make test`: the same set-up, then the whole test suite.
+# `make test`: the same set-up, then the whole test suite, then the check that leaderboard/ is current.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -28,6 +28,7 @@ run: setup
 
 test: setup
 	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
+	$(BIN)/benchsuite leaderboard --check
 
 # Speed ratios for one task, compared with the reference run saved under benchmarks/reference/<task>/.
 BENCH_ID := $(subst -,_,$(TASK))

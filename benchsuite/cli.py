@@ -181,12 +181,19 @@ def cmd_leaderboard(args) -> int:
 
     extra = Store(args.store).runs(status="ok") if args.store else []
     records = leaderboard.load_records(Path(args.results), extra)
+    if args.task:
+        wanted = _csv(args.task)
+        for task in wanted:
+            plugins.get_task(task)  # an unknown id fails with did-you-mean
+        records = [r for r in records if r["task"] in wanted]
     sources = f"`{args.results}`" + (f" and the store `{args.store}`" if args.store else "")
     files = leaderboard.render(records, sources)
     out_dir = Path(args.out)
     if args.check:
         differing = leaderboard.stale(files, out_dir)
         if differing:
+            for line in leaderboard.diff_summary(files, out_dir, differing):
+                err.print(escape(line), soft_wrap=True, highlight=False)
             err.print(f"stale leaderboard: {', '.join(differing)} in {out_dir} differ from what the "
                       f"{len(records)} recorded runs produce; run `benchsuite leaderboard` and commit")
             return 1
@@ -261,7 +268,8 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--results", default=str(RESULTS_DIR), help=f"recorded JSON lines (default {RESULTS_DIR})")
     c.add_argument("--store", help="also include this store's successful runs")
     c.add_argument("--out", default="leaderboard", help="output folder (default leaderboard)")
-    c.add_argument("--check", action="store_true", help="exit 1 if the files in --out are stale")
+    c.add_argument("--check", action="store_true", help="exit 1 if the files in --out are stale (with a diff summary)")
+    c.add_argument("--task", help="only these task(s), comma-separated (e.g. a page of one task into another --out)")
 
     c = command("new-plugin", cmd_new_plugin, "scaffold a third-party algorithm plugin package")
     c.add_argument("name", help="algorithm id, e.g. my-algo")

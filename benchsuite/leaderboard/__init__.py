@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..results import schema
+from .html import render_html
 from .markdown import render_markdown
 from .plots import PLOTS, _by_task_budget, curve_path, distributions, plot_path, step_means
 from .rows import Row, build_rows, generalization_pairs, load_records
@@ -36,6 +37,7 @@ def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> d
              for (task_id, budget), runs in _by_task_budget(records).items()
              for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}
     files = {"README.md": render_markdown(rows, len(records), list(plots), sources),
+             "index.html": render_html(rows, list(plots), len(records), sources),
              "leaderboard.csv": render_csv(rows), "leaderboard.json": render_json(rows),
              "leaderboard.schema.json": json_schema(),
              "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}
@@ -47,6 +49,20 @@ def write(files: dict[str, str], out: Path) -> None:
     for name, text in files.items():
         (out / name).parent.mkdir(parents=True, exist_ok=True)
         (out / name).write_text(text)
+
+
+def diff_summary(files: dict[str, str], out: Path, names: Sequence[str], lines: int = 12) -> list[str]:
+    """The first changed lines of each stale file, as a unified diff (committed -> regenerated)."""
+    import difflib
+
+    summary = []
+    for name in names:
+        committed = (out / name).read_text().splitlines() if (out / name).exists() else []
+        diff = list(difflib.unified_diff(committed, files[name].splitlines(), f"committed/{name}",
+                                         f"regenerated/{name}", n=0, lineterm=""))
+        summary += [line[:200] for line in diff[:lines]] + ([f"... ({len(diff) - lines} more diff lines)"]
+                                                             if len(diff) > lines else [])
+    return summary
 
 
 def stale(files: dict[str, str], out: Path) -> list[str]:
