@@ -144,6 +144,8 @@ class TaskSpec:
     context_space: ContextSpace = ContextSpace()
     metrics: tuple[str, ...] = ("return",)  # the first is the primary score
     shown: tuple[str, ...] = ()  # metrics the leaderboard's tables show beside the primary (success_rate)
+    threshold: float | None = None  # a primary-metric level whose first checkpoint the leaderboard reports
+    main_protocol: str | None = None  # the protocol the suite-level aggregate takes (default: the first)
     actions: Literal["continuous", "discrete"] | Mapping[str, str] = "continuous"
     interfaces: tuple[str, ...] = ("direct",)
     traces: tuple[str, ...] = ()

@@ -102,7 +102,7 @@ def normalize(score, low: float, high: float):
     metric direction, since (score - low) / (high - low) rises as the score moves from low to high."""
     if high == low:
         raise ValueError(f"normalizing needs two different references (both are {low})")
-    return (np.asarray(score, dtype=float) - low) / (high - low)
+    return (np.asarray(score, dtype=float) - low) / (high - low) + 0.0  # + 0.0: no "-0.00" for the low reference
 
 
 def area_under_curve(steps: Sequence[int], values: Sequence[float]) -> float:

@@ -39,7 +39,7 @@ def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
     first = leaderboard.render(records)
     assert first == leaderboard.render(list(reversed(records)))
-    assert "| 196.00 | 195.00 ± 4.58 | 3 | 1 | 2 | 0 |  |" in first["README.md"]  # median, mean ± SD, ...
+    assert "| 196.00 | 195.00 ± 4.58 |  |  | 3 | 1 | 2 | 0 |  |" in first["README.md"]  # median, mean ± SD, ...
     assert "| lqr | **published** | — |  | 199.20 |  | 199.20 ± 0.05 |" in first["README.md"]
     assert first["leaderboard.csv"].splitlines()[0].startswith("task,protocol,regime,budget,algorithm")
 
@@ -201,7 +201,7 @@ def test_a_tasks_shown_metrics_sit_beside_the_primary_in_its_table():
     row = next(r for r in leaderboard.build_rows(records) if r.mean is not None)
     assert row.shown[0] == ("success_rate", 0.5, statistics.stdev([0.0, 1.0]))
     table = leaderboard.render_markdown(leaderboard.build_rows(records), len(records))
-    assert "| mean ± SD | success_rate | obstacles_cleared | seeds |" in table
+    assert "| curve AUC | success_rate | obstacles_cleared | seeds |" in table
     assert "| 0.50 ± 0.71 |" in table
     assert "success_rate=0.5000±0.7071" in leaderboard.render_csv(leaderboard.build_rows(records))
 
@@ -237,3 +237,21 @@ def test_hostile_plugin_text_is_escaped_in_markdown_and_csv():
         r.update(algorithm="=HYPERLINK(1)", key=r["key"].replace("/hostile/", "/evil/"))
     rows = list(csv.reader(io.StringIO(leaderboard.render(evil)["leaderboard.csv"])))
     assert {row[4] for row in rows[1:] if "HYPERLINK" in row[4]} == {"'=HYPERLINK(1)"}
+
+
+def test_normalized_scores_run_from_the_low_to_the_high_reference_and_aggregate_across_tasks():
+    records = []
+    for algorithm, scores in (("random", [10.0, 12.0]), ("lqr", [110.0, 110.0]), ("sac", [60.0, 70.0])):
+        for seed, score in enumerate(scores):
+            r = copy.deepcopy(_records()[0]) if not records else copy.deepcopy(records[0])
+            r.update(seed=seed, algorithm=algorithm, key=f"noisy-cartpole-v0/noisy/{algorithm}/smoke/seed{seed}")
+            r["metrics"]["return"] = score
+            r["curve"] = [{"step": 0, "value": 11.0}, {"step": 10, "value": score}]
+            records.append(r)
+    rows = {r.algorithm: r for r in leaderboard.build_rows(records) if not r.published}
+    assert rows["sac"].references == (11.0, 110.0)  # random's and lqr's means on the same protocol
+    assert rows["sac"].normalized.point == pytest.approx((65.0 - 11.0) / 99.0)
+    assert rows["sac"].auc == pytest.approx((0.0 + (65.0 - 11.0) / 99.0) / 2)  # the curve from 0 to its final
+    (sac,) = [a for a in leaderboard.aggregate(list(rows.values())) if a.algorithm == "sac"]
+    assert sac.tasks == ("noisy-cartpole-v0 (smoke)",) and sac.iqm.low <= sac.iqm.point <= sac.iqm.high
+    assert "## Across tasks" in leaderboard.render(records)["README.md"]

@@ -24,10 +24,10 @@ from ..results import schema
 from .html import render_html
 from .markdown import render_markdown
 from .plots import PLOTS, _by_task_budget, curve_path, distributions, plot_path, step_means
-from .rows import Row, build_rows, generalization_pairs, load_records
+from .rows import Aggregate, Row, aggregate, build_rows, generalization_pairs, load_records
 from .tables import json_schema, render_csv, render_json
 
-__all__ = ["Row", "build_rows", "curve_path", "distributions", "generalization_pairs", "load_records", "plot_path",
+__all__ = ["Aggregate", "Row", "aggregate", "build_rows", "curve_path", "distributions", "generalization_pairs", "load_records", "plot_path",
            "render", "render_csv", "render_markdown", "stale", "step_means", "write"]
 
 

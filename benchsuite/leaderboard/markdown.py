@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from .. import stats
-from .rows import Row, _task, generalization_pairs
+from .rows import Aggregate, Row, _task, aggregate, generalization_pairs
 
 PLOT_ALT = {"curves": "learning curves", "distribution": "per-episode distribution of the primary metric",
             "traces": "per-step traces"}
@@ -24,7 +24,9 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
            "on, and crude with 3), the median, and mean ± SD (sample SD) for comparison with papers. "
            "Rows marked **published** quote a source document (its number and the seeds it states); they are not "
            "our measurement. Oracle rows (privileged information at evaluation) come after the rows they are "
-           "not comparable with.", ""]
+           "not comparable with. *normalized*: 0 at the task's low reference (random), 1 at its high one (an oracle "
+           "or the published best), IQM over seeds; *curve AUC*: the mean height of the normalized learning curve.",
+           ""] + _aggregate_table(aggregate(rows))
     for task_id in dict.fromkeys(r.task for r in rows):
         task = _task(task_id)
         out += [f"## {cell(task_id)}", "", cell(task.summary) if task else "", ""]
@@ -37,16 +39,32 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
             for interface in dict.fromkeys(r.interface for r in group) if by_interface else [None]:
                 title = f"### protocol `{cell(protocol)}`" + (f", `{cell(interface)}` actions" if interface else "")
                 shown = "".join(f" {cell(m)} |" for m in task.shown) if task else ""
+                threshold = f" steps to {task.threshold:g} |" if task and task.threshold is not None else ""
                 rollouts = any(r.rollout for r in group)
                 out += [title, "",
                         f"| algorithm | budget | regime | {cell(metric)} {arrow} IQM [95% CI] | mean [95% CI] | median | "
-                        f"mean ± SD |{shown} seeds | contexts | episodes/seed | train steps | source |"
-                        + (" rollout |" if rollouts else ""),
-                        "|---|---|---|---:|---:|---:|---:|" + "---:|" * len(task.shown if task else ())
+                        f"mean ± SD | normalized IQM [95% CI] | curve AUC |{threshold}{shown} seeds | contexts | "
+                        "episodes/seed | train steps | source |" + (" rollout |" if rollouts else ""),
+                        "|---|---|---|---:|---:|---:|---:|---:|---:|" + "---:|" * (len(task.shown if task else ())
+                                                                             + bool(threshold))
                         + "---:|---:|---:|---:|---|" + ("---|" if rollouts else "")]
                 out += [_markdown_row(r, rollouts) for r in group if interface in (None, r.interface)] + [""]
         out += _gap_table(task, [r for r in rows if r.task == task_id])
     return "\n".join(out)
+
+
+def _aggregate_table(aggregates: Sequence[Aggregate]) -> list[str]:
+    if not aggregates:
+        return []
+    lines = [f"| {cell(a.algorithm)} | {cell('privileged (oracle)' if a.regime == 'privileged' else a.regime)} | "
+             f"{len(a.tasks)} | {a.seeds} | {_interval(a.iqm, None)} | {_interval(a.mean, None)} | "
+             f"{cell(', '.join(a.tasks))} |" for a in aggregates]
+    return ["## Across tasks", "",
+            "Normalized scores pooled over the tasks an algorithm ran: each task's main protocol, at the largest "
+            "budget the algorithm ran there (tasks are the bootstrap's strata). Tasks differ in what an algorithm can run on, so compare "
+            "rows over the same tasks.", "",
+            "| algorithm | regime | tasks | seeds | normalized IQM [95% CI] | normalized mean [95% CI] | which |",
+            "|---|---|---:|---:|---:|---:|---|", *lines, ""]
 
 
 def _gap_table(task, rows: Sequence[Row]) -> list[str]:
@@ -91,8 +109,13 @@ def _markdown_row(r: Row, rollouts: bool = False) -> str:
     shown = "".join(f" {_mean_pm_sd(*values[m]) if m in values else ''} |" for m in (task.shown if task else ()))
     budget = "**published**" if r.published else cell(r.budget)
     rollout = f"![{cell(r.algorithm)} rollout](media/{r.rollout})" if r.rollout else ""
+    threshold = ""
+    if task and task.threshold is not None:
+        threshold = f" {r.steps_to_threshold} |" if r.steps_to_threshold is not None else (
+            " not reached |" if r.curve else " |")
     return (f"| {cell(r.algorithm)} | {budget} | {cell(regime)} | {_interval(r.iqm, None)} | "
-            f"{_interval(r.mean_ci, r.mean)} | {_num(r.median)} | {_mean_pm_sd(r.mean, r.sd)} |{shown} {r.seeds or ''} | "
+            f"{_interval(r.mean_ci, r.mean)} | {_num(r.median)} | {_mean_pm_sd(r.mean, r.sd)} | "
+            f"{_interval(r.normalized, None)} | {_num(r.auc)} |{threshold}{shown} {r.seeds or ''} | "
             f"{r.contexts or ''} | {r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | "
             f"{cell(r.source)} |" + (f" {rollout} |" if rollouts else ""))
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import statistics
 from collections import defaultdict
@@ -38,6 +39,13 @@ class Row:
     median: float | None = None  # of the seeds' scores
     contexts: int | None = None  # evaluation contexts per seed
     provenance: dict[str, str] = field(default_factory=dict)  # what the runs were made with (distinct values)
+    scores: tuple[float, ...] = ()  # each seed's score, by seed
+    curve: tuple[tuple[int, float], ...] = ()  # the learning curve's mean across seeds, (step, value)
+    # Against the task's references (low = 0, high = 1; see `normalize`):
+    references: tuple[float, float] | None = None
+    normalized: stats.Interval | None = None  # IQM of the seeds' normalized scores, with its interval
+    auc: float | None = None  # mean height of the normalized learning curve
+    steps_to_threshold: int | None = None  # first checkpoint at the task's threshold (None: not reached)
 
 
 def load_records(results_dir: Path, extra: Iterable[dict] = ()) -> list[dict]:
@@ -65,7 +73,43 @@ def build_rows(records: Sequence[dict]) -> list[Row]:
     rows = [_row(sorted(runs, key=lambda r: r["seed"]), _task(runs[0]["task"])) for runs in groups.values()]
     for task in filter(None, map(_task, sorted({r.task for r in rows}))):
         rows += [_published_row(task, p) for p in task.published]
-    return sorted(rows, key=_order)
+    return sorted(normalize(rows), key=_order)
+
+
+def _level(rows: Sequence[Row], like: Row, algorithm: str) -> float | None:
+    """``algorithm``'s score where ``like`` was measured (same task and protocol): our recorded mean,
+    through the same interface and at the same budget where recorded (the interface first); else the
+    best published number; else None."""
+    same = [r for r in rows if (r.task, r.protocol, r.algorithm) == (like.task, like.protocol, algorithm)
+            and r.metric == like.metric]
+    ours = sorted((r.interface != like.interface, r.budget != like.budget, r.interface, r.budget, r.mean)
+                  for r in same if not r.published)
+    if ours:
+        return ours[0][-1]
+    published = [r.mean for r in same if r.published]
+    return (max if like.higher_is_better else min)(published) if published else None
+
+
+def normalize(rows: Sequence[Row]) -> list[Row]:
+    """Our rows with scores normalized to the task's references: 0 at ``references["low"]`` (random),
+    1 at ``references["high"]`` (an oracle or the published best), each measured as `_level` says;
+    rows of a task without both references (or with equal ones) stay unnormalized."""
+    out = []
+    for r in rows:
+        task = _task(r.task)
+        refs = task.references if task else {}
+        levels = tuple(_level(rows, r, refs[k]) if k in refs else None for k in ("low", "high"))
+        if r.published or None in levels or levels[0] == levels[1]:
+            out.append(r)
+            continue
+        low, high = levels
+        normalized = sorted(float(stats.normalize(x, low, high)) for x in r.scores)
+        curve_steps, curve_values = zip(*r.curve) if r.curve else ((), ())
+        out.append(dataclasses.replace(
+            r, references=(low, high), normalized=stats.interval([normalized], stats.iqm) if len(normalized) > 1
+            else stats.Interval(normalized[0], normalized[0], normalized[0]),
+            auc=stats.area_under_curve(curve_steps, stats.normalize(curve_values, low, high)) if r.curve else None))
+    return out
 
 
 def _published_row(task, p) -> Row:
@@ -83,13 +127,25 @@ def _row(runs: list[dict], task) -> Row:
     metric = task.primary_metric if task else "return"
     scores = [r["metrics"][metric] for r in runs]
     iqm, mean_ci = _intervals(scores)
+    curve = _mean_curve(runs)
     return Row(first["task"], first["protocol"], first["regime"], first["budget"], first["algorithm"],
                first["interface"], metric, _higher(metric), len(runs), *_mean_sd(scores),
                episodes_per_seed=first["eval_episodes"] * first["n_eval_contexts"], train_steps=first["train_steps"],
                shown=tuple((m, *_mean_sd([r["metrics"][m] for r in runs])) for m in (task.shown if task else ())),
                rollout=next((r["media"]["rollout"] for r in runs if r.get("media", {}).get("rollout")), ""),
                iqm=iqm, mean_ci=mean_ci, median=statistics.median(scores), contexts=first["n_eval_contexts"],
-               provenance=_provenance(runs))
+               provenance=_provenance(runs), scores=tuple(scores), curve=curve,
+               steps_to_threshold=stats.steps_to_threshold(*zip(*curve), task.threshold, _higher(metric))
+               if curve and task and task.threshold is not None else None)
+
+
+def _mean_curve(runs: list[dict]) -> tuple[tuple[int, float], ...]:
+    """The seeds' learning curves averaged checkpoint by checkpoint (as far as every seed's goes)."""
+    curves = [r["curve"] for r in runs if r["curve"]]
+    if len(curves) < len(runs):
+        return ()
+    length = min(len(c) for c in curves)
+    return tuple((curves[0][i]["step"], statistics.fmean(c[i]["value"] for c in curves)) for i in range(length))
 
 
 def _provenance(runs: list[dict]) -> dict[str, str]:
@@ -132,6 +188,54 @@ def _order(row: Row):
     score = -math.inf if row.mean is None else (row.mean if row.higher_is_better else -row.mean)
     oracle = row.regime == "privileged"  # oracles and published rows are never ranked among ours
     return (row.task, rank, row.protocol, row.published, row.budget, oracle, -score, row.algorithm)
+
+
+@dataclass(frozen=True)
+class Aggregate:
+    """One algorithm (in one regime) across tasks: normalized scores pooled, tasks as strata."""
+
+    algorithm: str
+    regime: str
+    tasks: tuple[str, ...]
+    seeds: int
+    iqm: stats.Interval
+    mean: stats.Interval
+
+
+def main_rows(rows: Sequence[Row]) -> list[Row]:
+    """The normalized rows the suite-level score takes: per task and algorithm, the task's main protocol
+    (its ``main_protocol``, else its first), the algorithm's own interface, and the largest budget
+    (the task's last-declared) the algorithm has a row at."""
+    best: dict[tuple, tuple[int, Row]] = {}
+    for r in rows:
+        task = _task(r.task)
+        if r.normalized is None or task is None:
+            continue
+        algorithm = plugins.suite().algorithms.get(r.algorithm) if r.algorithm in plugins.suite().algorithms else None
+        own = algorithm.default_interface(task) if algorithm else task.interfaces[0]
+        if (r.protocol, r.interface) != (task.main_protocol or task.protocols[0].name, own):
+            continue
+        budgets = [b.name for b in task.budgets]
+        rank = budgets.index(r.budget) if r.budget in budgets else -1
+        key = (r.task, r.algorithm, r.regime)
+        if key not in best or rank > best[key][0]:
+            best[key] = (rank, r)
+    return [r for _, r in sorted(best.values(), key=lambda x: (x[1].task, x[1].algorithm, x[1].regime))]
+
+
+def aggregate(rows: Sequence[Row]) -> list[Aggregate]:
+    """Per (algorithm, regime): the IQM and mean of its normalized seed scores over every task it ran
+    (`main_rows`), with stratified-bootstrap intervals (rliable's suite-level aggregate), best first."""
+    groups: dict[tuple[str, str], list[Row]] = defaultdict(list)
+    for r in main_rows(rows):
+        groups[(r.algorithm, r.regime)].append(r)
+    out = []
+    for (algorithm, regime), of in groups.items():
+        strata = [sorted(float(stats.normalize(x, *r.references)) for x in r.scores) for r in of]
+        out.append(Aggregate(algorithm, regime, tuple(sorted(f"{r.task} ({r.budget})" for r in of)),
+                             sum(len(x) for x in strata),
+                             stats.interval(strata, stats.iqm), stats.interval(strata, stats.mean)))
+    return sorted(out, key=lambda a: (a.regime == "privileged", -a.iqm.point, a.algorithm))
 
 
 def generalization_pairs(task) -> list[tuple[str, str]]:

@@ -92,6 +92,7 @@ def _spec(body: str, **card) -> TaskSpec:
         regimes=("proprioceptive", "no-obstacle-obs"),
         observations={"no-obstacle-obs": {"obstacle_obs": False}},
         references={"low": "random"},
+        main_protocol="randomized",
         published=card.pop("published", ()),
         source="001_0ced9115f97385f7.txt",
         card=CARD.format(final_x=layout.final_x, goal_x=layout.goal_x, low=layout.low, high=layout.high,

@@ -71,6 +71,7 @@ SPEC = TaskSpec(
     metrics=("success_rate", "return"),
     traces=("success", "distance"),
     references={"low": "random"},
+    main_protocol="randomized",
     source="001_0ced9115f97385f7.txt",
     card=CARD,
 )
