@@ -73,6 +73,17 @@ def interval(groups: Sequence[Scores], aggregate: Callable = iqm, *, reps: int =
     return Interval(point, float(low), float(high))
 
 
+def difference(x: Scores, y: Scores, *, reps: int = REPS, seed: int = SEED, level: float = LEVEL) -> Interval:
+    """mean(x) - mean(y) of two independent samples (e.g. one algorithm's seeds on two protocols), with
+    a bootstrap percentile interval (each sample resampled on its own)."""
+    xs, ys = _strata([x, y])
+    rng = np.random.default_rng(seed)
+    stat = xs[rng.integers(0, xs.size, (reps, xs.size))].mean(axis=1) - ys[rng.integers(0, ys.size, (reps, ys.size))].mean(axis=1)
+    tail = (1 - level) / 2 * 100
+    low, high = np.percentile(stat, [tail, 100 - tail])
+    return Interval(float(xs.mean() - ys.mean()), float(low), float(high))
+
+
 def _improvement(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """P(X > Y) + P(X = Y) / 2 over the last axis of x and y (runs), batched over leading axes."""
     diff = x[..., :, None] - y[..., None, :]

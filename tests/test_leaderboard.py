@@ -182,10 +182,11 @@ def test_generalization_gap_is_the_in_distribution_score_minus_the_out_of_distri
     task = plugins.get_task("cheetah-v0")
     assert generalization_pairs(task) == [("train-to-train", "train-to-test")]
     rows = [Row("cheetah-v0", protocol, "proprioceptive", "cpu", "ppo", "direct", "return", True, 3, mean, 1.0, 10,
-                1000, "", "") for protocol, mean in (("train-to-train", 900.0), ("train-to-test", 650.5))]
+                1000, scores=(mean - 1, mean, mean + 1))
+            for protocol, mean in (("train-to-train", 900.0), ("train-to-test", 650.5))]
     text = render_markdown(rows, 6)
     assert "### generalization gap: `train-to-train` − `train-to-test`" in text
-    assert "| ppo | cpu | proprioceptive | 900.00 | 650.50 | 249.50 |" in text
+    assert "| ppo | cpu | proprioceptive | 900.00 | 650.50 | 249.50 [" in text
     assert "generalization gap" not in render_markdown(build_rows([]), 0)
 
 

@@ -58,3 +58,9 @@ def test_sample_efficiency_area_and_steps_to_threshold():
     assert stats.area_under_curve([0, 50, 100], [0.0, 1.0, 1.0]) == pytest.approx(0.75)
     assert stats.steps_to_threshold([10, 20, 30], [0.1, 0.6, 0.9], 0.5) == 20
     assert stats.steps_to_threshold([10, 20], [40.0, 38.0], 30.0, higher_is_better=False) is None  # not reached
+
+
+def test_difference_of_two_samples_has_a_bootstrap_interval():
+    gap = stats.difference([10.0, 12.0, 14.0], [1.0, 2.0, 3.0])
+    assert gap.point == pytest.approx(10.0) and gap.low < 10.0 < gap.high
+    assert stats.difference([5.0], [5.0]) == stats.Interval(0.0, 0.0, 0.0)

@@ -74,13 +74,15 @@ def _gap_table(task, rows: Sequence[Row]) -> list[str]:
     out = []
     for inside, outside in generalization_pairs(task):
         lines = [f"| {cell(algorithm)} | {cell(budget)} | {cell(regime)} | {_num(r.mean)} | {_num(r_out.mean)} | "
-                 f"{_num(r.mean - r_out.mean)} |"
+                 f"{_interval(stats.difference(sorted(r.scores), sorted(r_out.scores)), None)} |"
                  for (protocol, algorithm, budget, regime, interface), r in sorted(by.items())
                  if protocol == inside and (r_out := by.get((outside, algorithm, budget, regime, interface)))]
         if lines:
             out += [f"### generalization gap: `{inside}` − `{outside}`", "",
-                    "The in-distribution score minus the out-of-distribution one, same training contexts (seed means).",
-                    "", f"| algorithm | budget | regime | `{inside}` | `{outside}` | gap |", "|---|---|---|---:|---:|---:|",
+                    "The in-distribution score minus the out-of-distribution one, same training contexts (means over "
+                    "seeds), with a bootstrap 95% interval (each protocol's seeds resampled on their own).",
+                    "", f"| algorithm | budget | regime | `{inside}` | `{outside}` | gap [95% CI] |",
+                    "|---|---|---|---:|---:|---:|",
                     *lines, ""]
     return out
 
