@@ -123,7 +123,9 @@ def cmd_runs(args) -> int:
         out.print_json(json.dumps(record))
         return 0
     table = _table("key", "status", "metrics", "wall s", "started")
-    for r in store.runs(task=args.task, algorithm=args.algorithm, status=args.status):
+    runs = [r for r in store.runs(task=args.task, algorithm=args.algorithm, status=args.status)
+            if all(getattr(args, f) in (None, r[f]) for f in ("protocol", "budget", "regime", "interface"))]
+    for r in runs:
         metrics = "  ".join(f"{k}={v:.2f}" for k, v in r["metrics"].items())
         table.add_row(escape(r["key"]), r["status"], escape(metrics), f"{r['provenance']['wall_time_s']:.1f}",
                       r["provenance"]["started_at"])
@@ -204,6 +206,58 @@ def cmd_leaderboard(args) -> int:
     return 0
 
 
+def cmd_compare(args) -> int:
+    """Two algorithms' recorded seeds on one task x protocol x budget: intervals, difference, P(A > B)."""
+    from . import leaderboard, stats
+    from .store import Store
+
+    task = plugins.get_task(args.task)
+    protocol = task.protocol(args.protocol or task.main_protocol or task.protocols[0].name).name
+    extra = Store(args.store).runs(status="ok") if args.store else []
+    records = [r for r in leaderboard.load_records(Path(args.results), extra)
+               if r["task"] == task.id and r["protocol"] == protocol and (not args.budget or r["budget"] == args.budget)]
+    recorded = sorted({r["algorithm"] for r in records})
+    for name in (args.a, args.b):
+        if name not in recorded:
+            raise UnknownIdError("recorded algorithm", name, recorded, f"{task.id}/{protocol}")
+
+    def own(r: dict) -> bool:  # the algorithm's own interface and regime, unless --interface / --regime say
+        spec = plugins.get_algorithm(r["algorithm"]) if r["algorithm"] in plugins.suite().algorithms else None
+        interface = args.interface or (spec.default_interface(task) if spec else r["interface"])
+        return r["interface"] == interface and r["regime"] == (args.regime or (spec.regime if spec else r["regime"]))
+
+    records = [r for r in records if own(r)]
+    for name in (args.a, args.b):
+        if not any(r["algorithm"] == name for r in records):
+            raise BenchsuiteError(f"{name} has no recorded runs on {task.id}/{protocol} through that interface and "
+                                  "regime; pass --interface or --regime")
+    budgets = sorted({r["budget"] for r in records if r["algorithm"] == args.a} & {r["budget"] for r in records
+                                                                                   if r["algorithm"] == args.b})
+    if not budgets:
+        raise BenchsuiteError(f"{args.a} and {args.b} share no budget on {task.id}/{protocol}; pass --budget")
+    budget = args.budget or max(budgets, key=[b.name for b in task.budgets].index)
+    metric = plugins.suite().metrics.get(task.primary_metric)
+    sign = 1.0 if metric.higher_is_better else -1.0
+    scores = {name: sorted(r["metrics"][metric.id] for r in records if r["algorithm"] == name and r["budget"] == budget)
+              for name in (args.a, args.b)}
+    a, b = scores[args.a], scores[args.b]
+    table = _table("", "seeds", f"{metric.id} {'↑' if metric.higher_is_better else '↓'} mean [95% CI]", "IQM [95% CI]")
+    for name, values in scores.items():
+        mean, iqm = stats.interval([values], stats.mean), stats.interval([values], stats.iqm)
+        table.add_row(escape(name), str(len(values)), _fmt_interval(mean), _fmt_interval(iqm))
+    out.print(f"{task.id} · {protocol} · budget {budget}")
+    out.print(table)
+    better = stats.probability_of_improvement([[sign * x for x in a]], [[sign * x for x in b]])
+    out.print(f"difference of means {escape(args.a)} − {escape(args.b)}: {_fmt_interval(stats.difference(a, b))}")
+    out.print(f"P({escape(args.a)} better than {escape(args.b)}) = {_fmt_interval(better)}"
+              f"  (rliable's probability of improvement; {len(a)} x {len(b)} seeds)")
+    return 0
+
+
+def _fmt_interval(interval) -> str:
+    return f"{interval.point:.3f} [{interval.low:.3f}, {interval.high:.3f}]"
+
+
 def cmd_new_plugin(args) -> int:
     from .scaffold import new_plugin
 
@@ -254,6 +308,8 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--task")
     c.add_argument("--algorithm")
     c.add_argument("--status", choices=["ok", "failed", "timeout"])
+    for name in ("protocol", "budget", "regime", "interface"):
+        c.add_argument(f"--{name}")
     store_option(c)
 
     c = command("export", cmd_export, "write the store's successful runs to JSON lines, one file per task")
@@ -270,6 +326,18 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--out", default="leaderboard", help="output folder (default leaderboard)")
     c.add_argument("--check", action="store_true", help="exit 1 if the files in --out are stale (with a diff summary)")
     c.add_argument("--task", help="only these task(s), comma-separated (e.g. a page of one task into another --out)")
+
+    c = command("compare", cmd_compare, "compare two algorithms' recorded runs on a task: intervals, difference, "
+                                        "probability of improvement")
+    c.add_argument("a", help="algorithm id")
+    c.add_argument("b", help="algorithm id")
+    c.add_argument("--task", "-t", required=True)
+    c.add_argument("--protocol", help="default: the task's main protocol")
+    c.add_argument("--budget", "-b", help="default: the largest budget both have recorded")
+    c.add_argument("--interface", help="default: each algorithm's own")
+    c.add_argument("--regime", help="default: each algorithm's own (e.g. no-obstacle-obs for an ablation)")
+    c.add_argument("--results", default=str(RESULTS_DIR), help=f"recorded JSON lines (default {RESULTS_DIR})")
+    c.add_argument("--store", help="also include this store's successful runs")
 
     c = command("new-plugin", cmd_new_plugin, "scaffold a third-party algorithm plugin package")
     c.add_argument("name", help="algorithm id, e.g. my-algo")

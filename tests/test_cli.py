@@ -138,3 +138,20 @@ def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(store_path)
     _, stderr = sweep.communicate(timeout=60)
     assert sweep.returncode == 130 and "rerun the same command" in stderr
     assert len(Store(store_path).done_keys()) >= 2
+
+
+def test_compare_prints_intervals_the_difference_and_the_probability_of_improvement():
+    result = run_cli("compare", "model-based", "dqn", "--task", "drone-mapping-v0")
+    assert result.returncode == 0, result.stderr
+    assert "P(model-based better than dqn) = " in result.stdout and "difference of means" in result.stdout
+    typo = run_cli("compare", "model-based", "dqm", "--task", "drone-mapping-v0")
+    assert typo.returncode == 2 and "did you mean 'dqn'" in typo.stderr
+
+
+def test_runs_filters_by_protocol_and_budget(tmp_path):
+    store = str(tmp_path / "s.sqlite")
+    assert run_cli("evaluate", "--plugin", "lqr", "--task", "noisy-cartpole-v0", "--budget", "smoke",
+                   "--store", store).returncode == 0
+    listed = run_cli("runs", "--store", store, "--protocol", "noisy", "--budget", "smoke")
+    assert "noisy-cartpole-v0/noisy/lqr/smoke/seed0" in listed.stdout and "/noiseless/" not in listed.stdout
+    assert "/lqr/" not in run_cli("runs", "--store", store, "--budget", "paper").stdout
