@@ -139,8 +139,23 @@ def test_a_task_with_traces_gets_a_distribution_and_a_traces_plot_in_its_section
 
 def test_a_task_without_traces_gets_neither_plot():
     files = leaderboard.render(_records())  # noisy-cartpole-v0 declares no traces (and lqr records no curve)
-    assert [p for p in files if p.startswith("plots/")] == []
+    assert [p for p in files if p.startswith("plots/")] == ["plots/noisy-cartpole-v0-smoke-intervals.svg"]  # rows: 3 seeds
     assert "distribution" not in files["README.md"] and "traces" not in files["README.md"]
+
+
+def test_interval_improvement_and_profile_plots_come_from_the_rows():
+    records = _records()
+    for algorithm, offset in (("random", -150.0), ("sac", -20.0)):
+        for r in _records():
+            r.update(algorithm=algorithm, key=r["key"].replace("/lqr/", f"/{algorithm}/"))
+            r["metrics"]["return"] += offset
+            records.append(r)
+    files = leaderboard.render(records)
+    assert {"plots/noisy-cartpole-v0-smoke-intervals.svg", "plots/noisy-cartpole-v0-improvement.svg",
+            "plots/suite-profiles.svg"} <= set(files)
+    svg = files["plots/noisy-cartpole-v0-improvement.svg"]
+    assert "P(row better than column)" in svg and ">1.00<" in svg  # lqr beats random in every pair of seeds
+    assert "![performance profiles](plots/suite-profiles.svg)" in files["README.md"]
 
 
 def _toy_traced_task():

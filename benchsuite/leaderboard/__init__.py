@@ -23,7 +23,8 @@ from pathlib import Path
 from ..results import schema
 from .html import render_html
 from .markdown import render_markdown
-from .plots import PLOTS, _by_task_budget, curve_path, distributions, plot_path, step_means
+from .plots import (PLOTS, _by_task_budget, curve_path, distributions, improvement_plots, interval_plots, plot_path,
+                    profile_plot, step_means)
 from .rows import Aggregate, Row, aggregate, build_rows, generalization_pairs, load_records
 from .tables import json_schema, render_csv, render_json
 
@@ -36,6 +37,8 @@ def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> d
     plots = {plot_path(task_id, budget, kind): draw(task_id, budget, runs)
              for (task_id, budget), runs in _by_task_budget(records).items()
              for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}
+    plots |= interval_plots(rows) | improvement_plots(rows) | profile_plot(aggregate(rows), rows)
+    plots = dict(sorted(plots.items()))
     files = {"README.md": render_markdown(rows, len(records), list(plots), sources),
              "index.html": render_html(rows, list(plots), len(records), sources),
              "leaderboard.csv": render_csv(rows), "leaderboard.json": render_json(rows),

@@ -8,7 +8,8 @@ from .. import stats
 from .rows import Aggregate, Row, _task, aggregate, generalization_pairs
 
 PLOT_ALT = {"curves": "learning curves", "distribution": "per-episode distribution of the primary metric",
-            "traces": "per-step traces"}
+            "traces": "per-step traces", "intervals": "IQM with 95% intervals",
+            "improvement": "probability of improvement", "profiles": "performance profiles"}
 
 
 def _num(x: float | None, fmt: str = ".2f") -> str:
@@ -26,7 +27,7 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
            "our measurement. Oracle rows (privileged information at evaluation) come after the rows they are "
            "not comparable with. *normalized*: 0 at the task's low reference (random), 1 at its high one (an oracle "
            "or the published best), IQM over seeds; *curve AUC*: the mean height of the normalized learning curve.",
-           ""] + _aggregate_table(aggregate(rows))
+           ""] + _aggregate_table(aggregate(rows), [p for p in plots if p.startswith("plots/suite-")])
     for task_id in dict.fromkeys(r.task for r in rows):
         task = _task(task_id)
         out += [f"## {cell(task_id)}", "", cell(task.summary) if task else "", ""]
@@ -53,7 +54,7 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
     return "\n".join(out)
 
 
-def _aggregate_table(aggregates: Sequence[Aggregate]) -> list[str]:
+def _aggregate_table(aggregates: Sequence[Aggregate], plots: Sequence[str]) -> list[str]:
     if not aggregates:
         return []
     lines = [f"| {cell(a.algorithm)} | {cell('privileged (oracle)' if a.regime == 'privileged' else a.regime)} | "
@@ -63,6 +64,7 @@ def _aggregate_table(aggregates: Sequence[Aggregate]) -> list[str]:
             "Normalized scores pooled over the tasks an algorithm ran: each task's main protocol, at the largest "
             "budget the algorithm ran there (tasks are the bootstrap's strata). Tasks differ in what an algorithm can run on, so compare "
             "rows over the same tasks.", "",
+            *[f"![{_plot_alt(p)}]({p})" for p in plots], "",
             "| algorithm | regime | tasks | seeds | normalized IQM [95% CI] | normalized mean [95% CI] | which |",
             "|---|---|---:|---:|---:|---:|---|", *lines, ""]
 

@@ -8,8 +8,8 @@ import types
 from collections import defaultdict
 from collections.abc import Sequence
 
-from .. import plugins
-from .rows import _higher, _task
+from .. import plugins, stats
+from .rows import Aggregate, Row, _higher, _task, main_rows
 
 
 def plot_path(task_id: str, budget: str, kind: str) -> str:
@@ -47,7 +47,8 @@ def _svg(figure) -> str:
 
 
 def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
-    """Learning curves (mean ± SD across seeds), one panel per protocol, as deterministic SVG.
+    """Learning curves (the mean across seeds, its bootstrap 95% interval as a band), one panel per
+    protocol, as deterministic SVG.
 
     The task's references (e.g. random, LQR) appear as dashed lines at their final mean score, and
     frame the y axis when both are recorded.
@@ -62,10 +63,9 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
             length = min(len(c) for c in curves)
             steps = [p["step"] for p in curves[0][:length]]
             values = [[c[i]["value"] for c in curves] for i in range(length)]
-            mean = [statistics.fmean(v) for v in values]
-            sd = [statistics.stdev(v) if len(v) > 1 else 0.0 for v in values]
-            ax.plot(steps, mean, label=f"{algorithm} ({len(curves)} seeds)")
-            ax.fill_between(steps, [m - d for m, d in zip(mean, sd)], [m + d for m, d in zip(mean, sd)], alpha=0.2)
+            bands = [stats.interval([sorted(v)], stats.mean) for v in values]
+            ax.plot(steps, [b.point for b in bands], label=f"{algorithm} ({len(curves)} seeds)")
+            ax.fill_between(steps, [b.low for b in bands], [b.high for b in bands], alpha=0.2)
         levels = {}
         for role, algorithm in sorted((task.references if task else {}).items()):
             finals = [r["metrics"][task.primary_metric] for r in runs if r["algorithm"] == algorithm]
@@ -175,3 +175,82 @@ PLOTS = {"curves": (_has_curves, render_curves), "distribution": (_has_traces, r
          "traces": (_has_traces, render_traces)}  # kind -> (whether a (task, budget) gets it, how to draw it)
 
 
+
+
+# -- plots over rows: the statistics the tables show, as pictures ----------------------------------
+def interval_plots(rows: Sequence[Row]) -> dict[str, str]:
+    """Per (task, budget): each protocol's IQM and its 95% interval per algorithm (ours only; oracles
+    marked), the best on top in the metric's direction."""
+    groups: dict[tuple[str, str], list[Row]] = defaultdict(list)
+    for r in rows:
+        if not r.published and r.iqm is not None:
+            groups[(r.task, r.budget)].append(r)
+    out = {}
+    for (task_id, budget), of in sorted(groups.items()):
+        panels = list(dict.fromkeys((r.protocol, r.interface) for r in of))
+        height = max(len([r for r in of if (r.protocol, r.interface) == p]) for p in panels)
+        figure, axes = _figure(1, len(panels), 4.5, 0.9 + 0.35 * height, f"{task_id} · budget {budget}")
+        for ax, (protocol, interface) in zip(axes[0], panels):
+            panel = [r for r in of if (r.protocol, r.interface) == (protocol, interface)][::-1]
+            ys = range(len(panel))
+            ax.errorbar([r.iqm.point for r in panel], ys, xerr=[[r.iqm.point - r.iqm.low for r in panel],
+                                                               [r.iqm.high - r.iqm.point for r in panel]],
+                        fmt="o", capsize=3)
+            ax.set_yticks(ys, [r.algorithm + (" (oracle)" if r.regime == "privileged" else "")
+                               + (f" [{r.regime}]" if r.regime not in ("privileged", "proprioceptive") else "")
+                               for r in panel], fontsize="small")
+            arrow = "↑" if panel[0].higher_is_better else "↓"
+            ax.set(title=f"{protocol} · {interface}", xlabel=f"{panel[0].metric} {arrow}: IQM, 95% CI")
+        out[plot_path(task_id, budget, "intervals")] = _svg(figure)
+    return out
+
+
+def improvement_plots(rows: Sequence[Row]) -> dict[str, str]:
+    """Per task: the matrix P(row algorithm > column algorithm) on its main protocol (rliable's
+    probability of improvement over seeds; the rows the suite-level score takes, oracles left out)."""
+    by_task: dict[str, list[Row]] = defaultdict(list)
+    for r in main_rows(rows):
+        if r.regime != "privileged" and len(r.scores) > 1:
+            by_task[r.task].append(r)
+    out = {}
+    for task_id, of in sorted(by_task.items()):
+        if len(of) < 2:
+            continue
+        of = sorted(of, key=lambda r: -r.normalized.point)
+        sign = 1.0 if of[0].higher_is_better else -1.0
+        matrix = [[stats.probability_of_improvement([[sign * x for x in a.scores]], [[sign * x for x in b.scores]],
+                                                    reps=200).point for b in of] for a in of]
+        figure, axes = _figure(1, 1, 1.2 + 0.55 * len(of), 0.9 + 0.5 * len(of),
+                               f"{task_id} · {of[0].protocol}\nP(row better than column)")
+        ax = axes[0][0]
+        image = ax.imshow(matrix, vmin=0, vmax=1, cmap="RdBu")
+        names = [r.algorithm for r in of]
+        ax.set_xticks(range(len(of)), names, rotation=45, ha="right", fontsize="small")
+        ax.set_yticks(range(len(of)), names, fontsize="small")
+        for i, line in enumerate(matrix):
+            for j, p in enumerate(line):
+                ax.text(j, i, f"{p:.2f}", ha="center", va="center", fontsize="x-small")
+        figure.colorbar(image, ax=ax, shrink=0.8)
+        out[f"plots/{task_id}-improvement.svg"] = _svg(figure)
+    return out
+
+
+def profile_plot(aggregates: Sequence[Aggregate], rows: Sequence[Row]) -> dict[str, str]:
+    """rliable's performance profile: per algorithm, the fraction of its runs (normalized, pooled
+    over the tasks of the suite-level table) scoring above each threshold tau."""
+    if not aggregates:
+        return {}
+    runs = defaultdict(list)
+    for r in main_rows(rows):
+        runs[(r.algorithm, r.regime)] += [float(stats.normalize(x, *r.references)) for x in r.scores]
+    taus = [i / 50 for i in range(-25, 76)]  # -0.5 .. 1.5
+    figure, axes = _figure(1, 1, 8, 4, "performance profiles: normalized scores, all tasks")
+    ax = axes[0][0]
+    for a in aggregates:
+        scores = runs[(a.algorithm, a.regime)]
+        label = f"{a.algorithm}{' (oracle)' if a.regime == 'privileged' else ''} ({len(a.tasks)} tasks)"
+        ax.plot(taus, [sum(s > t for s in scores) / len(scores) for t in taus], label=label,
+                linestyle="--" if a.regime == "privileged" else "-")
+    ax.set(xlabel="normalized score τ", ylabel="fraction of runs with score > τ", ylim=(0, 1.02))
+    ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return {"plots/suite-profiles.svg": _svg(figure)}
