@@ -63,7 +63,7 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
             length = min(len(c) for c in curves)
             steps = [p["step"] for p in curves[0][:length]]
             values = [[c[i]["value"] for c in curves] for i in range(length)]
-            bands = [stats.interval([sorted(v)], stats.mean) for v in values]
+            bands = [stats.interval([sorted(v)], stats.mean, reps=500) for v in values]  # a picture: fewer resamples
             ax.plot(steps, [b.point for b in bands], label=f"{algorithm} ({len(curves)} seeds)")
             ax.fill_between(steps, [b.low for b in bands], [b.high for b in bands], alpha=0.2)
         levels = {}
