@@ -24,7 +24,7 @@ run: setup
 	$(BIN)/benchsuite evaluate --task $(TASK) --plugin random,lqr,lqg,sac,pd-sac --budget default \
 		--workers 2 --store $(RUN_STORE)
 	$(BIN)/benchsuite leaderboard --store $(RUN_STORE) --out $(RUN_OUT)
-	@echo "Leaderboard: $(RUN_OUT)/README.md (committed results plus this run)"
+	@echo "Leaderboard (committed results plus this run): open $(RUN_OUT)/index.html, or read $(RUN_OUT)/README.md"
 
 test: setup
 	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
