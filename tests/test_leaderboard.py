@@ -245,6 +245,8 @@ def test_hostile_plugin_text_is_escaped_in_markdown_and_csv():
     line = next(x for x in readme.splitlines() if x.startswith("| &lt;script"))
     header = next(x for x in readme.splitlines() if x.startswith("| algorithm | budget"))
     assert line.replace("\\|", "").count("|") == header.count("|")  # still one cell: the table keeps its shape
+    svgs = [text for name, text in files.items() if name.endswith(".svg")]
+    assert svgs and not any("<script" in text for text in svgs)  # names in plots are SVG text, escaped
     rows = list(csv.reader(io.StringIO(files["leaderboard.csv"])))
     cells = [row[4] for row in rows[1:] if "script" in row[4]]
     assert cells and all(c == hostile for c in cells)  # the CSV keeps the text (quoted), it starts with "<"

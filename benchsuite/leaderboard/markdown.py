@@ -39,7 +39,7 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
             by_interface = task is not None and len(task.interfaces) > 1 and not isinstance(task.actions, str)
             for interface in dict.fromkeys(r.interface for r in group) if by_interface else [None]:
                 title = f"### protocol `{cell(protocol)}`" + (f", `{cell(interface)}` actions" if interface else "")
-                shown = "".join(f" {cell(m)} |" for m in task.shown) if task else ""
+                shown = "".join(f" {cell(m)} {_arrow(m)} |" for m in task.shown) if task else ""
                 threshold = f" steps to {task.threshold:g} |" if task and task.threshold is not None else ""
                 rollouts = any(r.rollout for r in group)
                 out += [title, "",
@@ -52,6 +52,12 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
                 out += [_markdown_row(r, rollouts) for r in group if interface in (None, r.interface)] + [""]
         out += _gap_table(task, [r for r in rows if r.task == task_id])
     return "\n".join(out)
+
+
+def _arrow(metric: str) -> str:
+    from .rows import _higher
+
+    return "↑" if _higher(metric) else "↓"
 
 
 def _aggregate_table(aggregates: Sequence[Aggregate], plots: Sequence[str]) -> list[str]:

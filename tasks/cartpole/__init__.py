@@ -72,6 +72,7 @@ SPEC = TaskSpec(
     capabilities={"linear_model": "benchsuite_tasks.cartpole.env:linear_model",
                   "expert": "benchsuite_tasks.cartpole.env:expert"},
     references={"low": "random", "high": "lqr"},
+    threshold=195.0,  # steps to a return of 195 (003's learners end near 196 noiseless): ours
     main_protocol="noisy",  # the suite-level score's: 003 is about noisy observations
     published=tuple(
         Published(protocol, algorithm, mean, sd, seeds, SOURCE, episodes=10, note=note)

@@ -64,6 +64,7 @@ SPEC = TaskSpec(
     default_budget="cpu",
     regimes=("proprioceptive", "privileged", "privileged-training"),
     references={"low": "random", "high": "privileged-ppo"},
+    threshold=1000.0,  # the leaderboard's steps-to-threshold: 000's PPO baseline asymptote
     published=(
         Published("train-to-test", "ppo", 1000, None, None, SOURCE, note="asymptotic, 8M samples"),
         Published("train-to-test", "rma", 2000, None, None, SOURCE, note="RMA-like, state representation; 2.5M samples"),

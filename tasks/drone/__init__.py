@@ -78,6 +78,7 @@ SPEC = TaskSpec(
     capabilities={"expert": "benchsuite_tasks.drone.experts:perfect_action",
                   "pseudo_reward": "benchsuite_tasks.drone.env:pseudo_reward"},
     references={"low": "random", "high": "expert"},
+    threshold=33.0,  # steps to a final map error of 33 (between random's ~35.5 and the expert's ~29.1): ours
     published=(
         Published("held-out-maps", "model-based", 36.7, None, None, SOURCE, metric="final_map_error",
                   episodes=100, interface="discrete"),

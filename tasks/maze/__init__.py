@@ -71,6 +71,7 @@ SPEC = TaskSpec(
     metrics=("success_rate", "return"),
     traces=("success", "distance"),
     references={"low": "random"},
+    threshold=0.5,  # steps to a 50% success rate: ours
     main_protocol="randomized",
     source="001_0ced9115f97385f7.txt",
     card=CARD,
