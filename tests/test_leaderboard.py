@@ -39,7 +39,7 @@ def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
     first = leaderboard.render(records)
     assert first == leaderboard.render(list(reversed(records)))
-    assert "| 196.00 | 195.00 ± 4.58 |  |  | 3 | 1 | 2 | 0 |  |" in first["README.md"]  # median, mean ± SD, ...
+    assert "| 196.00 | 195.00 ± 4.58 |  |  |  | 3 | 1 | 2 | 0 |  |" in first["README.md"]  # median, mean ± SD, ...
     assert "| lqr | **published** | — |  | 199.20 |  | 199.20 ± 0.05 |" in first["README.md"]
     assert first["leaderboard.csv"].splitlines()[0].startswith("task,protocol,regime,budget,algorithm")
 
@@ -217,7 +217,7 @@ def test_a_tasks_shown_metrics_sit_beside_the_primary_in_its_table():
     row = next(r for r in leaderboard.build_rows(records) if r.mean is not None)
     assert row.shown[0] == ("success_rate", 0.5, statistics.stdev([0.0, 1.0]))
     table = leaderboard.render_markdown(leaderboard.build_rows(records), len(records))
-    assert "| curve AUC | success_rate | obstacles_cleared | seeds |" in table
+    assert "| curve AUC | success_rate ↑ | obstacles_cleared ↑ | seeds |" in table
     assert "| 0.50 ± 0.71 |" in table
     assert "success_rate=0.5000±0.7071" in leaderboard.render_csv(leaderboard.build_rows(records))
 

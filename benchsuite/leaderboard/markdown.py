@@ -121,8 +121,8 @@ def _markdown_row(r: Row, rollouts: bool = False) -> str:
     rollout = f"![{cell(r.algorithm)} rollout](media/{r.rollout})" if r.rollout else ""
     threshold = ""
     if task and task.threshold is not None:
-        threshold = f" {r.steps_to_threshold} |" if r.steps_to_threshold is not None else (
-            " not reached |" if r.curve else " |")
+        reached = r.steps_to_threshold if r.steps_to_threshold is not None else ("not reached" if r.curve else "")
+        threshold = f" {reached} |"
     return (f"| {cell(r.algorithm)} | {budget} | {cell(regime)} | {_interval(r.iqm, None)} | "
             f"{_interval(r.mean_ci, r.mean)} | {_num(r.median)} | {_mean_pm_sd(r.mean, r.sd)} | "
             f"{_interval(r.normalized, None)} | {_num(r.auc)} |{threshold}{shown} {r.seeds or ''} | "
