@@ -9,13 +9,15 @@ from __future__ import annotations
 import json
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
 
 from .errors import RecordError
 
 SCHEMA_VERSION = 1
+# A plain file name: a record can come from anyone's results file, and its media names are joined to folders.
+MediaName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9@+_-][A-Za-z0-9@+._-]*$", max_length=255)]
 
 
 class _Strict(BaseModel):
@@ -69,7 +71,7 @@ class RunResult(_Strict):
     episodes: list[EpisodeRecord] = []
     curve: list[CurvePoint] = []
     hyperparameters: dict[str, Any] = {}
-    media: dict[str, str] = {}  # e.g. {"rollout": file name of a GIF in the media folder beside the results}
+    media: dict[str, MediaName] = {}  # e.g. {"rollout": file name of a GIF in the media folder beside the results}
     error: str | None = None
     provenance: Provenance
 

@@ -52,3 +52,16 @@ def test_evaluate_render_then_export_puts_the_gif_beside_the_results(tmp_path):
     assert exported.returncode == 0, exported.stderr
     (record,) = read_jsonl(out / f"{CELL.task}.jsonl")
     assert (tmp_path / "board" / "media" / record["media"]["rollout"]).is_file()
+
+
+def test_a_record_cannot_name_a_media_file_outside_its_folder():
+    import pytest
+
+    from benchsuite.errors import RecordError
+    from benchsuite.results import validate
+
+    record = runner.run_cell(CELL)
+    for name in ("../../etc/passwd", "/abs.gif", "a/b.gif", ".hidden"):
+        with pytest.raises(RecordError, match="media"):
+            validate({**record, "media": {"rollout": name}})
+    assert validate({**record, "media": {"rollout": file_name(CELL.key)}})["media"]["rollout"] == file_name(CELL.key)
