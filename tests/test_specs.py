@@ -15,7 +15,9 @@ def test_unknown_task_suggests_the_closest_and_lists_all():
     with pytest.raises(UnknownIdError) as info:
         plugins.get_task("noisy-cartpol-v0")
     message = str(info.value)
-    assert "did you mean 'noisy-cartpole-v0'?" in message and "available: cheetah-v0, drone-mapping-multi-v0, drone-mapping-v0, noisy-cartpole-v0, noisy-cartpole-v1" in message
+    assert "did you mean 'noisy-cartpole-v0'?" in message
+    assert message.endswith("available: " + ", ".join(sorted(plugins.suite().tasks.ids())))
+    assert "cheetah-v0, drone-mapping-multi-v0" in message  # sorted, all of them
 
 
 def test_unknown_protocol_and_budget_are_did_you_mean_errors():
