@@ -267,8 +267,16 @@ def cmd_new_plugin(args) -> int:
 
 
 # -- parser -----------------------------------------------------------------------------------
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line, like every other error (argparse prints the usage first)."""
+
+    def error(self, message: str):
+        err.print(f"[red]error:[/] {escape(message)} (see `{self.prog} --help`)", soft_wrap=True, highlight=False)
+        raise SystemExit(2)
+
+
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="benchsuite", description="Benchmark RL agents that must adapt.")
+    p = _Parser(prog="benchsuite", description="Benchmark RL agents that must adapt.")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def command(name, func, help):

@@ -92,8 +92,13 @@ def dumps(record: dict) -> str:
 
 
 def read_jsonl(path: Path) -> list[dict]:
+    try:
+        text = Path(path).read_text()
+    except OSError as exc:
+        raise RecordError(f"cannot read results file {path}: {exc.strerror}; pass the path of a *.jsonl "
+                          "file (benchsuite export writes them)") from None
     records = []
-    for n, line in enumerate(Path(path).read_text().splitlines(), 1):
+    for n, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
         try:

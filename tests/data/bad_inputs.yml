@@ -1,0 +1,106 @@
+# Bad input, one case per entry: the command line (after `benchsuite`), a substring of the one-line error
+# it must print, and why. Every case must exit 2 and leave the store unchanged. {store} is a store that
+# holds one recorded run; {tmp} a fresh folder; {bad_json} / {bad_record} / {bad_yaml} files written by
+# the test. `docs/errors.md` is generated from this file (a test keeps it current).
+- args: [evaluate, --plugin, lqrr, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  error: "unknown algorithm 'lqrr': did you mean 'lqr'?"
+  why: an unknown algorithm id
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpol-v0, --budget, smoke, --store, "{store}"]
+  error: "did you mean 'noisy-cartpole-v0'?"
+  why: an unknown task id
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --protocol, nosy, --budget, smoke, --store, "{store}"]
+  error: "did you mean 'noisy'?"
+  why: an unknown protocol
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --protocol, "noisy,nosy", --budget, smoke, --store, "{store}"]
+  error: "did you mean 'noisy'?"
+  why: one bad protocol in a list
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smok, --store, "{store}"]
+  error: "did you mean 'smoke'?"
+  why: an unknown budget
+- args: [evaluate, --plugin, ppo, --task, obstacle-course-walker-v0, --regime, no-obstacle, --budget, smoke, --store, "{store}"]
+  error: "did you mean 'no-obstacle-obs'?"
+  why: an unknown observation regime
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --interface, dirct, --budget, smoke, --store, "{store}"]
+  error: "did you mean 'direct'?"
+  why: an unknown action interface
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --seeds, "0", --store, "{store}"]
+  error: "--seeds must be at least 1"
+  why: zero seeds
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --seeds, "-3", --store, "{store}"]
+  error: "--seeds must be at least 1"
+  why: negative seeds
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --seed, "-1", --store, "{store}"]
+  error: "--seed takes non-negative integers"
+  why: a negative seed
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --seed, one, --store, "{store}"]
+  error: "invalid int value: 'one'"
+  why: a seed that is not a number
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --workers, "0", --store, "{store}"]
+  error: "--workers must be at least 1"
+  why: zero workers
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --timeout, "0", --store, "{store}"]
+  error: "--timeout must be positive"
+  why: a zero timeout
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --timeout, "-5", --store, "{store}"]
+  error: "--timeout must be positive"
+  why: a negative timeout
+- args: [evaluate, --plugin, rma, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  error: "nothing to run: no compatible algorithm x task pair"
+  why: an algorithm incompatible with the task (the reason is printed above the error)
+- args: [evaluate, --task, noisy-cartpole-v0]
+  error: "the following arguments are required: --plugin/-p"
+  why: a missing required option
+- args: [evaluate, --plugin, lqr, --bogus]
+  error: "unrecognized arguments: --bogus"
+  why: an unknown option
+- args: [list, taskz]
+  error: "invalid choice: 'taskz'"
+  why: an unknown listing
+- args: [frobnicate]
+  error: "invalid choice: 'frobnicate'"
+  why: an unknown command
+- args: [show, noisy-cartpol-v0]
+  error: "did you mean 'noisy-cartpole-v0'?"
+  why: a card of an unknown task
+- args: [runs, show, no/such/key, --store, "{store}"]
+  error: "unknown run 'no/such/key'"
+  why: an unknown run key
+- args: [runs, show, --store, "{store}"]
+  error: "`benchsuite runs show` needs a KEY"
+  why: a missing run key
+- args: [runs, --status, done, --store, "{store}"]
+  error: "invalid choice: 'done'"
+  why: an unknown run status
+- args: [import, "{bad_json}", --store, "{store}"]
+  error: ":2: not JSON"
+  why: a results file with a line that is not JSON (named by file and line)
+- args: [import, "{bad_record}", --store, "{store}"]
+  error: ":1: invalid run record at"
+  why: a record that violates the schema (named by file, line and field)
+- args: [import, "{tmp}/missing.jsonl", --store, "{store}"]
+  error: "missing.jsonl: No such file or directory; pass the path of a *.jsonl file"
+  why: a results file that does not exist
+- args: [leaderboard, --results, "{tmp}/nowhere"]
+  error: "does not exist; pass --results DIR"
+  why: a results folder that does not exist
+- args: [leaderboard, --task, cheetah-v9, --out, "{tmp}/board"]
+  error: "did you mean 'cheetah-v0'?"
+  why: a leaderboard of an unknown task
+- args: [compare, model-based, dqm, --task, drone-mapping-v0]
+  error: "did you mean 'dqn'?"
+  why: comparing with an algorithm that has no recorded runs there
+- args: [compare, model-based, dqn, --task, drone-mapping-v0, --protocol, held-out]
+  error: "did you mean 'held-out-maps'?"
+  why: comparing on an unknown protocol
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --store, "/proc/benchsuite/runs.sqlite"]
+  error: "cannot open results store /proc/benchsuite/runs.sqlite"
+  why: a store that cannot be created
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --store, "{bad_yaml}"]
+  error: "cannot open results store"
+  why: a store path that is not an SQLite file
+- args: [new-plugin, "Bad Name", --dir, "{tmp}"]
+  error: "plugin name 'Bad Name': use lower-case letters"
+  why: a plugin name that is not a valid id
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --render, --workers, "-1", --store, "{store}"]
+  error: "--workers must be at least 1"
+  why: negative workers

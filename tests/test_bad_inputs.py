@@ -1,0 +1,63 @@
+"""The bad-input catalogue (`tests/data/bad_inputs.yml`): each case prints one error line naming the
+problem (with the fix or the candidates), exits 2, and leaves the store as it was. A new case is one
+entry in the data file; `docs/errors.md` lists them all."""
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from helpers import ROOT, run_cli
+
+from benchsuite import runner
+from benchsuite.store import Store
+
+CASES = yaml.safe_load((Path(__file__).parent / "data" / "bad_inputs.yml").read_text())
+DOC = ROOT / "docs" / "errors.md"
+
+
+def render_doc() -> str:
+    lines = ["# Bad input and what benchsuite says", "",
+             f"Generated from `tests/data/bad_inputs.yml` ({len(CASES)} cases; `tests/test_bad_inputs.py` runs "
+             "each and checks that it prints one error line, exits 2 and leaves the store unchanged).", "",
+             "| input | command | the error says |", "|---|---|---|"]
+    for case in CASES:
+        command = " ".join(a if " " not in a else f'"{a}"' for a in case["args"]).replace("|", "\\|")
+        lines.append(f"| {case['why']} | `benchsuite {command}` | {case['error'].replace('|', chr(92) + '|')} |")
+    return "\n".join(lines) + "\n"
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("bad")
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
+    Store(tmp / "store.sqlite").put(record)
+    (tmp / "bad.jsonl").write_text(json.dumps(record) + "\n{not json\n")
+    (tmp / "record.jsonl").write_text(json.dumps({**record, "seed": -1}) + "\n")
+    (tmp / "not-a-store.sqlite").write_text("seeds: [1, 2\n")
+    return {"store": str(tmp / "store.sqlite"), "tmp": str(tmp), "bad_json": str(tmp / "bad.jsonl"),
+            "bad_record": str(tmp / "record.jsonl"), "bad_yaml": str(tmp / "not-a-store.sqlite")}
+
+
+def _contents(path: str) -> list:
+    return [(r["key"], r["status"], r["metrics"]) for r in Store(path).runs()]
+
+
+def test_the_catalogue_has_at_least_30_cases_and_the_doc_is_current():
+    assert len(CASES) >= 30
+    assert DOC.read_text() == render_doc(), "regenerate: python tests/test_bad_inputs.py > docs/errors.md"
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c["why"] for c in CASES])
+def test_bad_input_gives_one_error_line_exit_2_and_an_unchanged_store(case, files):
+    before = _contents(files["store"])
+    result = run_cli(*[a.format(**files) for a in case["args"]], timeout=120)
+    errors = [line for line in result.stderr.splitlines() if line.startswith("error:")]
+    assert result.returncode == 2, (result.returncode, result.stderr[-2000:])
+    assert len(errors) == 1 and case["error"] in errors[0], result.stderr[-2000:]
+    assert "Traceback" not in result.stderr
+    assert _contents(files["store"]) == before
+
+
+if __name__ == "__main__":
+    print(render_doc(), end="")
