@@ -44,3 +44,7 @@ class StoreError(BenchsuiteError):
 
 class RecordError(BenchsuiteError):
     """A results record that violates the schema."""
+
+
+class PolicyError(BenchsuiteError):
+    """A policy that acted out of bounds of its contract: wrong shape, NaN or infinite actions."""

@@ -20,6 +20,7 @@ import numpy as np
 
 from .contexts import Context, episode_seed
 from .envs import evaluation_regime
+from .errors import PolicyError
 from .policies import Policy
 from .specs import Protocol, TaskSpec
 
@@ -44,8 +45,9 @@ def rollout(policy: Policy, envs: Sequence, seeds: Sequence[int],
     recorded = [{k: [] if k == "reward" else [float(info[k])] for k in traces} for _, info in started]
     policy.reset(n)
     returns, lengths, active = [0.0] * n, [0] * n, list(range(n))
+    shape = (n, *envs[0].action_space.shape)
     while active:
-        actions = policy.act(obs)
+        actions = _checked(policy.act(obs), shape, lengths[active[0]])
         still = []
         for i in active:
             obs[i], reward, terminated, truncated, info = envs[i].step(actions[i])
@@ -57,6 +59,18 @@ def rollout(policy: Policy, envs: Sequence, seeds: Sequence[int],
                 still.append(i)
         active = still
     return returns, lengths, recorded
+
+
+def _checked(actions, shape: tuple[int, ...], step: int) -> np.ndarray:
+    """The policy's batch of actions, or a PolicyError naming what is wrong with it (the cell fails
+    with that reason; a NaN never reaches an env or a record)."""
+    actions = np.asarray(actions)
+    if actions.shape != shape:
+        raise PolicyError(f"policy returned actions of shape {actions.shape} at step {step}; the suite expects "
+                          f"{shape} (one action per observation in the batch)")
+    if actions.dtype.kind in "fc" and not np.isfinite(actions).all():
+        raise PolicyError(f"policy returned non-finite actions (NaN or inf) at step {step}")
+    return actions
 
 
 class Evaluator:

@@ -3,9 +3,10 @@
 import os
 import time
 
+import numpy as np
 import pytest
 
-from benchsuite import runner
+from benchsuite import Policy, runner
 from benchsuite.store import Store
 from helpers import ConstantPolicy, add_algorithm
 
@@ -78,6 +79,21 @@ def test_a_policy_that_is_not_a_policy_is_a_clear_failure():
     add_algorithm("nopolicy", lambda ctx: 42, trains=False)
     record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "nopolicy", "smoke", 0))
     assert record["status"] == "failed" and "must return a benchsuite Policy" in record["error"]
+
+
+@pytest.mark.parametrize("act, reason", [
+    (lambda obs: np.full((len(obs), 1), np.nan), "non-finite actions (NaN or inf) at step 0"),
+    (lambda obs: np.zeros((len(obs), 3)), "actions of shape (2, 3) at step 0; the suite expects (2, 1)"),
+    (lambda obs: np.zeros(1), "actions of shape (1,)"),
+])
+def test_a_policy_with_nan_or_misshapen_actions_fails_its_cell_with_the_reason(act, reason):
+    class Broken(Policy):
+        def act(self, obs):
+            return act(obs)
+
+    add_algorithm("broken", lambda ctx: Broken(), trains=False)
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "broken", "smoke", 0))
+    assert record["status"] == "failed" and reason in record["error"] and "PolicyError" in record["error"]
 
 
 def test_plan_skips_recorded_cells_and_reports_incompatible_pairs():
