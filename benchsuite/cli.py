@@ -81,6 +81,8 @@ def cmd_evaluate(args) -> int:
         raise BenchsuiteError(f"--seed takes non-negative integers (got {min(args.seed)})")
     if args.timeout is not None and args.timeout <= 0:
         raise BenchsuiteError(f"--timeout must be positive seconds (got {args.timeout:g})")
+    if args.memory_limit is not None and args.memory_limit <= 0:
+        raise BenchsuiteError(f"--memory-limit must be positive MB (got {args.memory_limit:g})")
     if args.workers < 1:
         raise BenchsuiteError(f"--workers must be at least 1 (got {args.workers})")
     store = Store(args.store)
@@ -92,16 +94,17 @@ def cmd_evaluate(args) -> int:
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
-        err.print(f"{len(plan.recorded)} cell(s) already recorded in {store.path}: skipped")
+        err.print(f"{len(plan.recorded)} cell(s) already recorded in {store.location}: skipped")
     if not plan.cells and not plan.recorded:
         raise BenchsuiteError("nothing to run: no compatible algorithm x task pair (see the reasons above)")
     if not plan.cells:
         err.print("nothing to run")
         return 0
-    err.print(f"running {len(plan.cells)} cell(s) with {args.workers} worker(s); results -> {store.path}")
+    err.print(f"running {len(plan.cells)} cell(s) with {args.workers} worker(s); results -> {store.location}")
     reporter = RichReporter(len(plan.cells), err)
     try:
-        summary = runner.execute(plan.cells, store.put, workers=args.workers, timeout=args.timeout, reporter=reporter,
+        summary = runner.execute(plan.cells, store.put, workers=args.workers, timeout=args.timeout,
+                                 memory_mb=args.memory_limit, reporter=reporter,
                                  media_dir=store.media_dir if args.render else None)
     except KeyboardInterrupt:
         return 130
@@ -123,8 +126,8 @@ def cmd_runs(args) -> int:
         out.print_json(json.dumps(record))
         return 0
     table = _table("key", "status", "metrics", "wall s", "started")
-    runs = [r for r in store.runs(task=args.task, algorithm=args.algorithm, status=args.status)
-            if all(getattr(args, f) in (None, r[f]) for f in ("protocol", "budget", "regime", "interface"))]
+    runs = store.runs(**{f: getattr(args, f) for f in ("task", "algorithm", "status", "protocol", "budget", "regime",
+                                                        "interface")})
     for r in runs:
         metrics = "  ".join(f"{k}={v:.2f}" for k, v in r["metrics"].items())
         table.add_row(escape(r["key"]), r["status"], escape(metrics), f"{r['provenance']['wall_time_s']:.1f}",
@@ -171,9 +174,19 @@ def cmd_import(args) -> int:
     batches = [(path, read_jsonl(Path(path))) for path in args.files]  # validate every file before writing any
     store = Store(args.store)
     for path, records in batches:
-        for r in records:
-            store.put(r)
-        err.print(f"{len(records)} run(s) from {path} -> {store.path}")
+        written = sum(store.put(r) for r in records)
+        skipped = f" ({len(records) - written} already recorded ok: kept)" if written < len(records) else ""
+        err.print(f"{written} run(s) from {path} -> {store.location}{skipped}")
+    return 0
+
+
+def cmd_store(args) -> int:
+    from .store import Store
+
+    store = Store(args.store, check_schema=False)
+    old, new = store.upgrade()
+    err.print(f"{store.location}: schema revision {old or 'none'} -> {new}" if old != new
+              else f"{store.location} is already at schema revision {new}")
     return 0
 
 
@@ -285,8 +298,9 @@ def parser() -> argparse.ArgumentParser:
         return c
 
     def store_option(c):
-        c.add_argument("--store", help="results database (SQLite file; default .benchsuite/results.sqlite "
-                                        "or $BENCHSUITE_STORE)")
+        c.add_argument("--store", help="results database: an SQLite file path or sqlite:///PATH, or a shared "
+                                        "postgresql://USER@HOST/DB (default .benchsuite/results.sqlite or "
+                                        "$BENCHSUITE_STORE)")
 
     c = command("list", cmd_list, "list registered tasks, algorithms and metrics")
     c.add_argument("kind", nargs="?", default="all", choices=["all", "tasks", "algorithms", "metrics"])
@@ -306,6 +320,8 @@ def parser() -> argparse.ArgumentParser:
                                     "no-obstacle-obs (default: each algorithm's own)")
     c.add_argument("--workers", "-w", type=int, default=1, help="cells run in parallel, one process each")
     c.add_argument("--timeout", type=float, help="seconds per cell before it is killed (default: the budget's)")
+    c.add_argument("--memory-limit", type=float, metavar="MB", help="address-space limit per cell; a cell beyond it "
+                                                                   "fails with that reason (default: the budget's, else none)")
     c.add_argument("--render", action="store_true", help="also save a GIF of one evaluation episode per run, for "
                                                          "tasks that render (into media/ beside the store)")
     store_option(c)
@@ -326,6 +342,10 @@ def parser() -> argparse.ArgumentParser:
     store_option(c)
     c = command("import", cmd_import, "validate JSON-lines results and add them to the store")
     c.add_argument("files", nargs="+")
+    store_option(c)
+
+    c = command("store", cmd_store, "upgrade a results database to this benchsuite's schema (Alembic migrations)")
+    c.add_argument("action", choices=["upgrade"])
     store_option(c)
 
     c = command("leaderboard", cmd_leaderboard, "render the leaderboard from recorded results")
@@ -364,6 +384,12 @@ def main(argv: list[str] | None = None) -> int:
         return args.func(args)
     except BenchsuiteError as exc:
         err.print(f"[red]error:[/] {escape(str(exc))}", soft_wrap=True)  # one line, however long
+        return 2
+    except OSError as exc:  # a folder we were told to write into that cannot be written
+        if exc.filename is None:
+            raise
+        err.print(f"[red]error:[/] cannot write {escape(str(exc.filename))}: {escape(exc.strerror or str(exc))}; "
+                  "choose a writable --out", soft_wrap=True)
         return 2
 
 

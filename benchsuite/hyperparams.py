@@ -1,15 +1,20 @@
-"""Hyper-parameters per algorithm x task, from YAML keyed by task family or id, with a ``default``."""
+"""Hyper-parameters per algorithm x task, from YAML keyed by task family or id, with a ``default``;
+names checked against what the algorithm accepts before any cell runs."""
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Mapping
 from importlib import resources
 from typing import Any
 
 import yaml
 
-from .errors import BenchsuiteError
-from .specs import AlgorithmSpec
+from .errors import BenchsuiteError, UnknownIdError
+from .specs import AlgorithmSpec, load_object
+
+SUITE_KEYS = {"n_envs", "normalize"}  # TrainContext.train_sb3's own; the rest are the algorithm's keyword arguments
+SUITE_OWNED = {"self", "policy", "env", "seed", "device", "verbose"}  # the suite passes these itself
 
 
 def _read(source: str) -> Any:
@@ -36,3 +41,20 @@ def hyperparameters(algorithm: AlgorithmSpec, task_id: str) -> dict[str, Any]:
     table = _table(algorithm.hyperparameters)
     family = task_id.rsplit("-v", 1)[0]
     return {**table.get("default", {}), **table.get(family, {}), **table.get(task_id, {}), **algorithm.overrides}
+
+
+def accepted(algorithm: AlgorithmSpec) -> set[str] | None:
+    """The hyper-parameter names ``algorithm`` takes (None: it does not say): its ``accepts`` list, or
+    the keyword arguments of the class it names ("stable_baselines3:SAC") plus the suite's own."""
+    if algorithm.accepts is None or not isinstance(algorithm.accepts, str):
+        return None if algorithm.accepts is None else set(algorithm.accepts)
+    parameters = inspect.signature(load_object(algorithm.accepts)).parameters
+    return {name for name in parameters if not name.startswith("_")} - SUITE_OWNED | SUITE_KEYS
+
+
+def check(algorithm: AlgorithmSpec, task_id: str) -> None:
+    """Raise on a broken hyper-parameter file, or a name the algorithm does not take (a typo)."""
+    given, names = hyperparameters(algorithm, task_id), accepted(algorithm)
+    for key in given if names is not None else ():
+        if key not in names:
+            raise UnknownIdError("hyper-parameter", key, names, f"{algorithm.id} on {task_id}")

@@ -21,7 +21,7 @@ from typing import Any
 import pluggy
 
 from . import hookspecs
-from .errors import BenchsuiteError
+from .errors import BenchsuiteError, UnknownIdError
 from .registry import Registry
 from .specs import AlgorithmSpec, MetricSpec, TaskSpec
 
@@ -109,8 +109,8 @@ def _check_hook_names(pm: pluggy.PluginManager, plugin: Any) -> None:
 
 
 def _describe(exc: Exception) -> str:
-    if isinstance(exc, pluggy.PluginValidationError):
-        return f"hook with a wrong signature: {exc}"
+    if isinstance(exc, pluggy.PluginValidationError):  # pluggy's message spans lines: the problem is its last
+        return f"hook with a wrong signature: {str(exc).strip().splitlines()[-1]}"
     return f"{type(exc).__name__}: {exc}" if not isinstance(exc, BenchsuiteError) else str(exc)
 
 
@@ -126,7 +126,8 @@ def load() -> Suite:
     suite = Suite()
     suite.add_plugin(metrics, "benchsuite.metrics", "benchsuite", _version("benchsuite"))
     pinned = _pinned()
-    for ep in sorted(entry_points(group=GROUP), key=lambda e: e.name):
+    # benchsuite's own plugins first: a third party that claims one of their ids is the one disabled
+    for ep in sorted(entry_points(group=GROUP), key=lambda e: (getattr(e.dist, "name", "") != "benchsuite", e.name)):
         dist = ep.dist.name if ep.dist else ep.name
         version = ep.dist.version if ep.dist else ""
         if pinned is not None and ep.name not in pinned and dist not in pinned:
@@ -169,12 +170,23 @@ def reset() -> None:
     _suite = None
 
 
+def _get(registry, item_id: str):
+    """An id from ``registry``; an unknown one's error also names the plugins disabled (where it may be)."""
+    try:
+        return registry.get(item_id)
+    except UnknownIdError as exc:
+        disabled = [name for name, info in suite().plugins.items() if info.error]
+        if disabled:
+            exc.args = (f"{exc.args[0]}; disabled plugin(s), see the warnings above: {', '.join(disabled)}",)
+        raise
+
+
 def get_task(task_id: str) -> TaskSpec:
-    return suite().tasks.get(task_id)
+    return _get(suite().tasks, task_id)
 
 
 def get_algorithm(algorithm_id: str) -> AlgorithmSpec:
-    return suite().algorithms.get(algorithm_id)
+    return _get(suite().algorithms, algorithm_id)
 
 
 def plugin_version(kind: str, item_id: str) -> tuple[str, str]:

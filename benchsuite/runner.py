@@ -5,7 +5,10 @@ observation regime when they are not the algorithm's own. Its worker trains the 
 `TrainContext`, then the suite evaluates the returned policy on the protocol's held-out contexts
 and sends back one `RunResult` record. The parent is the only writer of the store: it records
 each result as it arrives, so an interrupted sweep resumes with exactly the missing cells. A
-worker that raises, dies or outlives the cell timeout fails only its own cell.
+worker that raises, dies, outlives the cell timeout, exceeds the cell memory limit (``RLIMIT_AS``)
+or writes more than a cap to stdout/stderr fails only its own cell. A worker's file descriptors 1
+and 2 go to a pipe the parent reads: nothing reaches the sweep's terminal, and a failed cell's
+record keeps the tail of its output in its error.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ import copy
 import multiprocessing
 import os
 import random
+import re
 import signal
 import sys
 import time
@@ -27,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import plugins, provenance
+from . import hyperparams, plugins, provenance
 from .contexts import ContextSets, context_sets
 from .errors import BenchsuiteError, UnknownIdError
 from .evaluation import Evaluator
@@ -38,6 +42,10 @@ from .training import TrainContext
 
 START_METHOD_VARIABLE = "BENCHSUITE_START_METHOD"
 PROGRESS_INTERVAL = 0.25  # seconds between a worker's progress messages
+OUTPUT_LIMIT_MB = 10.0  # what one cell may write to stdout/stderr before it is killed
+OUTPUT_TAIL = 4096  # bytes of a failed cell's output its record keeps
+OUT_OF_MEMORY = re.compile(  # how Python, C++, torch, MuJoCo, ... report an allocation that failed
+    r"MemoryError|bad_alloc|allocate memory|not enough memory|out of memory|can't start new thread", re.IGNORECASE)
 
 
 @dataclass(frozen=True, order=True)
@@ -93,7 +101,7 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
                     if reason := spec.compatible(task, interface, regime):
                         result.incompatible.append((spec.id, task.id, reason))
                         continue
-                    hyperparameters(spec, task.id)  # a broken hyper-parameter file fails here, not in every cell
+                    hyperparams.check(spec, task.id)  # a broken hyper-parameter file fails here, not in every cell
                     explicit = "" if interface in (None, spec.default_interface(task)) else interface
                     own = "" if regime in (None, spec.regime) else regime
                     for protocol in chosen_protocols:
@@ -207,7 +215,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
                        checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)))
     try:
         _seed_everything(cell.seed)
-        policy = load_object(algorithm.train)(ctx)
+        policy = _train_function(algorithm)(ctx)
         if not callable(getattr(policy, "act", None)):
             raise TypeError(f"{algorithm.id}.train returned {type(policy).__name__}; it must return a benchsuite Policy")
         episodes = evaluator.run(policy, budget.eval_episodes)
@@ -221,6 +229,14 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
         evaluator.close()
     record["provenance"] = _provenance(cell, started_at, time.monotonic() - t0)
     return record
+
+
+def _train_function(algorithm: AlgorithmSpec) -> Callable:
+    try:
+        return load_object(algorithm.train)
+    except Exception as exc:  # the plugin's module crashed at import: say so in the error's last line
+        raise ImportError(f"algorithm {algorithm.id!r}: importing its train function {algorithm.train!r} failed: "
+                          f"{type(exc).__name__}: {exc}") from exc
 
 
 def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, send) -> dict:
@@ -237,12 +253,49 @@ def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, 
 
 
 # -- many cells, one process each ------------------------------------------------------------
-def _worker(cell: Cell, conn, media_dir: Path | None = None) -> None:
+def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ[var] = "1"  # one core per cell; --workers sets the parallelism
-    conn.send(("done", run_cell(cell, conn.send, media_dir)))
+    if "torch" in sys.modules:  # imported before the fork (the plan checks SB3's keyword arguments): too late for
+        sys.modules["torch"].set_num_threads(1)  # OMP_NUM_THREADS, so tell torch itself
+    for fd, name in ((1, "stdout"), (2, "stderr")):  # at the OS level: C extensions write there too
+        os.dup2(output.fileno(), fd)
+        setattr(sys, name, open(fd, "w", buffering=1, errors="backslashreplace", closefd=False))  # whatever the
+        # parent's sys.stdout was (a notebook's, pytest's), print goes to the pipe; line by line, for the tail
+    output.close()
+    _limit_memory(memory_mb)
+    started_at, t0 = datetime.now(timezone.utc).isoformat(timespec="seconds"), time.monotonic()
+    try:
+        result = run_cell(cell, conn.send, media_dir)
+    except MemoryError:  # out of memory again while recording the first failure
+        result = _failure(cell, "failed", "MemoryError", started_at, time.monotonic() - t0)
+    if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(_last_line(result["error"])):
+        result["error"] += "\n" + _memory_reason(memory_mb)
+    conn.send(("done", result))
     conn.close()
+
+
+def _limit_memory(memory_mb: float | None) -> None:
+    """Cap this process's address space: an allocation beyond it fails (MemoryError) instead of
+    starving the machine. Virtual, not resident, memory: torch and MuJoCo reserve more than they use."""
+    if memory_mb is None:
+        return
+    import resource
+
+    limit = int(memory_mb * 2**20)
+    _, hard = resource.getrlimit(resource.RLIMIT_AS)
+    if hard != resource.RLIM_INFINITY:
+        limit = min(limit, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+
+def _memory_reason(memory_mb: float) -> str:
+    return f"cell exceeded its memory limit of {memory_mb:g} MB"
+
+
+def _last_line(text: str) -> str:
+    return (text.strip().splitlines() or [""])[-1]
 
 
 @dataclass
@@ -253,8 +306,33 @@ class _Running:
     started_at: str
     t0: float
     timeout: float  # seconds before the worker is killed
+    output: object  # read end of the pipe the worker's stdout/stderr go to
+    output_limit: int  # bytes the worker may write there before it is killed
+    memory_mb: float | None  # the worker's address-space limit, if any
     bar: int | None = None
     steps: int = 0
+    written: int = 0  # bytes read from ``output`` so far
+    tail: bytes = b""  # the last OUTPUT_TAIL of them
+    output_open: bool = True  # False once the worker (and its children) closed the pipe
+
+    def read_output(self) -> None:
+        """Take what the worker wrote, without blocking; stop reading once past the limit."""
+        while self.output_open and self.written <= self.output_limit:
+            try:
+                chunk = os.read(self.output.fileno(), 1 << 16)
+            except BlockingIOError:
+                return
+            self.output_open = bool(chunk)
+            self.written += len(chunk)
+            self.tail = (self.tail + chunk)[-OUTPUT_TAIL:]
+
+    def with_output(self, error: str) -> str:
+        """``error`` after the tail of the cell's output, if it wrote any (the error stays the last line)."""
+        if not self.tail:
+            return error
+        text = self.tail.decode(errors="replace")
+        return (f"--- the last {len(self.tail)} bytes the cell wrote to stdout/stderr "
+                f"({self.written} in all) ---\n{text.rstrip()}\n--- end of output ---\n{error}")
 
 
 @dataclass
@@ -273,11 +351,18 @@ def start_method() -> str:
 
 
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: int = 1,
-            timeout: float | None = None, reporter=None, media_dir: Path | None = None) -> Summary:
+            timeout: float | None = None, reporter=None, media_dir: Path | None = None,
+            memory_mb: float | None = None, output_limit_mb: float = OUTPUT_LIMIT_MB) -> Summary:
     """Run ``cells`` in at most ``workers`` processes; ``record`` gets each result as it arrives
-    (with ``media_dir``: rollout GIFs of the tasks that render go there)."""
+    (with ``media_dir``: rollout GIFs of the tasks that render go there). ``timeout`` and
+    ``memory_mb`` override every cell's budget's; a cell writing more than ``output_limit_mb`` to
+    stdout/stderr is killed."""
     if workers < 1:
         raise BenchsuiteError(f"--workers must be at least 1 (got {workers})")
+    if memory_mb is not None and memory_mb <= 0:
+        raise BenchsuiteError(f"the memory limit must be positive MB (got {memory_mb:g})")
+    if output_limit_mb <= 0:
+        raise BenchsuiteError(f"the output limit must be positive MB (got {output_limit_mb:g})")
     provenance.environment()  # gather once here, so forked workers inherit it
     mp = multiprocessing.get_context(start_method())
     pending, running, summary = deque(cells), {}, Summary()
@@ -285,6 +370,10 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
 
     def finish(run: _Running, result: dict) -> None:
         run.process.join(timeout=5)
+        run.read_output()
+        run.output.close()
+        if result["status"] != "ok":
+            result["error"] = run.with_output(result.get("error") or "")
         running.pop(run.cell.key)
         record(result)
         if result["status"] == "ok":
@@ -296,16 +385,11 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     try:
         while pending or running:
             while pending and len(running) < workers:
-                cell = pending.popleft()
-                parent_end, child_end = mp.Pipe(duplex=False)
-                process = mp.Process(target=_worker, args=(cell, child_end, media_dir), name=cell.key, daemon=True)
-                process.start()
-                child_end.close()
-                run = _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                               time.monotonic(), timeout or plugins.get_task(cell.task).budget(cell.budget).timeout)
-                running[cell.key] = run
+                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb)
+                running[run.cell.key] = run
                 reporter.started(run)
-            wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()], timeout=0.2)
+            wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()]
+                 + [r.output for r in running.values() if r.output_open], timeout=0.2)
             for run in list(running.values()):
                 _poll(run, finish, reporter)
             reporter.refresh()
@@ -317,7 +401,29 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     return summary
 
 
+def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory_mb: float | None,
+           output_limit_mb: float) -> _Running:
+    budget = plugins.get_task(cell.task).budget(cell.budget)
+    memory_mb = memory_mb if memory_mb is not None else budget.memory_mb
+    parent_end, child_end = mp.Pipe(duplex=False)
+    output, worker_output = mp.Pipe(duplex=False)  # raw bytes, not messages
+    os.set_blocking(output.fileno(), False)
+    process = mp.Process(target=_worker, args=(cell, child_end, worker_output, media_dir, memory_mb), name=cell.key,
+                         daemon=True)
+    process.start()
+    child_end.close()
+    worker_output.close()
+    return _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                    time.monotonic(), timeout or budget.timeout, output, int(output_limit_mb * 2**20), memory_mb)
+
+
 def _poll(run: _Running, finish, reporter) -> None:
+    run.read_output()
+    if run.written > run.output_limit:
+        run.process.kill()
+        limit = run.output_limit / 2**20
+        return finish(run, _failure(run.cell, "failed", f"cell wrote more than {limit:g} MB to stdout/stderr and was "
+                                    "killed", run.started_at, time.monotonic() - run.t0))
     try:
         while run.conn.poll():
             kind, payload = run.conn.recv()
@@ -332,14 +438,23 @@ def _poll(run: _Running, finish, reporter) -> None:
         pass
     elapsed = time.monotonic() - run.t0
     if not run.process.is_alive():
-        code = run.process.exitcode
-        why = f"killed by signal {-code}" if code and code < 0 else f"exit code {code}"
-        finish(run, _failure(run.cell, "failed", f"worker process died ({why}) before reporting a result",
-                             run.started_at, elapsed))
+        finish(run, _failure(run.cell, "failed", _death_reason(run), run.started_at, elapsed))
     elif elapsed > run.timeout:
         run.process.kill()
         finish(run, _failure(run.cell, "timeout", f"cell exceeded its timeout of {run.timeout:g} s and was killed",
                              run.started_at, elapsed))
+
+
+def _death_reason(run: _Running) -> str:
+    code = run.process.exitcode
+    why = f"killed by signal {-code}" if code and code < 0 else f"exit code {code}"
+    reason = f"worker process died ({why}) before reporting a result"
+    run.read_output()
+    if run.memory_mb is not None and OUT_OF_MEMORY.search(run.tail.decode(errors="replace")):
+        return f"{reason}: {_memory_reason(run.memory_mb)}"  # a C extension that aborts when an allocation fails
+    if code == -signal.SIGKILL:  # not by us: we kill only on timeout or too much output
+        return f"{reason}: most likely the kernel's out-of-memory killer (the machine ran out of memory)"
+    return reason
 
 
 class NullReporter:

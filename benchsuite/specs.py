@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import importlib
 import re
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -98,6 +98,8 @@ class Budget:
     checkpoints: int = 5  # evaluations during training, for learning curves
     curve_episodes: int = 3  # per evaluation context, at each checkpoint
     timeout: float = 3600.0  # seconds per cell before its worker is killed
+    memory_mb: float | None = None  # address-space limit per cell (RLIMIT_AS); None: none. Opt-in: CUDA and
+    # JAX reserve far more virtual memory than they use, so no one default suits every plugin
     summary: str = ""
 
     def steps_for(self, protocol: str, algorithm: str | None = None) -> int:
@@ -248,6 +250,8 @@ class AlgorithmSpec:
     hyperparameters: Mapping[str, Any] | str = field(default_factory=dict)  # by task id, or "pkg:file.yml"
     overrides: Mapping[str, Any] = field(default_factory=dict)  # laid over every task's hyper-parameters: one
     # plugin can register variants (rma, rma-intrinsic-reward) that differ in one hyper-parameter, a row each
+    accepts: str | Iterable[str] | None = None  # the hyper-parameter names it takes, or a "module:Class" whose
+    # keyword arguments they are (SB3's); checked before any cell runs. None: unchecked
     deterministic_eval: bool = True
     trains: bool = True  # False for fixed controllers (random, LQR): budgets' steps do not apply
 
@@ -256,6 +260,8 @@ class AlgorithmSpec:
             raise BenchsuiteError(f"algorithm id {self.id!r}: use lower-case letters, digits, '-' or '_'")
         object.__setattr__(self, "actions", frozenset(self.actions))
         object.__setattr__(self, "requires", frozenset(self.requires))
+        if self.accepts is not None and not isinstance(self.accepts, str):
+            object.__setattr__(self, "accepts", tuple(self.accepts))
         if self.regime not in REGIMES:
             raise BenchsuiteError(f"algorithm {self.id!r}: unknown regime {self.regime!r}; known: {REGIMES}")
 

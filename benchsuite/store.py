@@ -1,82 +1,206 @@
-"""The results store: an embedded SQLite file, one row per cell, each written in its own transaction.
+"""The results store: one row per cell in an SQL database, each written in its own transaction.
 
-A sweep killed at any point (Ctrl-C, kill -9) loses nothing already committed; a rerun of the
-same command asks `done_keys` and runs only what is missing. The sweep's parent process is the
-only writer.
+`--store` takes a file path or an SQLAlchemy URL: an embedded SQLite file (the default) or a
+PostgreSQL database that a team shares (`postgresql://user@host/db`). A sweep killed at any point
+loses nothing already committed; a rerun of the same command asks `done_keys` and runs only what
+is missing. Two sweeps writing to one database never duplicate a cell: the key is unique, and a
+cell recorded ok is final (a later write of it is skipped; a failed one may be replaced). Readers
+see whole records only. The schema is versioned by Alembic (`benchsuite/migrations/`).
 """
 
 from __future__ import annotations
 
 import json
 import os
-import sqlite3
+from contextlib import contextmanager
 from pathlib import Path
+
+import sqlalchemy as sa
+from sqlalchemy.pool import NullPool
 
 from .errors import StoreError
 from .results import dumps, validate
 
 DEFAULT_STORE = Path(".benchsuite") / "results.sqlite"
 STORE_VARIABLE = "BENCHSUITE_STORE"
-SCHEMA = """
-CREATE TABLE IF NOT EXISTS meta (name TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS runs (
-    key TEXT PRIMARY KEY, task TEXT NOT NULL, protocol TEXT NOT NULL, algorithm TEXT NOT NULL,
-    budget TEXT NOT NULL, seed INTEGER NOT NULL, status TEXT NOT NULL, started_at TEXT NOT NULL,
-    record TEXT NOT NULL);
-"""
-SCHEMA_VERSION = "1"
-FILTERABLE = {"task", "protocol", "algorithm", "budget", "status"}
+LOCK_TIMEOUT_VARIABLE = "BENCHSUITE_STORE_TIMEOUT"  # seconds a write waits for another writer's lock
+MIGRATIONS = Path(__file__).with_name("migrations")
+COLUMNS = ("task", "protocol", "algorithm", "budget", "seed", "status", "regime", "interface")
+FILTERABLE = {"task", "protocol", "algorithm", "budget", "status", "regime", "interface"}
+SCHEMES = {"sqlite": "sqlite", "postgresql": "postgresql+psycopg", "postgres": "postgresql+psycopg",
+           "postgresql+psycopg": "postgresql+psycopg"}
+
+runs_table = sa.Table(
+    "runs", sa.MetaData(), sa.Column("key", sa.Text, primary_key=True),
+    *(sa.Column(c, sa.Integer if c == "seed" else sa.Text, nullable=False) for c in COLUMNS),
+    sa.Column("started_at", sa.Text, nullable=False), sa.Column("record", sa.Text, nullable=False))
 
 
-def default_path() -> Path:
-    return Path(os.environ.get(STORE_VARIABLE) or DEFAULT_STORE)
+def default_location() -> str:
+    return os.environ.get(STORE_VARIABLE) or str(DEFAULT_STORE)
+
+
+def _url(location: str) -> tuple[sa.URL, str]:
+    """(the URL to connect to, how to show it: without its password). A path is an SQLite file; a
+    URL must name a scheme we support."""
+    if "://" not in location:
+        return sa.URL.create("sqlite", database=str(Path(location))), str(Path(location))
+    scheme = location.split("://", 1)[0]
+    if scheme not in SCHEMES:
+        raise StoreError(f"unknown store URL scheme {scheme!r} in {location!r}: use a file path, "
+                         "sqlite:///PATH or postgresql://USER@HOST/DB")
+    try:
+        url = sa.make_url(location)
+    except sa.exc.ArgumentError as exc:
+        raise StoreError(f"malformed store URL {location!r} ({exc}): use sqlite:///PATH or postgresql://USER@HOST/DB")
+    shown = url.database if scheme == "sqlite" else url.render_as_string(hide_password=True)
+    return url.set(drivername=SCHEMES[scheme]), shown
+
+
+def _first_line(exc: BaseException) -> str:
+    inner = getattr(exc, "orig", None) or exc
+    return (str(inner).strip().splitlines() or [type(inner).__name__])[0]
+
+
+def _engine(url: sa.URL) -> sa.Engine:
+    """No pooled connection: forked workers inherit none, and nothing is held open between writes."""
+    if url.drivername != "sqlite":
+        try:
+            return sa.create_engine(url, poolclass=NullPool)
+        except ModuleNotFoundError:
+            raise StoreError("a PostgreSQL store needs psycopg: pip install 'benchsuite[postgres]'") from None
+    path = Path(url.database)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise StoreError(f"cannot open results store {path}: {exc}; pass --store PATH to use another") from None
+    timeout = float(os.environ.get(LOCK_TIMEOUT_VARIABLE, "30"))
+    engine = sa.create_engine(url, poolclass=NullPool, connect_args={"timeout": timeout})
+    sa.event.listen(engine, "connect", lambda conn, _: conn.execute("PRAGMA journal_mode=WAL"))
+    return engine
+
+
+def _alembic(conn):
+    from alembic.config import Config
+
+    config = Config()
+    config.set_main_option("script_location", str(MIGRATIONS))
+    config.attributes["connection"] = conn
+    return config
+
+
+LEGACY = "0001"  # the revision of a store benchsuite 0.1.0 wrote, before migrations existed (a `meta` table)
+
+
+def _revisions(conn) -> tuple[str | None, str]:
+    """(the database's revision, the code's head)."""
+    from alembic.migration import MigrationContext
+    from alembic.script import ScriptDirectory
+
+    current = MigrationContext.configure(conn).get_current_revision()
+    if current is None and {"runs", "meta"} <= set(sa.inspect(conn).get_table_names()):
+        current = LEGACY
+    return current, ScriptDirectory.from_config(_alembic(conn)).get_current_head()
 
 
 class Store:
-    def __init__(self, path: str | os.PathLike | None = None):
-        """The SQLite file at ``path``; rollout pictures go to ``media_dir``, ``<stem>-media/`` beside it."""
-        self.path = Path(path) if path else default_path()
-        self.media_dir = self.path.with_name(f"{self.path.stem}-media")
-        try:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            self.conn = sqlite3.connect(self.path, timeout=30)
-            self.conn.execute("PRAGMA journal_mode=WAL")
-            with self.conn:
-                self.conn.executescript(SCHEMA)
-                self.conn.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)", (SCHEMA_VERSION,))
-            found = self.conn.execute("SELECT value FROM meta WHERE name='schema_version'").fetchone()[0]
-        except (OSError, sqlite3.Error) as exc:
-            raise StoreError(f"cannot open results store {self.path}: {exc}; pass --store PATH to use another") from None
-        if found != SCHEMA_VERSION:
-            raise StoreError(f"store {self.path} has schema {found}, this benchsuite writes {SCHEMA_VERSION}; "
-                             "use a new --store")
+    def __init__(self, location: str | os.PathLike | None = None, *, check_schema: bool = True):
+        """The database at ``location`` (a path or a URL; default $BENCHSUITE_STORE or
+        .benchsuite/results.sqlite). Rollout pictures go to ``media_dir``: ``<stem>-media/``
+        beside an SQLite file, ``.benchsuite/<database>-media/`` for a server."""
+        url, self.location = _url(str(location) if location else default_location())
+        self.media_dir = (Path(url.database).with_name(f"{Path(url.database).stem}-media") if url.drivername == "sqlite"
+                          else Path(".benchsuite") / f"{url.database}-media")
+        self.engine = _engine(url)
+        if check_schema:
+            with self._guard("open"):
+                self._check_schema()
 
-    def put(self, record: dict) -> None:
-        record = validate(record, f"run {record.get('key')!r}")
-        row = (record["key"], record["task"], record["protocol"], record["algorithm"], record["budget"],
-               record["seed"], record["status"], record["provenance"]["started_at"], dumps(record))
+    @contextmanager
+    def _guard(self, doing: str):
+        """Database errors as one-line `StoreError`s that say what to do; a failed write rolls back whole."""
         try:
-            with self.conn:
-                self.conn.execute("INSERT OR REPLACE INTO runs VALUES (?,?,?,?,?,?,?,?,?)", row)
-        except sqlite3.Error as exc:
-            raise StoreError(f"cannot write to results store {self.path}: {exc}") from None
+            yield
+        except sa.exc.SQLAlchemyError as exc:
+            why = _first_line(exc)
+            if "locked" in why:
+                fix = "another process holds it; wait for it to finish, or pass --store to use another"
+            elif "not a database" in why or "malformed" in why:
+                fix = "the file is corrupt or truncated; restore it from a backup, or pass --store to use another"
+            elif "full" in why or "I/O" in why:
+                fix = "free disk space and rerun the same command: what was recorded before is kept"
+            elif doing == "open":
+                fix = "check the path or the server, or pass --store to use another"
+            else:
+                fix = "nothing was written"
+            raise StoreError(f"cannot {doing} results store {self.location}: {why}; {fix}") from None
+
+    def _check_schema(self) -> None:
+        from alembic import command
+        from alembic.script import ScriptDirectory
+
+        with self.engine.begin() as conn:
+            current, head = _revisions(conn)
+            if current == head:
+                return
+            if current is None:
+                if sa.inspect(conn).get_table_names():
+                    raise StoreError(f"{self.location} holds tables but is not a benchsuite results store; "
+                                     "pass --store to use another")
+                return command.upgrade(_alembic(conn), "head")  # a new, empty database
+            known = current in {s.revision for s in ScriptDirectory(str(MIGRATIONS)).walk_revisions()}
+            raise StoreError(
+                f"results store {self.location} has schema revision {current}, this benchsuite needs {head}: "
+                + (f"run `benchsuite store upgrade --store {self.location}`" if known else
+                   "it was written by a newer benchsuite; upgrade benchsuite, or pass --store to use another"))
+
+    def upgrade(self) -> tuple[str | None, str]:
+        """Migrate the database to this code's schema (open it with ``check_schema=False``);
+        returns the (old, new) revisions."""
+        from alembic import command
+
+        with self._guard("upgrade"), self.engine.begin() as conn:
+            current, head = _revisions(conn)
+            config = _alembic(conn)
+            if current == LEGACY and not sa.inspect(conn).has_table("alembic_version"):
+                command.stamp(config, LEGACY)
+            command.upgrade(config, "head")
+        return current, head
+
+    # -- records ------------------------------------------------------------------------------
+    def put(self, record: dict) -> bool:
+        """Write ``record``; False if its cell was already recorded ok (then nothing changes)."""
+        record = validate(record, f"run {record.get('key')!r}")
+        row = {"key": record["key"], **{c: record.get(c, "") for c in COLUMNS},
+               "started_at": record["provenance"]["started_at"], "record": dumps(record)}
+        dialect = sa.dialects.postgresql if self.engine.dialect.name == "postgresql" else sa.dialects.sqlite
+        insert = dialect.insert(runs_table).values(row)
+        statement = insert.on_conflict_do_update(
+            index_elements=["key"], set_={c: insert.excluded[c] for c in row if c != "key"},
+            where=runs_table.c.status != "ok").returning(runs_table.c.key)
+        with self._guard("write to"), self.engine.begin() as conn:
+            return conn.execute(statement).first() is not None
 
     def done_keys(self) -> set[str]:
-        return {k for (k,) in self.conn.execute("SELECT key FROM runs WHERE status='ok'")}
+        query = sa.select(runs_table.c.key).where(runs_table.c.status == "ok")
+        with self._guard("read"), self.engine.connect() as conn:
+            return set(conn.execute(query).scalars())
 
     def runs(self, **filters: str | None) -> list[dict]:
-        """Records in key order, filtered by equality on task, protocol, algorithm, budget or status."""
+        """Records in key order, filtered by equality on the FILTERABLE columns."""
         unknown = set(filters) - FILTERABLE
         if unknown:
             raise StoreError(f"cannot filter runs by {sorted(unknown)}; filter by {sorted(FILTERABLE)}")
-        where = [(f"{col} = ?", val) for col, val in filters.items() if val is not None]
-        sql = "SELECT record FROM runs" + (" WHERE " + " AND ".join(w for w, _ in where) if where else "")
-        rows = self.conn.execute(sql + " ORDER BY key", [v for _, v in where])
-        return [json.loads(r) for (r,) in rows]
+        query = sa.select(runs_table.c.record).order_by(runs_table.c.key).where(
+            *(runs_table.c[col] == val for col, val in filters.items() if val is not None))
+        with self._guard("read"), self.engine.connect() as conn:
+            return [json.loads(text) for text in conn.execute(query).scalars()]
 
     def get(self, key: str) -> dict | None:
-        row = self.conn.execute("SELECT record FROM runs WHERE key = ?", (key,)).fetchone()
-        return json.loads(row[0]) if row else None
+        query = sa.select(runs_table.c.record).where(runs_table.c.key == key)
+        with self._guard("read"), self.engine.connect() as conn:
+            text = conn.execute(query).scalar()
+        return json.loads(text) if text else None
 
     def close(self) -> None:
-        self.conn.close()
+        self.engine.dispose()

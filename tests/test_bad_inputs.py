@@ -3,6 +3,7 @@ problem (with the fix or the candidates), exits 2, and leaves the store as it wa
 entry in the data file; `docs/errors.md` lists them all."""
 
 import json
+import sqlite3
 from pathlib import Path
 
 import pytest
@@ -11,6 +12,7 @@ from helpers import ROOT, run_cli
 
 from benchsuite import runner
 from benchsuite.store import Store
+from test_store import LEGACY_SCHEMA
 
 CASES = yaml.safe_load((Path(__file__).parent / "data" / "bad_inputs.yml").read_text())
 DOC = ROOT / "docs" / "errors.md"
@@ -35,8 +37,11 @@ def files(tmp_path_factory):
     (tmp / "bad.jsonl").write_text(json.dumps(record) + "\n{not json\n")
     (tmp / "record.jsonl").write_text(json.dumps({**record, "seed": -1}) + "\n")
     (tmp / "not-a-store.sqlite").write_text("seeds: [1, 2\n")
+    with sqlite3.connect(tmp / "legacy.sqlite") as conn:
+        conn.executescript(LEGACY_SCHEMA)
     return {"store": str(tmp / "store.sqlite"), "tmp": str(tmp), "bad_json": str(tmp / "bad.jsonl"),
-            "bad_record": str(tmp / "record.jsonl"), "bad_yaml": str(tmp / "not-a-store.sqlite")}
+            "bad_record": str(tmp / "record.jsonl"), "bad_yaml": str(tmp / "not-a-store.sqlite"),
+            "legacy": str(tmp / "legacy.sqlite"), "bad_plugins": str(Path(__file__).parent / "data" / "bad_plugins")}
 
 
 def _contents(path: str) -> list:
@@ -51,10 +56,13 @@ def test_the_catalogue_has_at_least_30_cases_and_the_doc_is_current():
 @pytest.mark.parametrize("case", CASES, ids=[c["why"] for c in CASES])
 def test_bad_input_gives_one_error_line_exit_2_and_an_unchanged_store(case, files):
     before = _contents(files["store"])
-    result = run_cli(*[a.format(**files) for a in case["args"]], timeout=120)
+    env = {k: v.format(**files) for k, v in case.get("env", {}).items()}
+    result = run_cli(*[a.format(**files) for a in case["args"]], env=env, timeout=120)
     errors = [line for line in result.stderr.splitlines() if line.startswith("error:")]
     assert result.returncode == 2, (result.returncode, result.stderr[-2000:])
     assert len(errors) == 1 and case["error"] in errors[0], result.stderr[-2000:]
+    if "warning" in case:  # a disabled plugin: the warning names the problem, the error the consequence
+        assert any(case["warning"] in line for line in result.stderr.splitlines() if line.startswith("warning:"))
     assert "Traceback" not in result.stderr
     assert _contents(files["store"]) == before
 

@@ -1,4 +1,4 @@
-"""The SQLite store and the JSON-lines results it exports."""
+"""The JSON-lines results the store exports and the schema they follow (the store: test_store.py)."""
 
 import json
 
@@ -6,8 +6,7 @@ import jsonschema
 import pytest
 
 from benchsuite import results, runner
-from benchsuite.errors import RecordError, StoreError
-from benchsuite.store import Store
+from benchsuite.errors import RecordError
 from helpers import ROOT
 
 
@@ -17,34 +16,6 @@ def record():
 
     plugins.reset()
     return runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
-
-
-def test_put_get_and_done_keys(store_path, record):
-    store = Store(store_path)
-    store.put(record)
-    failed = {**record, "key": record["key"] + "x", "status": "failed", "error": "boom"}
-    store.put(failed)
-    assert store.get(record["key"]) == results.validate(record)
-    assert store.done_keys() == {record["key"]}
-    assert [r["key"] for r in store.runs(status="failed")] == [failed["key"]]
-
-
-def test_reopening_keeps_what_was_committed(store_path, record):
-    Store(store_path).put(record)
-    assert Store(store_path).done_keys() == {record["key"]}
-
-
-def test_a_record_that_violates_the_schema_is_rejected_and_not_written(store_path, record):
-    store = Store(store_path)
-    with pytest.raises(RecordError, match="seed"):
-        store.put({**record, "seed": -1})
-    assert store.runs() == []
-
-
-def test_an_unopenable_store_is_a_clear_error(tmp_path):
-    (tmp_path / "file").write_text("x")
-    with pytest.raises(StoreError, match="cannot open results store"):
-        Store(tmp_path / "file" / "store.sqlite")
 
 
 def test_jsonl_round_trip_and_line_numbers_on_bad_records(tmp_path, record):

@@ -6,7 +6,7 @@ from benchsuite import AlgorithmSpec, hookimpl
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="dqn", train=train, actions={"discrete"}, interface=None,
-                           hyperparameters="benchsuite_baselines:hyperparams/dqn.yml",
+                           hyperparameters="benchsuite_baselines:hyperparams/dqn.yml", accepts="stable_baselines3:DQN",
                            summary="Deep Q-Network (stable-baselines3)"))
 
 

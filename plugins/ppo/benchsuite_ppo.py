@@ -6,7 +6,7 @@ from benchsuite import AlgorithmSpec, hookimpl
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="ppo", train=train, actions={"continuous", "discrete"}, interface=None,
-                           hyperparameters="benchsuite_baselines:hyperparams/ppo.yml",
+                           hyperparameters="benchsuite_baselines:hyperparams/ppo.yml", accepts="stable_baselines3:PPO",
                            summary="Proximal Policy Optimization (stable-baselines3)"))
 
 

@@ -6,6 +6,7 @@ from benchsuite import AlgorithmSpec, hookimpl
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="sac", train=train, hyperparameters="benchsuite_baselines:hyperparams/sac.yml",
+                           accepts="stable_baselines3:SAC",
                            summary="Soft Actor-Critic (stable-baselines3), force actions"))
 
 

@@ -6,7 +6,7 @@ from benchsuite import AlgorithmSpec, hookimpl
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="td3", train=train, actions={"continuous"}, interface=None,
-                           hyperparameters="benchsuite_baselines:hyperparams/td3.yml",
+                           hyperparameters="benchsuite_baselines:hyperparams/td3.yml", accepts="stable_baselines3:TD3",
                            summary="Twin Delayed DDPG (stable-baselines3)"))
 
 

@@ -104,3 +104,55 @@
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --render, --workers, "-1", --store, "{store}"]
   error: "--workers must be at least 1"
   why: negative workers
+- args: [evaluate, --plugin, dupe-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "algorithm 'lqr' from plugin 'bad_duplicate' is already registered by plugin 'baselines'"
+  error: "unknown algorithm 'dupe-algo'"
+  why: a plugin registering an id another plugin owns (it is disabled whole; the warning says why)
+- args: [evaluate, --plugin, signature-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "hook with a wrong signature: Argument(s) {'colour'} are declared in the hookimpl"
+  error: "disabled plugin(s), see the warnings above: bad_duplicate, bad_import, bad_signature"
+  why: a plugin hook with a wrong signature
+- args: [evaluate, --plugin, crash-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "failed to import 'bad_plugins.crash': RuntimeError: this plugin crashes at import"
+  error: "unknown algorithm 'crash-algo'"
+  why: a plugin that crashes at import
+- args: [evaluate, --plugin, malformed-yaml, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter file 'bad_plugins:malformed.yml' is not valid YAML"
+  why: a hyper-parameter file that is not YAML
+- args: [evaluate, --plugin, list-yaml, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameters 'bad_plugins:a_list.yml' must map task ids (or 'default') to mappings"
+  why: a hyper-parameter file of the wrong shape
+- args: [evaluate, --plugin, typo-sac, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "unknown hyper-parameter 'learning_rat' for typo-sac on noisy-cartpole-v0: did you mean 'learning_rate'?"
+  why: an unknown hyper-parameter key
+- args: [evaluate, --plugin, lqr, --task, leaky-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "protocol 'leaky' of leaky-cartpole-v0 claims disjoint contexts, but 1 evaluation context(s) are training contexts"
+  why: a protocol whose evaluation contexts overlap its training contexts
+- args: [runs, --store, "mysql://root@localhost/runs"]
+  error: "unknown store URL scheme 'mysql' in 'mysql://root@localhost/runs': use a file path, sqlite:///PATH or postgresql://USER@HOST/DB"
+  why: a store URL with an unknown scheme
+- args: [runs, --store, "postgresql://nobody:secret@127.0.0.1:1/runs"]
+  error: "cannot open results store postgresql://nobody:***@127.0.0.1:1/runs"
+  why: a PostgreSQL store whose server is not there (the password is not shown)
+- args: [runs, --store, "{legacy}"]
+  error: "has schema revision 0001, this benchsuite needs 0002: run `benchsuite store upgrade --store"
+  why: a store written before its schema changed
+- args: [store, downgrade, --store, "{store}"]
+  error: "argument action: invalid choice: 'downgrade'"
+  why: an unknown store action
+- args: [export, --store, "{store}", --out, /proc/benchsuite-out]
+  error: "cannot write /proc/benchsuite-out: No such file or directory; choose a writable --out"
+  why: a results folder that cannot be written
+- args: [leaderboard, --out, /proc/benchsuite-out]
+  error: "cannot write /proc/benchsuite-out"
+  why: a leaderboard folder that cannot be written
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --memory-limit, "0", --store, "{store}"]
+  error: "--memory-limit must be positive MB (got 0)"
+  why: a zero memory limit

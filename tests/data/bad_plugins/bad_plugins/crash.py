@@ -1,0 +1,3 @@
+"""Crashes as it is imported."""
+
+raise RuntimeError("this plugin crashes at import")

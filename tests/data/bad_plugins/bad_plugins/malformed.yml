@@ -1,0 +1,2 @@
+default:
+  learning_rate: [0.001
