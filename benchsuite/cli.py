@@ -83,8 +83,10 @@ def cmd_evaluate(args) -> int:
         raise BenchsuiteError(f"--timeout must be positive seconds (got {args.timeout:g})")
     if args.memory_limit is not None and args.memory_limit <= 0:
         raise BenchsuiteError(f"--memory-limit must be positive MB (got {args.memory_limit:g})")
-    if args.workers < 1:
+    if args.workers is not None and args.workers < 1:
         raise BenchsuiteError(f"--workers must be at least 1 (got {args.workers})")
+    if args.executor == "local" and (args.address or args.retries is not None):
+        raise BenchsuiteError("--address and --retries are for --executor ray; add it, or drop them")
     store = Store(args.store)
     tasks = _csv(args.task) if args.task else plugins.suite().tasks.ids()
     algorithms = _csv(args.plugin)
@@ -100,12 +102,21 @@ def cmd_evaluate(args) -> int:
     if not plan.cells:
         err.print("nothing to run")
         return 0
-    err.print(f"running {len(plan.cells)} cell(s) with {args.workers} worker(s); results -> {store.location}")
+    workers = args.workers or (1 if args.executor == "local" else None)
+    on = " on Ray" if args.executor == "ray" else ""
+    err.print(f"running {len(plan.cells)} cell(s) with {workers or 'as many'} worker(s){on}; "
+              f"results -> {store.location}")
     reporter = RichReporter(len(plan.cells), err)
+    options = dict(workers=workers, timeout=args.timeout, memory_mb=args.memory_limit, reporter=reporter,
+                   media_dir=store.media_dir if args.render else None)
     try:
-        summary = runner.execute(plan.cells, store.put, workers=args.workers, timeout=args.timeout,
-                                 memory_mb=args.memory_limit, reporter=reporter,
-                                 media_dir=store.media_dir if args.render else None)
+        if args.executor == "ray":
+            from . import ray_executor
+
+            summary = ray_executor.execute(plan.cells, store.put, address=args.address,
+                                           retries=1 if args.retries is None else args.retries, **options)
+        else:
+            summary = runner.execute(plan.cells, store.put, **options)
     except KeyboardInterrupt:
         return 130
     finally:
@@ -318,7 +329,14 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--interface", help="action interface(s), comma-separated (default: each algorithm's own)")
     c.add_argument("--regime", help="observation regime(s), comma-separated: the task's own ablations such as "
                                     "no-obstacle-obs (default: each algorithm's own)")
-    c.add_argument("--workers", "-w", type=int, default=1, help="cells run in parallel, one process each")
+    c.add_argument("--workers", "-w", type=int, help="cells run in parallel, one process each (default 1; with "
+                                                     "--executor ray: as many as the cluster has CPUs for)")
+    c.add_argument("--executor", choices=["local", "ray"], default="local",
+                   help="local: worker processes on this machine; ray: one Ray task per cell (pip install "
+                        "'benchsuite[ray]'), on a local Ray instance or the cluster at --address")
+    c.add_argument("--address", help="with --executor ray: the cluster (auto, HOST:6379 or ray://HOST:10001)")
+    c.add_argument("--retries", type=int, help="with --executor ray: tries again for a cell whose worker died "
+                                               "(default 1)")
     c.add_argument("--timeout", type=float, help="seconds per cell before it is killed (default: the budget's)")
     c.add_argument("--memory-limit", type=float, metavar="MB", help="address-space limit per cell; a cell beyond it "
                                                                    "fails with that reason (default: the budget's, else none)")

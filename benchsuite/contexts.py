@@ -36,8 +36,19 @@ def context_hash(contexts: Sequence[Mapping[str, float]], options: Mapping) -> s
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
+_drawn: dict[tuple[int, int], tuple[TaskSpec, Protocol, ContextSets]] = {}  # per spec object: drawn once
+
+
 def context_sets(task: TaskSpec, protocol: Protocol) -> ContextSets:
-    """The protocol's training and evaluation contexts, identical on every machine and run."""
+    """The protocol's training and evaluation contexts, identical on every machine and run (drawn
+    once per process: a randomized course's 20k contexts take a quarter of a second)."""
+    hit = _drawn.get((id(task), id(protocol)))
+    if hit is None or hit[0] is not task or hit[1] is not protocol:
+        hit = _drawn[id(task), id(protocol)] = (task, protocol, _draw_sets(task, protocol))
+    return hit[2]
+
+
+def _draw_sets(task: TaskSpec, protocol: Protocol) -> ContextSets:
     rng = np.random.Generator(np.random.PCG64([task.version, protocol.context_seed]))
     train = draw(task.context_space, protocol.train, protocol.n_train, rng)
     # Same distribution: the eval contexts are the *next* draws of one stream, i.e. additional ones.

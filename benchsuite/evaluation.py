@@ -89,14 +89,17 @@ class Evaluator:
                                            regime=self.regime, split="eval"))
         return envs[:episodes]
 
+    def _attach(self, policy: Policy, envs: Sequence) -> None:
+        if self.regime == "privileged" and self.task.privileged == "env":
+            policy.attach(envs)  # an oracle reading the ground truth (the row is marked as one)
+
     def run(self, policy: Policy, episodes: int) -> list[Episode]:
         """``episodes`` episodes in each evaluation context."""
         index = [(ci, ei) for ci in range(len(self.contexts)) for ei in range(episodes)]
         envs = [env for ci in range(len(self.contexts)) for env in self._envs_for(ci, episodes)]
         for (ci, _), env in zip(index, envs):  # envs are reused: undo a non-stationary protocol's drift
             env.unwrapped.set_context(self.contexts[ci])
-        if self.regime == "privileged" and self.task.privileged == "env":
-            policy.attach(envs)  # an oracle reading the ground truth (the row is marked as one)
+        self._attach(policy, envs)
         seeds = [episode_seed(self.protocol.context_seed, self.seed, ci, ei) for ci, ei in index]
         returns, lengths, traces = rollout(policy, envs, seeds, self.task.traces)
         return [Episode(ci, ei, float(r), int(n), t) for (ci, ei), r, n, t in zip(index, returns, lengths, traces)]
@@ -110,8 +113,7 @@ class Evaluator:
         env = self.task.make_env(self.contexts[0], protocol=self.protocol, interface=self.interface,
                                  regime=self.regime, split="eval", render_mode="rgb_array", width=width, height=height)
         try:
-            if self.regime == "privileged" and self.task.privileged == "env":
-                policy.attach([env])
+            self._attach(policy, [env])
             frames = media.render_episode(env, policy, episode_seed(self.protocol.context_seed, self.seed, 0, 0))
         finally:
             env.close()

@@ -344,6 +344,12 @@ class Summary:
     def all_ok(self) -> bool:
         return not self.failed
 
+    def add(self, result: dict) -> None:
+        if result["status"] == "ok":
+            self.ok += 1
+        else:
+            self.failed.append(result["key"])
+
 
 def start_method() -> str:
     default = "fork" if sys.platform.startswith("linux") else "spawn"
@@ -376,10 +382,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
             result["error"] = run.with_output(result.get("error") or "")
         running.pop(run.cell.key)
         record(result)
-        if result["status"] == "ok":
-            summary.ok += 1
-        else:
-            summary.failed.append(run.cell.key)
+        summary.add(result)
         reporter.finished(run, result)
 
     try:

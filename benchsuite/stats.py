@@ -61,16 +61,20 @@ def _resample(strata: list[np.ndarray], rng: np.random.Generator, reps: int) -> 
     return [s[rng.integers(0, s.size, (reps, s.size))] for s in strata]
 
 
+def _percentile(point: float, stat: np.ndarray, level: float) -> Interval:
+    """``point`` with the percentile interval of its bootstrap distribution ``stat``."""
+    tail = (1 - level) / 2 * 100
+    low, high = np.percentile(stat, [tail, 100 - tail])
+    return Interval(point, float(low), float(high))
+
+
 def interval(groups: Sequence[Scores], aggregate: Callable = iqm, *, reps: int = REPS, seed: int = SEED,
              level: float = LEVEL) -> Interval:
     """The aggregate of ``groups`` (one group of run scores per task) and its stratified-bootstrap
     percentile interval."""
     strata = _strata(groups)
     point = float(aggregate([s[None, :] for s in strata])[0])
-    stat = aggregate(_resample(strata, np.random.default_rng(seed), reps))
-    tail = (1 - level) / 2 * 100
-    low, high = np.percentile(stat, [tail, 100 - tail])
-    return Interval(point, float(low), float(high))
+    return _percentile(point, aggregate(_resample(strata, np.random.default_rng(seed), reps)), level)
 
 
 def difference(x: Scores, y: Scores, *, reps: int = REPS, seed: int = SEED, level: float = LEVEL) -> Interval:
@@ -78,10 +82,8 @@ def difference(x: Scores, y: Scores, *, reps: int = REPS, seed: int = SEED, leve
     a bootstrap percentile interval (each sample resampled on its own)."""
     xs, ys = _strata([x, y])
     rng = np.random.default_rng(seed)
-    stat = xs[rng.integers(0, xs.size, (reps, xs.size))].mean(axis=1) - ys[rng.integers(0, ys.size, (reps, ys.size))].mean(axis=1)
-    tail = (1 - level) / 2 * 100
-    low, high = np.percentile(stat, [tail, 100 - tail])
-    return Interval(float(xs.mean() - ys.mean()), float(low), float(high))
+    x, y = _resample([xs, ys], rng, reps)
+    return _percentile(float(xs.mean() - ys.mean()), x.mean(axis=1) - y.mean(axis=1), level)
 
 
 def _improvement(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -100,12 +102,8 @@ def probability_of_improvement(x_groups: Sequence[Scores], y_groups: Sequence[Sc
         raise ValueError(f"X has {len(xs)} tasks, Y {len(ys)}: compare them on the same tasks")
     point = float(np.mean([_improvement(x, y) for x, y in zip(xs, ys)]))
     rng = np.random.default_rng(seed)
-    per_task = [_improvement(x[rng.integers(0, x.size, (reps, x.size))], y[rng.integers(0, y.size, (reps, y.size))])
-                for x, y in zip(xs, ys)]
-    stat = np.mean(per_task, axis=0)
-    tail = (1 - level) / 2 * 100
-    low, high = np.percentile(stat, [tail, 100 - tail])
-    return Interval(point, float(low), float(high))
+    per_task = [_improvement(*_resample([x, y], rng, reps)) for x, y in zip(xs, ys)]
+    return _percentile(point, np.mean(per_task, axis=0), level)
 
 
 def normalize(score, low: float, high: float):

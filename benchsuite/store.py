@@ -10,6 +10,7 @@ see whole records only. The schema is versioned by Alembic (`benchsuite/migratio
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 from contextlib import contextmanager
@@ -24,6 +25,7 @@ from .results import dumps, validate
 DEFAULT_STORE = Path(".benchsuite") / "results.sqlite"
 STORE_VARIABLE = "BENCHSUITE_STORE"
 LOCK_TIMEOUT_VARIABLE = "BENCHSUITE_STORE_TIMEOUT"  # seconds a write waits for another writer's lock
+SCHEMA_LOCK = 0x62656E6368  # PostgreSQL advisory-lock key of schema changes ("bench")
 MIGRATIONS = Path(__file__).with_name("migrations")
 COLUMNS = ("task", "protocol", "algorithm", "budget", "seed", "status", "regime", "interface")
 FILTERABLE = {"task", "protocol", "algorithm", "budget", "status", "regime", "interface"}
@@ -76,8 +78,17 @@ def _engine(url: sa.URL) -> sa.Engine:
         raise StoreError(f"cannot open results store {path}: {exc}; pass --store PATH to use another") from None
     timeout = float(os.environ.get(LOCK_TIMEOUT_VARIABLE, "30"))
     engine = sa.create_engine(url, poolclass=NullPool, connect_args={"timeout": timeout})
-    sa.event.listen(engine, "connect", lambda conn, _: conn.execute("PRAGMA journal_mode=WAL"))
+    sa.event.listen(engine, "connect", _sqlite_connected)
+    # SQLAlchemy's recipe for pysqlite: emit BEGIN ourselves, so that DDL too is transactional (two
+    # processes creating one new store: one wins whole, the other sees the finished schema)
+    sa.event.listen(engine, "begin", lambda conn: conn.exec_driver_sql(conn.get_execution_options().get("begin",
+                                                                                                       "BEGIN")))
     return engine
+
+
+def _sqlite_connected(dbapi_connection, _record) -> None:
+    dbapi_connection.isolation_level = None  # pysqlite's own transaction handling off: see "begin" above
+    dbapi_connection.execute("PRAGMA journal_mode=WAL")
 
 
 def _alembic(conn):
@@ -92,15 +103,23 @@ def _alembic(conn):
 LEGACY = "0001"  # the revision of a store benchsuite 0.1.0 wrote, before migrations existed (a `meta` table)
 
 
+@functools.cache
+def _known() -> tuple[str, frozenset[str]]:
+    """(the code's head revision, every revision it knows), read from migrations/ once."""
+    from alembic.script import ScriptDirectory
+
+    script = ScriptDirectory(str(MIGRATIONS))
+    return script.get_current_head(), frozenset(s.revision for s in script.walk_revisions())
+
+
 def _revisions(conn) -> tuple[str | None, str]:
     """(the database's revision, the code's head)."""
     from alembic.migration import MigrationContext
-    from alembic.script import ScriptDirectory
 
     current = MigrationContext.configure(conn).get_current_revision()
     if current is None and {"runs", "meta"} <= set(sa.inspect(conn).get_table_names()):
         current = LEGACY
-    return current, ScriptDirectory.from_config(_alembic(conn)).get_current_head()
+    return current, _known()[0]
 
 
 class Store:
@@ -137,9 +156,11 @@ class Store:
 
     def _check_schema(self) -> None:
         from alembic import command
-        from alembic.script import ScriptDirectory
 
         with self.engine.begin() as conn:
+            if _revisions(conn)[0] == _known()[0]:
+                return  # the usual case: read only
+        with self._schema_lock() as conn:  # look again, alone: two processes may be creating one new store
             current, head = _revisions(conn)
             if current == head:
                 return
@@ -148,18 +169,29 @@ class Store:
                     raise StoreError(f"{self.location} holds tables but is not a benchsuite results store; "
                                      "pass --store to use another")
                 return command.upgrade(_alembic(conn), "head")  # a new, empty database
-            known = current in {s.revision for s in ScriptDirectory(str(MIGRATIONS)).walk_revisions()}
+            known = current in _known()[1]
             raise StoreError(
                 f"results store {self.location} has schema revision {current}, this benchsuite needs {head}: "
                 + (f"run `benchsuite store upgrade --store {self.location}`" if known else
                    "it was written by a newer benchsuite; upgrade benchsuite, or pass --store to use another"))
+
+    @contextmanager
+    def _schema_lock(self):
+        """A transaction that no other process's schema check or migration runs beside."""
+        if self.engine.dialect.name == "sqlite":
+            with self.engine.connect().execution_options(begin="BEGIN IMMEDIATE") as conn, conn.begin():
+                yield conn  # SQLite's write lock, taken at BEGIN
+        else:
+            with self.engine.begin() as conn:
+                conn.execute(sa.text("SELECT pg_advisory_xact_lock(:key)"), {"key": SCHEMA_LOCK})
+                yield conn
 
     def upgrade(self) -> tuple[str | None, str]:
         """Migrate the database to this code's schema (open it with ``check_schema=False``);
         returns the (old, new) revisions."""
         from alembic import command
 
-        with self._guard("upgrade"), self.engine.begin() as conn:
+        with self._guard("upgrade"), self._schema_lock() as conn:
             current, head = _revisions(conn)
             config = _alembic(conn)
             if current == LEGACY and not sa.inspect(conn).has_table("alembic_version"):

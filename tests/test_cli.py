@@ -127,7 +127,8 @@ def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(store_path)
     from benchsuite.store import Store
 
     args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"),
-            "evaluate", "-p", "lqr,sac", "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path)]
+            "evaluate", "-p", "lqr,sac", "-t", "noisy-cartpole-v0", "-b", "smoke", "--seeds", "3", "--store",
+            str(store_path)]  # 6 quick lqr cells, then 6 sac ones of seconds each: a wide window for the Ctrl-C
     # pytest-xdist workers ignore SIGINT, and an ignored signal is inherited: restore the default.
     sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
@@ -136,8 +137,8 @@ def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(store_path)
         time.sleep(0.1)
     sweep.send_signal(signal.SIGINT)
     _, stderr = sweep.communicate(timeout=60)
-    assert sweep.returncode == 130 and "rerun the same command" in stderr
-    assert len(Store(store_path).done_keys()) >= 2
+    assert sweep.returncode == 130 and "rerun the same command" in stderr, (sweep.returncode, stderr[-3000:])
+    assert 2 <= len(Store(store_path).done_keys()) < 12
 
 
 def test_compare_prints_intervals_the_difference_and_the_probability_of_improvement():

@@ -118,12 +118,34 @@ def test_two_sweeps_writing_at_once_never_duplicate_a_cell_and_readers_see_whole
     assert seen > 0
 
 
+def _open(location: str, answers) -> None:
+    try:
+        Store(location).done_keys()
+        answers.put("ok")
+    except Exception as exc:
+        answers.put(repr(exc))
+
+
+def test_processes_opening_one_new_store_at_once_all_succeed(location):
+    import multiprocessing
+
+    mp = multiprocessing.get_context("fork")
+    answers = mp.Queue()
+    openers = [mp.Process(target=_open, args=(location, answers)) for _ in range(4)]
+    for p in openers:
+        p.start()
+    for p in openers:
+        p.join(timeout=120)
+    assert [answers.get(timeout=5) for _ in openers] == ["ok"] * 4
+
+
 def test_a_database_written_by_a_newer_benchsuite_is_a_clear_error(location, record):
     store = Store(location)
     store.put(record)
     with store.engine.begin() as conn:
         conn.execute(sa.text("UPDATE alembic_version SET version_num = '0999'"))
-    with pytest.raises(StoreError, match="has schema revision 0999, this benchsuite needs 0002: it was written by a newer"):
+    with pytest.raises(StoreError, match="has schema revision 0999, this benchsuite needs 0002: it was written by a "
+                                         "newer"):
         Store(location)
 
 
@@ -167,8 +189,8 @@ def test_a_store_from_before_migrations_asks_for_an_upgrade_and_keeps_its_record
     conn.close()
     listing = run_cli("runs", "--store", str(store_path))
     assert listing.returncode == 2
-    assert f"has schema revision 0001, this benchsuite needs 0002: run `benchsuite store upgrade --store {store_path}`" \
-        in listing.stderr
+    fix = f"run `benchsuite store upgrade --store {store_path}`"
+    assert f"has schema revision 0001, this benchsuite needs 0002: {fix}" in listing.stderr
     upgrade = run_cli("store", "upgrade", "--store", str(store_path))
     assert upgrade.returncode == 0 and "schema revision 0001 -> 0002" in upgrade.stderr
     store = Store(store_path)

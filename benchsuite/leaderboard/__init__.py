@@ -13,7 +13,6 @@ Generic over tasks: it reads each task's primary metric, the metric's direction,
 its published numbers from the registry, never a task by name. Same records in, same bytes out.
 """
 
-
 from __future__ import annotations
 
 import json
@@ -28,8 +27,8 @@ from .plots import (PLOTS, _by_task_budget, curve_path, distributions, improveme
 from .rows import Aggregate, Row, aggregate, build_rows, generalization_pairs, load_records
 from .tables import json_schema, render_csv, render_json
 
-__all__ = ["Aggregate", "Row", "aggregate", "build_rows", "curve_path", "distributions", "generalization_pairs", "load_records", "plot_path",
-           "render", "render_csv", "render_markdown", "stale", "step_means", "write"]
+__all__ = ["Aggregate", "Row", "aggregate", "build_rows", "curve_path", "distributions", "generalization_pairs",
+           "load_records", "plot_path", "render", "render_csv", "render_markdown", "stale", "step_means", "write"]
 
 
 def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> dict[str, str]:

@@ -5,15 +5,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from .. import stats
-from .rows import Aggregate, Row, _task, aggregate, generalization_pairs
+from .rows import Aggregate, Row, aggregate, arrow, generalization_pairs, higher_is_better, number, registered_task
 
 PLOT_ALT = {"curves": "learning curves", "distribution": "per-episode distribution of the primary metric",
             "traces": "per-step traces", "intervals": "IQM with 95% intervals",
             "improvement": "probability of improvement", "profiles": "performance profiles"}
-
-
-def _num(x: float | None, fmt: str = ".2f") -> str:
-    return "" if x is None else format(x, fmt)
 
 
 def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = (), sources: str = "") -> str:
@@ -29,21 +25,21 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
            "or the published best), IQM over seeds; *curve AUC*: the mean height of the normalized learning curve.",
            ""] + _aggregate_table(aggregate(rows), [p for p in plots if p.startswith("plots/suite-")])
     for task_id in dict.fromkeys(r.task for r in rows):
-        task = _task(task_id)
+        task = registered_task(task_id)
         out += [f"## {cell(task_id)}", "", cell(task.summary) if task else "", ""]
         out += [f"![{_plot_alt(p)}]({p})" for p in plots if p.startswith(f"plots/{task_id}-")] + [""]
         for protocol in dict.fromkeys(r.protocol for r in rows if r.task == task_id):
             group = [r for r in rows if r.task == task_id and r.protocol == protocol]
             metric = group[0].metric
-            arrow = "↑" if group[0].higher_is_better else "↓"
+            direction = arrow(group[0].higher_is_better)
             by_interface = task is not None and len(task.interfaces) > 1 and not isinstance(task.actions, str)
             for interface in dict.fromkeys(r.interface for r in group) if by_interface else [None]:
                 title = f"### protocol `{cell(protocol)}`" + (f", `{cell(interface)}` actions" if interface else "")
-                shown = "".join(f" {cell(m)} {_arrow(m)} |" for m in task.shown) if task else ""
+                shown = "".join(f" {cell(m)} {arrow(higher_is_better(m))} |" for m in task.shown) if task else ""
                 threshold = f" steps to {task.threshold:g} |" if task and task.threshold is not None else ""
                 rollouts = any(r.rollout for r in group)
                 out += [title, "",
-                        f"| algorithm | budget | regime | {cell(metric)} {arrow} IQM [95% CI] | mean [95% CI] | median | "
+                        f"| algorithm | budget | regime | {cell(metric)} {direction} IQM [95% CI] | mean [95% CI] | median | "
                         f"mean ± SD | normalized IQM [95% CI] | curve AUC |{threshold}{shown} seeds | contexts | "
                         "episodes/seed | train steps | source |" + (" rollout |" if rollouts else ""),
                         "|---|---|---|---:|---:|---:|---:|---:|---:|" + "---:|" * (len(task.shown if task else ())
@@ -54,10 +50,6 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
     return "\n".join(out)
 
 
-def _arrow(metric: str) -> str:
-    from .rows import _higher
-
-    return "↑" if _higher(metric) else "↓"
 
 
 def _aggregate_table(aggregates: Sequence[Aggregate], plots: Sequence[str]) -> list[str]:
@@ -81,7 +73,7 @@ def _gap_table(task, rows: Sequence[Row]) -> list[str]:
           if r.mean is not None and not r.published}
     out = []
     for inside, outside in generalization_pairs(task):
-        lines = [f"| {cell(algorithm)} | {cell(budget)} | {cell(regime)} | {_num(r.mean)} | {_num(r_out.mean)} | "
+        lines = [f"| {cell(algorithm)} | {cell(budget)} | {cell(regime)} | {number(r.mean)} | {number(r_out.mean)} | "
                  f"{_interval(stats.difference(sorted(r.scores), sorted(r_out.scores)), None)} |"
                  for (protocol, algorithm, budget, regime, interface), r in sorted(by.items())
                  if protocol == inside and (r_out := by.get((outside, algorithm, budget, regime, interface)))]
@@ -98,12 +90,12 @@ def _gap_table(task, rows: Sequence[Row]) -> list[str]:
 def _interval(interval: stats.Interval | None, mean: float | None) -> str:
     """"12.34 [10.00, 14.00]"; one seed: its score alone; no run: empty."""
     if interval is None:
-        return "" if mean is None else _num(mean)
-    return f"{_num(interval.point)} [{_num(interval.low)}, {_num(interval.high)}]"
+        return "" if mean is None else number(mean)
+    return f"{number(interval.point)} [{number(interval.low)}, {number(interval.high)}]"
 
 
 def _mean_pm_sd(mean: float | None, sd: float | None) -> str:
-    return "" if mean is None else _num(mean) + (f" ± {_num(sd)}" if sd is not None else "")
+    return "" if mean is None else number(mean) + (f" ± {number(sd)}" if sd is not None else "")
 
 
 def cell(text) -> str:
@@ -114,7 +106,7 @@ def cell(text) -> str:
 
 def _markdown_row(r: Row, rollouts: bool = False) -> str:
     regime = "privileged (oracle)" if r.regime == "privileged" else r.regime
-    task = _task(r.task)
+    task = registered_task(r.task)
     values = dict((m, (mean, sd)) for m, mean, sd in r.shown)
     shown = "".join(f" {_mean_pm_sd(*values[m]) if m in values else ''} |" for m in (task.shown if task else ()))
     budget = "**published**" if r.published else cell(r.budget)
@@ -124,13 +116,11 @@ def _markdown_row(r: Row, rollouts: bool = False) -> str:
         reached = r.steps_to_threshold if r.steps_to_threshold is not None else ("not reached" if r.curve else "")
         threshold = f" {reached} |"
     return (f"| {cell(r.algorithm)} | {budget} | {cell(regime)} | {_interval(r.iqm, None)} | "
-            f"{_interval(r.mean_ci, r.mean)} | {_num(r.median)} | {_mean_pm_sd(r.mean, r.sd)} | "
-            f"{_interval(r.normalized, None)} | {_num(r.auc)} |{threshold}{shown} {r.seeds or ''} | "
+            f"{_interval(r.mean_ci, r.mean)} | {number(r.median)} | {_mean_pm_sd(r.mean, r.sd)} | "
+            f"{_interval(r.normalized, None)} | {number(r.auc)} |{threshold}{shown} {r.seeds or ''} | "
             f"{r.contexts or ''} | {r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | "
             f"{cell(r.source)} |" + (f" {rollout} |" if rollouts else ""))
 
 
 def _plot_alt(path: str) -> str:
     return PLOT_ALT.get(path.removesuffix(".svg").rsplit("-", 1)[-1], "plot")
-
-

@@ -9,7 +9,7 @@ from collections import defaultdict
 from collections.abc import Sequence
 
 from .. import plugins, stats
-from .rows import Aggregate, Row, _higher, _task, main_rows
+from .rows import Aggregate, Row, arrow, higher_is_better, main_rows, registered_task
 
 
 def plot_path(task_id: str, budget: str, kind: str) -> str:
@@ -53,7 +53,7 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
     The task's references (e.g. random, LQR) appear as dashed lines at their final mean score, and
     frame the y axis when both are recorded.
     """
-    task = _task(task_id)
+    task = registered_task(task_id)
     protocols = list(dict.fromkeys(r["protocol"] for r in records if r["curve"]))
     figure, axes = _figure(1, len(protocols), 5, 3.6)
     for ax, protocol in zip(axes[0], protocols):
@@ -118,16 +118,16 @@ def distributions(task, records: Sequence[dict]) -> dict[tuple[str, str], list[t
 
 def render_distribution(task_id: str, budget: str, records: Sequence[dict]) -> str:
     """Box plots of the primary metric per evaluation episode, as deterministic SVG."""
-    task = _task(task_id)
+    task = registered_task(task_id)
     panels = distributions(task, records)
     widest = max(len(boxes) for boxes in panels.values())
     figure, axes = _figure(1, len(panels), max(5.0, 0.6 * widest), 3.8, f"{task_id} · budget {budget}")
-    arrow = "↑" if _higher(task.primary_metric) else "↓"
+    direction = arrow(higher_is_better(task.primary_metric))
     for ax, ((protocol, interface), boxes) in zip(axes[0], panels.items()):
         ax.boxplot([values for _, _, values in boxes])
         ax.set_xticks(range(1, len(boxes) + 1), [f"{a} ({n} seeds)" for a, n, _ in boxes],
                       rotation=30, ha="right", fontsize="small")
-        ax.set(title=f"{protocol} · {interface} actions", ylabel=f"{task.primary_metric} per episode {arrow}")
+        ax.set(title=f"{protocol} · {interface} actions", ylabel=f"{task.primary_metric} per episode {direction}")
     return _svg(figure)
 
 
@@ -149,7 +149,7 @@ def step_means(runs: Sequence[dict], name: str) -> tuple[list[int], list[float]]
 def render_traces(task_id: str, budget: str, records: Sequence[dict]) -> str:
     """The per-step mean of each trace, a row per trace and a column per (protocol, interface), a line
     per algorithm (all episodes of all its seeds), as deterministic SVG."""
-    task = _task(task_id)
+    task = registered_task(task_id)
     panels = _panels(task, records)
     figure, axes = _figure(len(task.traces), len(panels), 5, 3, f"{task_id} · budget {budget}")
     for row, name in zip(axes, task.traces):
@@ -167,7 +167,7 @@ def _has_curves(task_id: str, runs: Sequence[dict]) -> bool:
 
 
 def _has_traces(task_id: str, runs: Sequence[dict]) -> bool:
-    task = _task(task_id)
+    task = registered_task(task_id)
     return bool(task and task.traces) and any(r["episodes"] for r in runs)
 
 
@@ -199,8 +199,8 @@ def interval_plots(rows: Sequence[Row]) -> dict[str, str]:
             ax.set_yticks(ys, [r.algorithm + (" (oracle)" if r.regime == "privileged" else "")
                                + (f" [{r.regime}]" if r.regime not in ("privileged", "proprioceptive") else "")
                                for r in panel], fontsize="small")
-            arrow = "↑" if panel[0].higher_is_better else "↓"
-            ax.set(title=f"{protocol} · {interface}", xlabel=f"{panel[0].metric} {arrow}: IQM, 95% CI")
+            ax.set(title=f"{protocol} · {interface}",
+                   xlabel=f"{panel[0].metric} {arrow(panel[0].higher_is_better)}: IQM, 95% CI")
         out[plot_path(task_id, budget, "intervals")] = _svg(figure)
     return out
 

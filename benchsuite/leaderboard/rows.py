@@ -59,7 +59,8 @@ def load_records(results_dir: Path, extra: Iterable[dict] = ()) -> list[dict]:
     return [by_key[k] for k in sorted(by_key) if by_key[k]["status"] == "ok"]
 
 
-def _task(task_id: str):
+def registered_task(task_id: str):
+    """The task's spec, or None for records of a task no installed plugin registers."""
     try:
         return plugins.get_task(task_id)
     except UnknownIdError:
@@ -70,8 +71,8 @@ def build_rows(records: Sequence[dict]) -> list[Row]:
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for r in records:
         groups[(r["task"], r["protocol"], r["regime"], r["budget"], r["algorithm"], r["interface"])].append(r)
-    rows = [_row(sorted(runs, key=lambda r: r["seed"]), _task(runs[0]["task"])) for runs in groups.values()]
-    for task in filter(None, map(_task, sorted({r.task for r in rows}))):
+    rows = [_row(sorted(runs, key=lambda r: r["seed"]), registered_task(runs[0]["task"])) for runs in groups.values()]
+    for task in filter(None, map(registered_task, sorted({r.task for r in rows}))):
         rows += [_published_row(task, p) for p in task.published]
     return sorted(normalize(rows), key=_order)
 
@@ -96,7 +97,7 @@ def normalize(rows: Sequence[Row]) -> list[Row]:
     rows of a task without both references (or with equal ones) stay unnormalized."""
     out = []
     for r in rows:
-        task = _task(r.task)
+        task = registered_task(r.task)
         refs = task.references if task else {}
         levels = tuple(_level(rows, r, refs[k]) if k in refs else None for k in ("low", "high"))
         if r.published or None in levels or levels[0] == levels[1]:
@@ -116,7 +117,7 @@ def _published_row(task, p) -> Row:
     """A source document's number as its own row: the seeds it states, no intervals (we have no runs)."""
     interface = p.interface or (plugins.get_algorithm(p.algorithm).default_interface(task)
                                 if p.algorithm in plugins.suite().algorithms.ids() else task.interfaces[0])
-    return Row(task.id, p.protocol, "—", "published", p.algorithm, interface, p.metric, _higher(p.metric),
+    return Row(task.id, p.protocol, "—", "published", p.algorithm, interface, p.metric, higher_is_better(p.metric),
                p.seeds or 0, p.mean, p.sd, p.episodes, None, published=True,
                source=p.source + (f" ({p.note})" if p.note else ""))
 
@@ -129,13 +130,13 @@ def _row(runs: list[dict], task) -> Row:
     iqm, mean_ci = _intervals(scores)
     curve = _mean_curve(runs)
     return Row(first["task"], first["protocol"], first["regime"], first["budget"], first["algorithm"],
-               first["interface"], metric, _higher(metric), len(runs), *_mean_sd(scores),
+               first["interface"], metric, higher_is_better(metric), len(runs), *_mean_sd(scores),
                episodes_per_seed=first["eval_episodes"] * first["n_eval_contexts"], train_steps=first["train_steps"],
                shown=tuple((m, *_mean_sd([r["metrics"][m] for r in runs])) for m in (task.shown if task else ())),
                rollout=next((r["media"]["rollout"] for r in runs if r.get("media", {}).get("rollout")), ""),
                iqm=iqm, mean_ci=mean_ci, median=statistics.median(scores), contexts=first["n_eval_contexts"],
                provenance=_provenance(runs), scores=tuple(scores), curve=curve,
-               steps_to_threshold=stats.steps_to_threshold(*zip(*curve), task.threshold, _higher(metric))
+               steps_to_threshold=stats.steps_to_threshold(*zip(*curve), task.threshold, higher_is_better(metric))
                if curve and task and task.threshold is not None else None)
 
 
@@ -176,13 +177,14 @@ def _mean_sd(scores: Sequence[float]) -> tuple[float, float | None]:
     return statistics.fmean(scores), statistics.stdev(scores) if len(scores) > 1 else None
 
 
-def _higher(metric: str) -> bool:
+def higher_is_better(metric: str) -> bool:
+    """The metric's direction (an unregistered metric: higher)."""
     metrics = plugins.suite().metrics
     return metrics.get(metric).higher_is_better if metric in metrics else True
 
 
 def _order(row: Row):
-    task = _task(row.task)
+    task = registered_task(row.task)
     protocols = [p.name for p in task.protocols] if task else []
     rank = protocols.index(row.protocol) if row.protocol in protocols else len(protocols)
     score = -math.inf if row.mean is None else (row.mean if row.higher_is_better else -row.mean)
@@ -208,7 +210,7 @@ def main_rows(rows: Sequence[Row]) -> list[Row]:
     (the task's last-declared) the algorithm has a row at."""
     best: dict[tuple, tuple[int, Row]] = {}
     for r in rows:
-        task = _task(r.task)
+        task = registered_task(r.task)
         if r.normalized is None or task is None:
             continue
         algorithm = plugins.suite().algorithms.get(r.algorithm) if r.algorithm in plugins.suite().algorithms else None
@@ -251,3 +253,12 @@ def generalization_pairs(task) -> list[tuple[str, str]]:
     return pairs
 
 
+
+
+# -- shared by the renderers -------------------------------------------------------------------
+def arrow(higher: bool) -> str:
+    return "↑" if higher else "↓"
+
+
+def number(x: float | None, fmt: str = ".2f") -> str:
+    return "" if x is None else format(x, fmt)

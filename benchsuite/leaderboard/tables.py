@@ -11,8 +11,7 @@ from collections.abc import Sequence
 
 from pydantic import TypeAdapter
 
-from .markdown import _num
-from .rows import Row
+from .rows import Row, number
 
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
@@ -30,14 +29,14 @@ def render_csv(rows: Sequence[Row]) -> str:
                      "iqm", "iqm_low", "iqm_high", "mean_low", "mean_high", "median", "contexts"])
     for r in rows:
         text = [csv_text(x) for x in (r.task, r.protocol, r.regime, r.budget, r.algorithm, r.interface, r.metric)]
-        writer.writerow([*text, r.higher_is_better, r.seeds, _num(r.mean, ".4f"), _num(r.sd, ".4f"),
+        writer.writerow([*text, r.higher_is_better, r.seeds, number(r.mean, ".4f"), number(r.sd, ".4f"),
                          r.episodes_per_seed or "", "" if r.train_steps is None else r.train_steps, r.published,
                          csv_text(r.source),
-                         csv_text("; ".join(f"{m}={_num(mean, '.4f')}" + (f"±{_num(sd, '.4f')}" if sd is not None else "")
+                         csv_text("; ".join(f"{m}={number(mean, '.4f')}" + (f"±{number(sd, '.4f')}" if sd is not None else "")
                                             for m, mean, sd in r.shown)),
-                         *(_num(getattr(r.iqm, f, None), ".4f") for f in ("point", "low", "high")),
-                         *(_num(getattr(r.mean_ci, f, None), ".4f") for f in ("low", "high")),
-                         _num(r.median, ".4f"), r.contexts or ""])
+                         *(number(getattr(r.iqm, f, None), ".4f") for f in ("point", "low", "high")),
+                         *(number(getattr(r.mean_ci, f, None), ".4f") for f in ("low", "high")),
+                         number(r.median, ".4f"), r.contexts or ""])
     return buffer.getvalue()
 
 

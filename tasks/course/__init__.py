@@ -3,8 +3,8 @@ simulation code."""
 
 from __future__ import annotations
 
-import numpy as np
 
+from benchsuite.metrics import final_trace
 from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec
 
 from .course import BODIES
@@ -40,16 +40,12 @@ obstacle course with PPO). We rebuild its course in MuJoCo around a gymnasium bo
 """
 
 
-def _final(name: str):
-    return lambda eps: float(np.mean([e.trace[name][-1] for e in eps]))
-
-
 METRICS = (
-    MetricSpec("obstacles_cleared", _final("cleared"),
+    MetricSpec("obstacles_cleared", final_trace("cleared"),
                summary="obstacles whose far edge the torso passed, at the episode's end; mean over episodes"),
-    MetricSpec("cleared_fraction", _final("cleared_fraction"),
+    MetricSpec("cleared_fraction", final_trace("cleared_fraction"),
                summary="obstacles cleared over the course's 11; mean over episodes"),
-    MetricSpec("distance", _final("distance"), summary="the torso's distance along the track at the episode's end"),
+    MetricSpec("distance", final_trace("distance"), summary="the torso's distance along the track at the episode's end"),
 )
 
 PROTOCOLS = (

@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 
+from benchsuite.metrics import final_trace
 from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec
 
 SOURCE = "002 (Online Informative Path Planning), Sec. V-C"
@@ -42,12 +43,8 @@ ends near 36, so the two are comparable only in order, not in value.
 """
 
 
-def _final(name: str):
-    return lambda eps: float(np.mean([e.trace[name][-1] for e in eps]))
-
-
 METRICS = (
-    MetricSpec("final_map_error", _final("map_error"), higher_is_better=False,
+    MetricSpec("final_map_error", final_trace("map_error"), higher_is_better=False,
                summary="the map error L after the episode's last step, mean over evaluation episodes"),
     MetricSpec("reward_per_step", lambda eps: float(np.mean([e.ret / e.length for e in eps])),
                summary="episode return over episode length, mean over evaluation episodes"),

@@ -156,3 +156,12 @@
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --memory-limit, "0", --store, "{store}"]
   error: "--memory-limit must be positive MB (got 0)"
   why: a zero memory limit
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --address, "127.0.0.1:6379", --store, "{store}"]
+  error: "--address and --retries are for --executor ray; add it, or drop them"
+  why: a Ray option without the Ray executor
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --executor, ray, --address, "127.0.0.1:1", --store, "{store}"]
+  error: "no Ray cluster at '127.0.0.1:1'"
+  why: a Ray cluster address nobody listens at
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --executor, dask, --store, "{store}"]
+  error: "argument --executor: invalid choice: 'dask'"
+  why: an unknown executor

@@ -1,0 +1,220 @@
+"""Run a sweep's cells as Ray tasks: on a local Ray instance, or on a cluster at an address.
+
+The contract of `runner.execute`: one cell is one task (`runner.run_cell` in a Ray worker), and the
+driver is the only writer: it records each result as it arrives, so resume works as with the local
+pool. Workers send progress to a small actor that the driver drains. A task whose worker dies (a
+crash, a lost node, the OOM killer) is retried up to ``retries`` times, then recorded as failed
+with the reason; a cell past its timeout is cancelled and recorded as a timeout.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import socket
+import time
+from collections import deque
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from importlib.metadata import entry_points
+from pathlib import Path
+
+from . import plugins, runner
+from .errors import BenchsuiteError
+from .runner import Cell, Summary
+
+# one core per cell, as in the local pool (the plugin pin, if set, is passed on too)
+WORKER_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
+def _ray():
+    try:
+        import ray
+    except ImportError:
+        raise BenchsuiteError("--executor ray needs Ray: pip install 'benchsuite[ray]'") from None
+    return ray
+
+
+class _Inbox:
+    """The workers' messages, (cell key, attempt, message), until the driver drains them."""
+
+    def __init__(self):
+        self.messages = []
+
+    def put(self, key: str, attempt: int, message: tuple) -> None:
+        self.messages.append((key, attempt, message))
+
+    def drain(self) -> list:
+        messages, self.messages = self.messages, []
+        return messages
+
+
+def _task(cell: Cell, attempt: int, inbox, media_dir: Path | None, run: Callable) -> dict:
+    """One cell in a Ray worker."""
+    def send(message):
+        inbox.put.remote(cell.key, attempt, message)
+
+    send(("started", None))  # the cell's clock starts now, not while the task waits for a CPU
+    return run(cell, send, media_dir)
+
+
+@dataclass
+class _Running:  # what the reporter sees: .cell, .steps, .bar, .t0, as runner._Running
+    cell: Cell
+    timeout: float
+    ref: object = None
+    attempt: int = 0
+    started_at: str = ""  # of the first attempt, once its worker has started
+    t0: float | None = None  # of this attempt; None until its worker has started
+    submitted: float = 0.0  # of this attempt
+    shown: bool = False  # reporter.started was called
+    bar: int | None = None
+    steps: int = 0
+
+
+def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: str | None = None,
+            workers: int | None = None, timeout: float | None = None, retries: int = 1, reporter=None,
+            media_dir: Path | None = None, memory_mb: float | None = None, run: Callable = runner.run_cell) -> Summary:
+    """Run ``cells`` as Ray tasks, at most ``workers`` at once (None: as many as Ray's CPUs allow);
+    ``record`` gets each result as it arrives. ``address``: None starts a local Ray instance with
+    ``workers`` CPUs (unless this process is already connected to one), else the cluster to join
+    ("auto", "HOST:6379", "ray://HOST:10001"). ``memory_mb`` (default: the budget's) is reserved for
+    each cell when Ray schedules it, not enforced: Ray's memory monitor kills a task when its node runs
+    short, and that is recorded as the cell's failure. ``run`` is what a worker calls (tests inject faults)."""
+    ray = _ray()
+    if workers is not None and workers < 1:
+        raise BenchsuiteError(f"--workers must be at least 1 (got {workers})")
+    if memory_mb is not None and memory_mb <= 0:
+        raise BenchsuiteError(f"the memory limit must be positive MB (got {memory_mb:g})")
+    if retries < 0:
+        raise BenchsuiteError(f"--retries must be at least 0 (got {retries})")
+    _check_visible(cells)
+    _check_reachable(address)
+    ours = not ray.is_initialized()
+    if ours:
+        try:
+            ray.init(address=address or "local", num_cpus=workers if address is None else None,
+                     include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
+        except (ConnectionError, ValueError) as exc:  # no cluster there; ray:// without ray[client]
+            raise BenchsuiteError(f"cannot start or reach Ray at {address or 'a local instance'}: "
+                                  f"{str(exc).splitlines()[0]}") from None
+    env = {**WORKER_ENV, **{v: os.environ[v] for v in (plugins.PIN_VARIABLE,) if v in os.environ}}
+    task = ray.remote(max_retries=0)(_task)  # retried here, so that each try has its own clock
+    inbox = ray.remote(num_cpus=0)(_Inbox).remote()
+    pending, running, summary = deque(cells), {}, Summary()
+    reporter = reporter or runner.NullReporter()
+    limit = workers or len(cells)
+
+    def submit(run_: _Running) -> None:
+        spec = plugins.get_algorithm(run_.cell.algorithm)  # AlgorithmSpec has no resource fields yet: 1 CPU
+        budget = plugins.get_task(run_.cell.task).budget(run_.cell.budget)
+        memory = memory_mb if memory_mb is not None else budget.memory_mb
+        run_.attempt, run_.t0, run_.submitted, run_.steps = run_.attempt + 1, None, time.monotonic(), 0
+        run_.ref = task.options(num_cpus=getattr(spec, "num_cpus", 1), num_gpus=getattr(spec, "num_gpus", 0),
+                                memory=int(memory * 2**20) if memory else None, runtime_env={"env_vars": env},
+                                ).remote(run_.cell, run_.attempt, inbox, media_dir, run)
+        running[run_.cell.key] = run_
+
+    def start(run_: _Running) -> None:
+        run_.t0 = time.monotonic()
+        if not run_.shown:
+            run_.started_at, run_.shown = _now(), True
+            reporter.started(run_)
+
+    def finish(run_: _Running, result: dict) -> None:
+        running.pop(run_.cell.key)
+        if not run_.shown:  # done before its "started" message arrived
+            start(run_)
+        record(result)
+        summary.add(result)
+        reporter.finished(run_, result)
+
+    try:
+        while pending or running:
+            while pending and len(running) < limit:
+                cell = pending.popleft()
+                submit(_Running(cell, timeout or plugins.get_task(cell.task).budget(cell.budget).timeout))
+            ready, _ = ray.wait([r.ref for r in running.values()], num_returns=len(running), timeout=0.2)
+            for key, attempt, (kind, payload) in ray.get(inbox.drain.remote()):
+                run_ = running.get(key)
+                if run_ is None or run_.attempt != attempt:
+                    continue  # the last words of a finished cell or of a dead attempt
+                if kind == "started":
+                    start(run_)
+                elif kind == "warning":
+                    reporter.warning(run_, payload)
+                else:
+                    run_.steps = payload
+                    reporter.progress(run_)
+            by_ref = {r.ref: r for r in running.values()}
+            for ref in ready:
+                run_ = by_ref[ref]
+                try:
+                    result = ray.get(ref)
+                except ray.exceptions.RayError as exc:  # the worker died, or `run` itself raised
+                    if run_.attempt <= retries:
+                        reporter.warning(run_, f"{run_.cell.key}: attempt {run_.attempt} failed "
+                                               f"({type(exc).__name__}); retrying")
+                        submit(run_)
+                        continue
+                    result = runner._failure(run_.cell, "failed", _reason(ray, exc, run_.attempt),
+                                             run_.started_at or _now(), _elapsed(run_))
+                finish(run_, result)
+            for run_ in list(running.values()):
+                if run_.t0 is not None and _elapsed(run_) > run_.timeout:
+                    ray.cancel(run_.ref, force=True)
+                    finish(run_, runner._failure(run_.cell, "timeout", f"cell exceeded its timeout of "
+                                                 f"{run_.timeout:g} s and was cancelled", run_.started_at,
+                                                 _elapsed(run_)))
+            reporter.refresh()
+    except KeyboardInterrupt:
+        reporter.interrupted(summary.ok, len(running) + len(pending))
+        raise
+    finally:
+        for run_ in running.values():  # Ctrl-C, or a store that failed: no task outlives the sweep
+            ray.cancel(run_.ref, force=True)
+        ray.kill(inbox)
+        if ours:
+            ray.shutdown()
+    return summary
+
+
+def _check_visible(cells: Sequence[Cell]) -> None:
+    """Ray workers load plugins from entry points: one registered only in this process is not there."""
+    suite, names = plugins.suite(), {ep.name for ep in entry_points(group=plugins.GROUP)}
+    for kind, ids in (("task", {c.task for c in cells}), ("algorithm", {c.algorithm for c in cells})):
+        for item in sorted(ids):
+            if getattr(suite, f"{kind}s").plugin_of(item) not in names:
+                raise BenchsuiteError(f"{kind} {item!r} is registered in this process only, which Ray workers "
+                                      "cannot see; install its plugin as a package (an entry point) or use "
+                                      "--executor local")
+
+
+def _check_reachable(address: str | None) -> None:
+    """Fail fast on a HOST:PORT nobody listens at (Ray itself retries for minutes)."""
+    if address in (None, "auto", "local"):
+        return
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    try:
+        socket.create_connection((host or "127.0.0.1", int(port)), timeout=10).close()
+    except (OSError, ValueError) as exc:
+        raise BenchsuiteError(f"no Ray cluster at {address!r} ({exc}): start one with `ray start --head`, or pass "
+                              "--address HOST:6379, ray://HOST:10001 or auto") from None
+
+
+def _reason(ray, exc: Exception, attempts: int) -> str:
+    """The failure's reason; its last line is what the progress display shows."""
+    tries = f"{attempts} attempt{'s' if attempts > 1 else ''}"
+    if isinstance(exc, ray.exceptions.RayTaskError):  # `run` raised: its remote traceback, the error last
+        return f"the cell raised in its Ray worker ({tries}):\n{str(exc).strip()}"
+    first = (str(exc).strip().splitlines() or [""])[0]
+    return f"Ray worker died before reporting a result ({tries}): {type(exc).__name__}: {first}"
+
+
+def _elapsed(run_: _Running) -> float:
+    return time.monotonic() - (run_.t0 if run_.t0 is not None else run_.submitted)
+
+
+def _now() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="seconds")

@@ -1,0 +1,91 @@
+"""The Ray executor: the same records as the local pool, and a dying or hanging worker fails only its cell."""
+
+import os
+import sys
+import time
+
+import pytest
+
+from benchsuite import runner
+from benchsuite.errors import BenchsuiteError
+from benchsuite.store import Store
+from helpers import add_algorithm
+
+ray = pytest.importorskip("ray")
+from benchsuite import ray_executor  # noqa: E402
+
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("ray")]  # one worker, one Ray instance at a time
+TIMINGS = ("started_at", "wall_time_s")
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    """One local Ray instance with 2 CPUs for the module; execute() uses it and leaves it running."""
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level="warning")
+    yield
+    ray.shutdown()
+
+
+class Recorder(runner.NullReporter):
+    def __init__(self):
+        self.calls = []
+
+    def started(self, run):
+        self.calls.append(("started", run.cell.key))
+
+    def progress(self, run):
+        self.calls.append(("progress", run.cell.key))
+
+    def finished(self, run, result):
+        self.calls.append(("finished", run.cell.key))
+
+
+def _untimed(record: dict) -> dict:
+    return {**record, "provenance": {k: v for k, v in record["provenance"].items() if k not in TIMINGS}}
+
+
+def test_a_ray_sweep_gives_the_records_of_the_local_pool(local_ray, tmp_path):
+    cells = runner.plan(["lqr", "random", "sac"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0, 1]).cells
+    on_ray, local, reporter = Store(tmp_path / "ray.sqlite"), Store(tmp_path / "local.sqlite"), Recorder()
+    summary = ray_executor.execute(cells, on_ray.put, workers=2, reporter=reporter)
+    runner.execute(cells, local.put, workers=2)
+    assert summary.all_ok and summary.ok == len(cells) == 12
+    assert [_untimed(r) for r in on_ray.runs()] == [_untimed(r) for r in local.runs()]
+    assert {k for kind, k in reporter.calls if kind == "finished"} == {c.key for c in cells}
+    assert {k for kind, k in reporter.calls if kind == "progress"} == {c.key for c in cells if c.algorithm == "sac"}
+
+
+def test_a_dying_or_hanging_worker_fails_only_its_cell_and_a_retry_can_save_it(local_ray, tmp_path):
+    cells = runner.plan(["lqr", "random"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0]).cells
+    dies, dies_once, hangs = (c.key for c in cells[:3])
+    marker = tmp_path / "died-once"
+
+    def run(cell, send, media_dir):  # a nested function: Ray ships it by value
+        if cell.key == dies or (cell.key == dies_once and not marker.exists()):
+            marker.touch()
+            os._exit(1)
+        if cell.key == hangs:
+            time.sleep(600)
+        return runner.run_cell(cell, send, media_dir)
+
+    store = Store(tmp_path / "ray.sqlite")
+    summary = ray_executor.execute(cells, store.put, workers=2, timeout=10, retries=1, memory_mb=512, run=run)
+    records = {r["key"]: r for r in store.runs()}
+    assert len(records) == len(cells) == 4 and sorted(summary.failed) == sorted([dies, hangs])
+    assert records[dies]["status"] == "failed"
+    assert "WorkerCrashedError" in records[dies]["error"] and "2 attempts" in records[dies]["error"]
+    assert records[hangs]["status"] == "timeout" and "timeout of 10 s" in records[hangs]["error"]
+    assert records[dies_once]["status"] == records[cells[3].key]["status"] == "ok"
+
+
+def test_an_algorithm_registered_only_in_this_process_is_refused_before_ray_starts():
+    add_algorithm("in-process", lambda ctx: None, trains=False)
+    cells = runner.plan(["in-process"], ["noisy-cartpole-v0"], budget="smoke").cells
+    with pytest.raises(BenchsuiteError, match="'in-process' is registered in this process only"):
+        ray_executor.execute(cells, lambda record: None)
+
+
+def test_without_ray_the_executor_names_the_install_command(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray -> ImportError
+    with pytest.raises(BenchsuiteError, match=r"pip install 'benchsuite\[ray\]'"):
+        ray_executor.execute([], lambda record: None)
