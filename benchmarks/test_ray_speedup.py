@@ -18,7 +18,7 @@ SAC_SEEDS = range(4)
 
 @pytest.fixture(scope="module")
 def local_ray():
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level="warning")
+    ray_executor.start_local(2)
     yield
     ray.shutdown()
 

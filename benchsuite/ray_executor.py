@@ -94,8 +94,10 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
     ours = not ray.is_initialized()
     if ours:
         try:
-            ray.init(address=address or "local", num_cpus=workers if address is None else None,
-                     include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
+            if address is None:
+                start_local(workers)
+            else:
+                ray.init(address=address, include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
         except (ConnectionError, ValueError) as exc:  # no cluster there; ray:// without ray[client]
             raise BenchsuiteError(f"cannot start or reach Ray at {address or 'a local instance'}: "
                                   f"{str(exc).splitlines()[0]}") from None
@@ -107,11 +109,11 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
     limit = workers or len(cells)
 
     def submit(run_: _Running) -> None:
-        spec = plugins.get_algorithm(run_.cell.algorithm)  # AlgorithmSpec has no resource fields yet: 1 CPU
+        spec = plugins.get_algorithm(run_.cell.algorithm)
         budget = plugins.get_task(run_.cell.task).budget(run_.cell.budget)
         memory = memory_mb if memory_mb is not None else budget.memory_mb
         run_.attempt, run_.t0, run_.submitted, run_.steps = run_.attempt + 1, None, time.monotonic(), 0
-        run_.ref = task.options(num_cpus=getattr(spec, "num_cpus", 1), num_gpus=getattr(spec, "num_gpus", 0),
+        run_.ref = task.options(num_cpus=spec.cpus, num_gpus=spec.gpus,
                                 memory=int(memory * 2**20) if memory else None, runtime_env={"env_vars": env},
                                 ).remote(run_.cell, run_.attempt, inbox, media_dir, run)
         running[run_.cell.key] = run_
@@ -178,6 +180,13 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
         if ours:
             ray.shutdown()
     return summary
+
+
+def start_local(cpus: int | None) -> None:
+    """A local Ray instance with ``cpus`` CPUs, whose workers run at normal priority: Ray's default
+    (nice 15) starves cells beside any other work on the machine, which the local pool never does."""
+    _ray().init(num_cpus=cpus, include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING,
+                _system_config={"worker_niceness": 0})
 
 
 def _check_visible(cells: Sequence[Cell]) -> None:

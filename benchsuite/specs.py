@@ -102,6 +102,18 @@ class Budget:
     # JAX reserve far more virtual memory than they use, so no one default suits every plugin
     summary: str = ""
 
+    def __post_init__(self):
+        steps = self.steps.values() if isinstance(self.steps, Mapping) else [self.steps]
+        for what, values in (("steps", [*steps, *self.algorithm_steps.values()]), ("seeds", [self.seeds]),
+                             ("eval_episodes", [self.eval_episodes]), ("curve_episodes", [self.curve_episodes]),
+                             ("timeout", [self.timeout]),
+                             ("memory_mb", [] if self.memory_mb is None else [self.memory_mb])):
+            bad = [v for v in values if not v > 0]
+            if bad:
+                raise BenchsuiteError(f"budget {self.name!r}: {what} must be positive (got {bad[0]:g})")
+        if self.checkpoints < 0:
+            raise BenchsuiteError(f"budget {self.name!r}: checkpoints must be 0 or more (got {self.checkpoints})")
+
     def steps_for(self, protocol: str, algorithm: str | None = None) -> int:
         if algorithm in self.algorithm_steps:
             return int(self.algorithm_steps[algorithm])
@@ -254,6 +266,8 @@ class AlgorithmSpec:
     # keyword arguments they are (SB3's); checked before any cell runs. None: unchecked
     deterministic_eval: bool = True
     trains: bool = True  # False for fixed controllers (random, LQR): budgets' steps do not apply
+    cpus: float = 1.0  # what one cell asks a cluster scheduler for (`--executor ray`)
+    gpus: float = 0.0
 
     def __post_init__(self):
         if not re.match(r"^[a-z0-9][a-z0-9_-]*$", self.id):

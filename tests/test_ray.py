@@ -21,7 +21,7 @@ TIMINGS = ("started_at", "wall_time_s")
 @pytest.fixture(scope="module")
 def local_ray():
     """One local Ray instance with 2 CPUs for the module; execute() uses it and leaves it running."""
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level="warning")
+    ray_executor.start_local(2)
     yield
     ray.shutdown()
 

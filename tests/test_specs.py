@@ -1,6 +1,6 @@
 import pytest
 
-from benchsuite import AlgorithmSpec, Protocol, plugins
+from benchsuite import AlgorithmSpec, Budget, Protocol, plugins
 from benchsuite.errors import BenchsuiteError, UnknownIdError
 from helpers import make_task
 
@@ -66,3 +66,13 @@ def test_hyperparameters_layer_default_family_and_exact_id():
     assert hyperparameters(spec, "other-v0") == {"a": 1, "b": 1, "c": 1}
     lqr = plugins.get_algorithm("lqr")
     assert hyperparameters(lqr, "noisy-cartpole-v1") == hyperparameters(lqr, "noisy-cartpole-v0") != {}
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("steps", 0, r"steps must be positive \(got 0\)"), ("steps", {"a": 5, "b": -1}, r"positive \(got -1\)"),
+    ("algorithm_steps", {"ppo": 0}, "steps must be positive"), ("seeds", 0, "seeds must be positive"),
+    ("eval_episodes", 0, "eval_episodes must be positive"), ("timeout", -1.0, "timeout must be positive"),
+    ("memory_mb", 0, "memory_mb must be positive"), ("checkpoints", -1, "checkpoints must be 0 or more")])
+def test_a_budget_that_cannot_run_is_refused_where_it_is_declared(field, value, message):
+    with pytest.raises(BenchsuiteError, match=message):
+        Budget("cpu", **{"steps": 10, field: value})

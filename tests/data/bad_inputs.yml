@@ -112,7 +112,7 @@
 - args: [evaluate, --plugin, signature-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   env: {PYTHONPATH: "{bad_plugins}"}
   warning: "hook with a wrong signature: Argument(s) {'colour'} are declared in the hookimpl"
-  error: "disabled plugin(s), see the warnings above: bad_duplicate, bad_import, bad_signature"
+  error: "disabled plugin(s), see the warnings above: bad_budget, bad_duplicate, bad_import, bad_signature"
   why: a plugin hook with a wrong signature
 - args: [evaluate, --plugin, crash-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   env: {PYTHONPATH: "{bad_plugins}"}
@@ -165,3 +165,8 @@
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --executor, dask, --store, "{store}"]
   error: "argument --executor: invalid choice: 'dask'"
   why: an unknown executor
+- args: [evaluate, --plugin, lqr, --task, zero-budget-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "budget 'smoke': steps must be positive (got 0)"
+  error: "unknown task 'zero-budget-v0'"
+  why: a task whose budget trains for zero steps
