@@ -13,6 +13,14 @@ ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 
 
+def write_files(root: Path, files: dict[str, str]) -> Path:
+    """Write ``{relative path: text}`` under ``root`` (e.g. a plugin distribution for PYTHONPATH)."""
+    for name, text in files.items():
+        (root / name).parent.mkdir(parents=True, exist_ok=True)
+        (root / name).write_text(text)
+    return root
+
+
 def run_cli(*args: str, cwd: Path | None = None, env: dict | None = None, timeout: float = 600):
     """The installed `benchsuite` command in a subprocess (what a user types)."""
     return subprocess.run([str(BIN / "benchsuite"), *args], capture_output=True, text=True, cwd=cwd,

@@ -4,8 +4,9 @@ import json
 import os
 import subprocess
 import sys
+import textwrap
 
-from helpers import ROOT, run_cli
+from helpers import ROOT, run_cli, write_files
 
 
 def test_list_tasks_shows_the_cartpole():
@@ -120,25 +121,46 @@ def test_sweep_killed_with_sigkill_resumes_with_only_the_missing_cells(store_pat
     assert len(Store(store_path).done_keys()) == 4
 
 
-def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(store_path):
+SLEEPER_DISTRIBUTION = {  # an algorithm whose cell announces itself, then never ends
+    "sleeper-0.1.dist-info/METADATA": "Metadata-Version: 2.1\nName: sleeper\nVersion: 0.1\n",
+    "sleeper-0.1.dist-info/entry_points.txt": "[benchsuite]\nsleeper = sleeper\n",
+    "sleeper.py": textwrap.dedent("""
+        import os, pathlib, time
+        from benchsuite import AlgorithmSpec, hookimpl
+
+        @hookimpl
+        def benchsuite_register_algorithms(register):
+            register(AlgorithmSpec("sleeper", train="sleeper:train", trains=False))
+
+        def train(ctx):
+            pathlib.Path(os.environ["SLEEPER_STARTED"]).touch()
+            time.sleep(600)
+    """),
+}
+
+
+def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(tmp_path, store_path):
     import signal
     import time
 
     from benchsuite.store import Store
 
-    args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"),
-            "evaluate", "-p", "lqr,sac", "-t", "noisy-cartpole-v0", "-b", "smoke", "--seeds", "3", "--store",
-            str(store_path)]  # 6 quick lqr cells, then 6 sac ones of seconds each: a wide window for the Ctrl-C
+    started = tmp_path / "sleeper-started"
+    args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"), "evaluate", "-p", "lqr,sleeper",
+            "-t", "noisy-cartpole-v0", "-b", "smoke", "--seeds", "2", "--store", str(store_path)]
+    # 4 lqr cells (2 protocols x 2 seeds), then the sleeper's: the sweep cannot end before the Ctrl-C.
     # pytest-xdist workers ignore SIGINT, and an ignored signal is inherited: restore the default.
-    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    env = {**os.environ, "PYTHONPATH": str(write_files(tmp_path / "dist", SLEEPER_DISTRIBUTION)),
+           "SLEEPER_STARTED": str(started)}
+    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env,
                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (store_path.exists() and len(Store(store_path).done_keys()) >= 2):
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and not started.exists() and sweep.poll() is None:
         time.sleep(0.1)
     sweep.send_signal(signal.SIGINT)
     _, stderr = sweep.communicate(timeout=60)
     assert sweep.returncode == 130 and "rerun the same command" in stderr, (sweep.returncode, stderr[-3000:])
-    assert 2 <= len(Store(store_path).done_keys()) < 12
+    assert len(Store(store_path).done_keys()) == 4  # every lqr cell; the interrupted sleeper's is not recorded
 
 
 def test_compare_prints_intervals_the_difference_and_the_probability_of_improvement():

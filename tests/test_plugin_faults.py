@@ -12,7 +12,7 @@ import pytest
 
 from benchsuite import Budget, plugins, runner
 from benchsuite.store import Store
-from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm, run_cli, toy_task
+from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm, run_cli, toy_task, write_files
 
 
 def _sweep(store_path, algorithms, **options):
@@ -160,9 +160,7 @@ PLUGIN_DISTRIBUTION = {
 
 
 def test_the_cli_sweep_finishes_the_good_cells_shows_the_reasons_and_exits_1(tmp_path, store_path):
-    for name, text in PLUGIN_DISTRIBUTION.items():
-        (tmp_path / name).parent.mkdir(exist_ok=True)
-        (tmp_path / name).write_text(text)
+    write_files(tmp_path, PLUGIN_DISTRIBUTION)
     result = run_cli("evaluate", "--plugin", "import-crash,flood,lqr", "--task", "noisy-cartpole-v0",
                      "--protocol", "noiseless", "--budget", "smoke", "--workers", "2", "--store", str(store_path),
                      env={"PYTHONPATH": str(tmp_path)}, timeout=300)
