@@ -14,6 +14,7 @@ from .errors import BenchsuiteError, UnknownIdError
 from .specs import AlgorithmSpec, load_object
 
 SUITE_KEYS = {"n_envs", "normalize"}  # TrainContext.train_sb3's own; the rest are the algorithm's keyword arguments
+NOISE_KEYS = {"noise_type", "noise_std"}  # rl-baselines3-zoo's spelling of an off-policy algorithm's action_noise
 SUITE_OWNED = {"self", "policy", "env", "seed", "device", "verbose"}  # the suite passes these itself
 
 
@@ -49,7 +50,8 @@ def accepted(algorithm: AlgorithmSpec) -> set[str] | None:
     if algorithm.accepts is None or not isinstance(algorithm.accepts, str):
         return None if algorithm.accepts is None else set(algorithm.accepts)
     parameters = inspect.signature(load_object(algorithm.accepts)).parameters
-    return {name for name in parameters if not name.startswith("_")} - SUITE_OWNED | SUITE_KEYS
+    noise = NOISE_KEYS if "action_noise" in parameters else set()
+    return {name for name in parameters if not name.startswith("_")} - SUITE_OWNED | SUITE_KEYS | noise
 
 
 def check(algorithm: AlgorithmSpec, task_id: str) -> None:

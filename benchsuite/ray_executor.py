@@ -83,10 +83,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
     each cell when Ray schedules it, not enforced: Ray's memory monitor kills a task when its node runs
     short, and that is recorded as the cell's failure. ``run`` is what a worker calls (tests inject faults)."""
     ray = _ray()
-    if workers is not None and workers < 1:
-        raise BenchsuiteError(f"--workers must be at least 1 (got {workers})")
-    if memory_mb is not None and memory_mb <= 0:
-        raise BenchsuiteError(f"the memory limit must be positive MB (got {memory_mb:g})")
+    runner.check_limits(workers, memory_mb)
     if retries < 0:
         raise BenchsuiteError(f"--retries must be at least 0 (got {retries})")
     _check_visible(cells)

@@ -356,6 +356,14 @@ def start_method() -> str:
     return os.environ.get(START_METHOD_VARIABLE, default)
 
 
+def check_limits(workers: int | None, memory_mb: float | None) -> None:
+    """The executors' shared checks (None: the executor's or the budget's default)."""
+    if workers is not None and workers < 1:
+        raise BenchsuiteError(f"--workers must be at least 1 (got {workers})")
+    if memory_mb is not None and memory_mb <= 0:
+        raise BenchsuiteError(f"the memory limit must be positive MB (got {memory_mb:g})")
+
+
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: int = 1,
             timeout: float | None = None, reporter=None, media_dir: Path | None = None,
             memory_mb: float | None = None, output_limit_mb: float = OUTPUT_LIMIT_MB) -> Summary:
@@ -363,10 +371,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     (with ``media_dir``: rollout GIFs of the tasks that render go there). ``timeout`` and
     ``memory_mb`` override every cell's budget's; a cell writing more than ``output_limit_mb`` to
     stdout/stderr is killed."""
-    if workers < 1:
-        raise BenchsuiteError(f"--workers must be at least 1 (got {workers})")
-    if memory_mb is not None and memory_mb <= 0:
-        raise BenchsuiteError(f"the memory limit must be positive MB (got {memory_mb:g})")
+    check_limits(workers, memory_mb)
     if output_limit_mb <= 0:
         raise BenchsuiteError(f"the output limit must be positive MB (got {output_limit_mb:g})")
     provenance.environment()  # gather once here, so forked workers inherit it

@@ -87,10 +87,13 @@ class TrainContext:
     def sb3_hyperparameters(self) -> dict[str, Any]:
         """The hyper-parameters with what YAML cannot hold resolved: ``policy_kwargs.activation_fn`` names
         ("relu", "tanh") to torch modules, and rl-baselines3-zoo's ``lin_<value>`` (a learning rate or
-        clip range decaying linearly to 0 over training) to SB3 schedules."""
+        clip range decaying linearly to 0 over training) to SB3 schedules, and its ``noise_type``
+        ("normal", "ornstein-uhlenbeck") with ``noise_std`` to an ``action_noise`` object."""
         from torch import nn
 
         hp = {k: _schedule(k, v) for k, v in self.hyperparameters.items()}
+        if "noise_type" in hp:
+            hp["action_noise"] = self._action_noise(hp.pop("noise_type"), hp.pop("noise_std", 0.1))
         policy_kwargs = dict(hp.get("policy_kwargs", {}))
         if isinstance(policy_kwargs.get("activation_fn"), str):
             names = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
@@ -100,6 +103,15 @@ class TrainContext:
             policy_kwargs["activation_fn"] = names[name]
             hp["policy_kwargs"] = policy_kwargs
         return hp
+
+    def _action_noise(self, kind: str, std: float):
+        from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+
+        kinds = {"normal": NormalActionNoise, "ornstein-uhlenbeck": OrnsteinUhlenbeckActionNoise}
+        if kind not in kinds:
+            raise ValueError(f"noise_type {kind!r}: use one of {sorted(kinds)}")
+        n = self.action_space.shape[0]
+        return kinds[kind](mean=np.zeros(n), sigma=float(std) * np.ones(n))
 
     @cached_property
     def _probe(self) -> gym.Env:

@@ -2,7 +2,7 @@
 
 from benchsuite import plugins
 from benchsuite.contexts import context_sets
-from benchsuite.hyperparams import hyperparameters
+from benchsuite.hyperparams import accepted, hyperparameters
 from benchsuite.testing import run_smoke
 from benchsuite.training import TrainContext
 
@@ -25,3 +25,22 @@ def test_td3_takes_gradient_steps_once_learning_starts():
 def test_td3_cannot_drive_discrete_actions():
     reason = plugins.get_algorithm("td3").compatible(plugins.get_task("drone-mapping-v0"), "discrete")
     assert "discrete actions" in reason
+
+
+def test_the_zoo_noise_keys_become_sb3_action_noise_and_typos_are_refused():
+    import pytest
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    task, spec = plugins.get_task("drone-mapping-v0"), plugins.get_algorithm("td3")
+    protocol = task.protocol("held-out-maps")
+
+    def resolved(**hp):
+        return TrainContext(task=task, protocol=protocol, algorithm=spec, budget=task.budget("smoke"), seed=0,
+                            steps=200, contexts=context_sets(task, protocol).train[:2], interface="continuous",
+                            hyperparameters=hp).sb3_hyperparameters()
+
+    noise = resolved(noise_type="normal", noise_std=0.3)["action_noise"]
+    assert isinstance(noise, NormalActionNoise) and noise._sigma.tolist() == [0.3, 0.3]
+    with pytest.raises(ValueError, match="noise_type 'gauss': use one of"):
+        resolved(noise_type="gauss")
+    assert {"noise_type", "noise_std"} <= accepted(spec) and "noise_type" not in accepted(plugins.get_algorithm("ppo"))
