@@ -13,7 +13,7 @@ import torch
 from stable_baselines3 import TD3
 from stable_baselines3.common.noise import NormalActionNoise
 
-from tasks.drone.env import make
+from benchsuite_tasks.drone.env import make
 
 
 class RandomMaps(gym.Wrapper):
