@@ -100,67 +100,75 @@ def test_committed_task_cards_are_current():
             f"regenerate: benchsuite show {task} > docs/tasks/{task}.md"
 
 
-def test_sweep_killed_with_sigkill_resumes_with_only_the_missing_cells(store_path):
-    import signal
-    import time
-
-    from benchsuite.store import Store
-
-    args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"),
-            "evaluate", "-p", "sac,lqr", "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path)]
-    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (store_path.exists() and Store(store_path).done_keys()):
-        time.sleep(0.2)
-    os.killpg(sweep.pid, signal.SIGKILL)
-    sweep.wait()
-    before = Store(store_path).done_keys()
-    assert 1 <= len(before) < 4
-    resumed = run_cli(*args[1:])
-    assert resumed.returncode == 0 and f"{len(before)} cell(s) already recorded" in resumed.stderr
-    assert len(Store(store_path).done_keys()) == 4
-
-
-SLEEPER_DISTRIBUTION = {  # an algorithm whose cell announces itself, then never ends
+SLEEPER_DISTRIBUTION = {  # with SLEEPER_STARTED set, its cells announce themselves there, then never end
     "sleeper-0.1.dist-info/METADATA": "Metadata-Version: 2.1\nName: sleeper\nVersion: 0.1\n",
     "sleeper-0.1.dist-info/entry_points.txt": "[benchsuite]\nsleeper = sleeper\n",
     "sleeper.py": textwrap.dedent("""
         import os, pathlib, time
-        from benchsuite import AlgorithmSpec, hookimpl
+        import numpy as np
+        from benchsuite import AlgorithmSpec, Policy, hookimpl
 
         @hookimpl
         def benchsuite_register_algorithms(register):
             register(AlgorithmSpec("sleeper", train="sleeper:train", trains=False))
 
+        class Still(Policy):
+            def act(self, obs):
+                return np.zeros((len(obs), 1))
+
         def train(ctx):
-            pathlib.Path(os.environ["SLEEPER_STARTED"]).touch()
-            time.sleep(600)
+            if "SLEEPER_STARTED" in os.environ:
+                pathlib.Path(os.environ["SLEEPER_STARTED"]).touch()
+                time.sleep(600)
+            return Still()
     """),
 }
 
 
-def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(tmp_path, store_path):
-    import signal
+def _sweep_until_the_sleeper_starts(tmp_path, store_path, *options, **popen):
+    """A sweep of lqr's cells, then the sleeper's, returned once the sleeper runs: whatever stops it
+    then finds exactly lqr's cells recorded, and cannot come after the sweep's end."""
     import time
-
-    from benchsuite.store import Store
 
     started = tmp_path / "sleeper-started"
     args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"), "evaluate", "-p", "lqr,sleeper",
-            "-t", "noisy-cartpole-v0", "-b", "smoke", "--seeds", "2", "--store", str(store_path)]
-    # 4 lqr cells (2 protocols x 2 seeds), then the sleeper's: the sweep cannot end before the Ctrl-C.
-    # pytest-xdist workers ignore SIGINT, and an ignored signal is inherited: restore the default.
+            "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path), *options]
     env = {**os.environ, "PYTHONPATH": str(write_files(tmp_path / "dist", SLEEPER_DISTRIBUTION)),
            "SLEEPER_STARTED": str(started)}
-    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env,
-                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, **popen)
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and not started.exists() and sweep.poll() is None:
         time.sleep(0.1)
+    resume_env = {k: v for k, v in env.items() if k != "SLEEPER_STARTED"}  # a resumed sleeper returns at once
+    return sweep, args, resume_env
+
+
+def test_sweep_killed_with_sigkill_resumes_with_only_the_missing_cells(tmp_path, store_path):
+    import signal
+
+    from benchsuite.store import Store
+
+    sweep, args, env = _sweep_until_the_sleeper_starts(tmp_path, store_path, start_new_session=True)
+    os.killpg(sweep.pid, signal.SIGKILL)
+    sweep.wait()
+    assert len(Store(store_path).done_keys()) == 2  # lqr on both protocols
+    resumed = subprocess.run(args, capture_output=True, text=True, env=env, timeout=300)
+    assert resumed.returncode == 0 and "2 cell(s) already recorded" in resumed.stderr, resumed.stderr
+    assert len(Store(store_path).done_keys()) == 4
+
+
+def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(tmp_path, store_path):
+    import signal
+
+    from benchsuite.store import Store
+
+    # pytest-xdist workers ignore SIGINT, and an ignored signal is inherited: restore the default.
+    sweep, _, _ = _sweep_until_the_sleeper_starts(tmp_path, store_path, "--seeds", "2",
+                                                  preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     sweep.send_signal(signal.SIGINT)
     _, stderr = sweep.communicate(timeout=60)
     assert sweep.returncode == 130 and "rerun the same command" in stderr, (sweep.returncode, stderr[-3000:])
-    assert len(Store(store_path).done_keys()) == 4  # every lqr cell; the interrupted sleeper's is not recorded
+    assert len(Store(store_path).done_keys()) == 4  # lqr's 2 protocols x 2 seeds; not the interrupted sleeper
 
 
 def test_compare_prints_intervals_the_difference_and_the_probability_of_improvement():

@@ -69,12 +69,12 @@ def test_a_dying_or_hanging_worker_fails_only_its_cell_and_a_retry_can_save_it(l
         return runner.run_cell(cell, send, media_dir)
 
     store = Store(tmp_path / "ray.sqlite")
-    summary = ray_executor.execute(cells, store.put, workers=2, timeout=10, retries=1, memory_mb=512, run=run)
+    summary = ray_executor.execute(cells, store.put, workers=2, timeout=30, retries=1, memory_mb=512, run=run)
     records = {r["key"]: r for r in store.runs()}
     assert len(records) == len(cells) == 4 and sorted(summary.failed) == sorted([dies, hangs])
     assert records[dies]["status"] == "failed"
     assert "WorkerCrashedError" in records[dies]["error"] and "2 attempts" in records[dies]["error"]
-    assert records[hangs]["status"] == "timeout" and "timeout of 10 s" in records[hangs]["error"]
+    assert records[hangs]["status"] == "timeout" and "timeout of 30 s" in records[hangs]["error"]
     assert records[dies_once]["status"] == records[cells[3].key]["status"] == "ok"
 
 

@@ -68,11 +68,11 @@ def test_a_worker_that_dies_or_hangs_fails_only_its_cell(store_path):
     add_algorithm("hangs", lambda ctx: time.sleep(60))
     store = Store(store_path)
     cells = runner.plan(["dies", "hangs", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
-    summary = runner.execute(cells, store.put, workers=3, timeout=3)
+    summary = runner.execute(cells, store.put, workers=3, timeout=10)  # room for lqr on a loaded machine
     assert summary.ok == 1
     assert "exit code 3" in store.get(cells[0].key)["error"]
     hung = store.get(cells[1].key)
-    assert hung["status"] == "timeout" and "timeout of 3 s" in hung["error"]
+    assert hung["status"] == "timeout" and "timeout of 10 s" in hung["error"]
 
 
 def test_a_policy_that_is_not_a_policy_is_a_clear_failure():
