@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 from benchsuite import AlgorithmSpec, Budget, Policy, Protocol, TaskSpec, hookimpl, plugins
@@ -13,11 +14,16 @@ ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 
 
-def write_files(root: Path, files: dict[str, str]) -> Path:
-    """Write ``{relative path: text}`` under ``root`` (e.g. a plugin distribution for PYTHONPATH)."""
-    for name, text in files.items():
-        (root / name).parent.mkdir(parents=True, exist_ok=True)
-        (root / name).write_text(text)
+def plugin_distribution(root: Path, name: str, entry_points: dict[str, str], modules: dict[str, str]) -> Path:
+    """A plugin distribution written under ``root``, for PYTHONPATH: ``name``'s dist-info with its
+    ``benchsuite`` entry points {entry name: module}, and ``modules`` {module name: source}."""
+    info = f"{name.replace('-', '_')}-0.1.dist-info"
+    files = {f"{info}/METADATA": f"Metadata-Version: 2.1\nName: {name}\nVersion: 0.1\n",
+             f"{info}/entry_points.txt": "[benchsuite]\n" + "".join(f"{e} = {m}\n" for e, m in entry_points.items()),
+             **{f"{module}.py": textwrap.dedent(source) for module, source in modules.items()}}
+    for path, text in files.items():
+        (root / path).parent.mkdir(parents=True, exist_ok=True)
+        (root / path).write_text(text)
     return root
 
 

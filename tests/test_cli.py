@@ -4,9 +4,8 @@ import json
 import os
 import subprocess
 import sys
-import textwrap
 
-from helpers import ROOT, run_cli, write_files
+from helpers import ROOT, plugin_distribution, run_cli
 
 
 def test_list_tasks_shows_the_cartpole():
@@ -100,10 +99,8 @@ def test_committed_task_cards_are_current():
             f"regenerate: benchsuite show {task} > docs/tasks/{task}.md"
 
 
-SLEEPER_DISTRIBUTION = {  # with SLEEPER_STARTED set, its cells announce themselves there, then never end
-    "sleeper-0.1.dist-info/METADATA": "Metadata-Version: 2.1\nName: sleeper\nVersion: 0.1\n",
-    "sleeper-0.1.dist-info/entry_points.txt": "[benchsuite]\nsleeper = sleeper\n",
-    "sleeper.py": textwrap.dedent("""
+SLEEPER = {  # with SLEEPER_STARTED set, its cells announce themselves there, then never end
+    "sleeper": """
         import os, pathlib, time
         import numpy as np
         from benchsuite import AlgorithmSpec, Policy, hookimpl
@@ -121,7 +118,7 @@ SLEEPER_DISTRIBUTION = {  # with SLEEPER_STARTED set, its cells announce themsel
                 pathlib.Path(os.environ["SLEEPER_STARTED"]).touch()
                 time.sleep(600)
             return Still()
-    """),
+    """,
 }
 
 
@@ -133,7 +130,7 @@ def _sweep_until_the_sleeper_starts(tmp_path, store_path, *options, **popen):
     started = tmp_path / "sleeper-started"
     args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"), "evaluate", "-p", "lqr,sleeper",
             "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path), *options]
-    env = {**os.environ, "PYTHONPATH": str(write_files(tmp_path / "dist", SLEEPER_DISTRIBUTION)),
+    env = {**os.environ, "PYTHONPATH": str(plugin_distribution(tmp_path / "dist", "sleeper", {"sleeper": "sleeper"}, SLEEPER)),
            "SLEEPER_STARTED": str(started)}
     sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, **popen)
     deadline = time.monotonic() + 300

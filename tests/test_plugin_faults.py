@@ -12,7 +12,7 @@ import pytest
 
 from benchsuite import Budget, plugins, runner
 from benchsuite.store import Store
-from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm, run_cli, toy_task, write_files
+from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm, run_cli, toy_task, plugin_distribution
 
 
 def _sweep(store_path, algorithms, **options):
@@ -138,12 +138,10 @@ def test_bad_limits_are_errors():
         runner.execute([], print, output_limit_mb=-1)
 
 
-PLUGIN_DISTRIBUTION = {
-    "faulty_plugins-0.1.dist-info/METADATA": "Metadata-Version: 2.1\nName: faulty-plugins\nVersion: 0.1\n",
-    "faulty_plugins-0.1.dist-info/entry_points.txt": "[benchsuite]\nfaulty = faulty_plugins\nbroken = broken_entry\n",
-    "broken_entry.py": "raise RuntimeError('entry point module broken at import')\n",
-    "crashes_at_import.py": "raise RuntimeError('train module broken at import')\n",
-    "faulty_plugins.py": textwrap.dedent("""
+FAULTY_MODULES = {
+    "broken_entry": "raise RuntimeError('entry point module broken at import')\n",
+    "crashes_at_import": "raise RuntimeError('train module broken at import')\n",
+    "faulty_plugins": """
         import os
         from benchsuite import AlgorithmSpec, hookimpl
 
@@ -155,12 +153,13 @@ PLUGIN_DISTRIBUTION = {
         def flood(ctx):
             while True:
                 os.write(1, b"y" * 4096)
-    """),
+    """,
 }
 
 
 def test_the_cli_sweep_finishes_the_good_cells_shows_the_reasons_and_exits_1(tmp_path, store_path):
-    write_files(tmp_path, PLUGIN_DISTRIBUTION)
+    plugin_distribution(tmp_path, "faulty-plugins", {"faulty": "faulty_plugins", "broken": "broken_entry"},
+                        FAULTY_MODULES)
     result = run_cli("evaluate", "--plugin", "import-crash,flood,lqr", "--task", "noisy-cartpole-v0",
                      "--protocol", "noiseless", "--budget", "smoke", "--workers", "2", "--store", str(store_path),
                      env={"PYTHONPATH": str(tmp_path)}, timeout=300)
