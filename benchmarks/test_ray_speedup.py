@@ -13,7 +13,7 @@ ray = pytest.importorskip("ray")
 from benchsuite import ray_executor  # noqa: E402
 
 pytestmark = pytest.mark.xdist_group("ray")  # beside tests/test_ray.py: one Ray instance at a time
-SAC_SEEDS = range(4)
+SAC_SEEDS = range(8)
 
 
 @pytest.fixture(scope="module")
