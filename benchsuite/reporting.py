@@ -1,34 +1,62 @@
-"""The sweep's live display: a rich progress bar for the sweep and one per running cell."""
+"""The sweep's live display: a rich progress bar for the sweep and one per running cell. When stderr is
+not a terminal (nohup, CI, SLURM logs) the bars are replaced by plain lines: a cell's start, then one
+line each time it passes another tenth of its training steps."""
 
 from __future__ import annotations
+
+import time
 
 from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 
+LOG_PARTS = 10  # without a terminal, a progress line each time a cell passes another 1/LOG_PARTS of its steps
+
+
 class RichReporter:
     def __init__(self, total: int, console: Console | None = None):
         self.console = console or Console(stderr=True)
+        self.live = self.console.is_terminal
         self.bars = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                                  TimeElapsedColumn(), TimeRemainingColumn(), console=self.console,
-                                 auto_refresh=False, disable=not self.console.is_terminal)
+                                 auto_refresh=False, disable=not self.live)
         self.sweep = self.bars.add_task("sweep", total=total)
+        self.logged: dict[int, list] = {}  # bar -> [parts of its steps already logged, start time, total steps]
         self.bars.start()
 
     def started(self, run) -> None:
         from .runner import train_steps
 
-        run.bar = self.bars.add_task(f"  {run.cell.key}", total=max(train_steps(run.cell), 1))
+        total = max(train_steps(run.cell), 1)
+        run.bar = self.bars.add_task(f"  {run.cell.key}", total=total)
+        if not self.live:
+            self.logged[run.bar] = [0, time.monotonic(), total]
+            self.console.print(f"started {escape(run.cell.key)}")
 
     def progress(self, run) -> None:
         self.bars.update(run.bar, completed=run.steps)
+        if not self.live:
+            self._log_progress(run)
+
+    def _log_progress(self, run) -> None:
+        logged, t0, total = self.logged[run.bar]
+        done = min(run.steps, total)
+        parts = done * LOG_PARTS // total
+        if parts <= logged:
+            return
+        self.logged[run.bar][0] = parts
+        elapsed = time.monotonic() - t0
+        left = f", about {_duration(elapsed * (total - done) / done)} left" if done < total else ""
+        self.console.print(f"  {escape(run.cell.key)}: {done:,}/{total:,} steps ({100 * done // total}%) "
+                           f"in {_duration(elapsed)}{left}")
 
     def warning(self, run, text: str) -> None:
         self.console.print(f"[yellow]warning[/] {escape(text)}")
 
     def finished(self, run, result: dict) -> None:
         self.bars.remove_task(run.bar)
+        self.logged.pop(run.bar, None)
         self.bars.advance(self.sweep)
         wall = result["provenance"]["wall_time_s"]
         if result["status"] == "ok":
@@ -50,3 +78,9 @@ class RichReporter:
     def close(self) -> None:
         self.bars.stop()
 
+
+
+def _duration(seconds: float) -> str:
+    minutes, secs = divmod(int(seconds), 60)
+    hours, minutes = divmod(minutes, 60)
+    return f"{hours}h{minutes:02d}m" if hours else f"{minutes}m{secs:02d}s"
