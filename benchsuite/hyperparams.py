@@ -15,6 +15,9 @@ from .specs import AlgorithmSpec, load_object
 
 SUITE_KEYS = {"n_envs", "normalize"}  # TrainContext.train_sb3's own; the rest are the algorithm's keyword arguments
 NOISE_KEYS = {"noise_type", "noise_std"}  # rl-baselines3-zoo's spelling of an off-policy algorithm's action_noise
+# The names YAML gives for what TrainContext.sb3_hyperparameters turns into objects, and those objects' classes.
+NOISE_TYPES = {"normal": "NormalActionNoise", "ornstein-uhlenbeck": "OrnsteinUhlenbeckActionNoise"}
+ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU"}  # torch.nn's
 SUITE_OWNED = {"self", "policy", "env", "seed", "device", "verbose"}  # the suite passes these itself
 
 
@@ -55,8 +58,22 @@ def accepted(algorithm: AlgorithmSpec) -> set[str] | None:
 
 
 def check(algorithm: AlgorithmSpec, task_id: str) -> None:
-    """Raise on a broken hyper-parameter file, or a name the algorithm does not take (a typo)."""
-    given, names = hyperparameters(algorithm, task_id), accepted(algorithm)
+    """Raise on a broken hyper-parameter file, a name the algorithm does not take (a typo), or, for an
+    algorithm that names its SB3 class, a value the suite would fail to turn into an object."""
+    given, names, where = hyperparameters(algorithm, task_id), accepted(algorithm), f"{algorithm.id} on {task_id}"
     for key in given if names is not None else ():
         if key not in names:
-            raise UnknownIdError("hyper-parameter", key, names, f"{algorithm.id} on {task_id}")
+            raise UnknownIdError("hyper-parameter", key, names, where)
+    if isinstance(algorithm.accepts, str):
+        _check_named_values(given, where)
+
+
+def _check_named_values(given: Mapping[str, Any], where: str) -> None:
+    if "noise_std" in given and "noise_type" not in given:
+        raise BenchsuiteError(f"hyper-parameter noise_std for {where} needs a noise_type beside it "
+                              f"({' or '.join(NOISE_TYPES)})")
+    if "noise_type" in given and given["noise_type"] not in NOISE_TYPES:
+        raise UnknownIdError("noise_type", str(given["noise_type"]), NOISE_TYPES, where)
+    activation = (given.get("policy_kwargs") or {}).get("activation_fn")
+    if isinstance(activation, str) and activation not in ACTIVATIONS:
+        raise UnknownIdError("activation_fn", activation, ACTIVATIONS, where)

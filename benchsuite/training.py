@@ -16,8 +16,17 @@ import gymnasium as gym
 import numpy as np
 
 from .contexts import Context
+from .errors import UnknownIdError
+from .hyperparams import ACTIVATIONS, NOISE_TYPES
 from .policies import Policy, SB3Policy
 from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec
+
+
+def _named(classes: dict[str, str], kind: str, name: str) -> str:
+    """The class that the YAML name ``name`` stands for (``hyperparams.check`` refuses others at plan time)."""
+    if name not in classes:
+        raise UnknownIdError(kind, name, classes)
+    return classes[name]
 
 
 def _schedule(name: str, value: Any) -> Any:
@@ -96,22 +105,15 @@ class TrainContext:
             hp["action_noise"] = self._action_noise(hp.pop("noise_type"), hp.pop("noise_std", 0.1))
         policy_kwargs = dict(hp.get("policy_kwargs", {}))
         if isinstance(policy_kwargs.get("activation_fn"), str):
-            names = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
-            name = policy_kwargs["activation_fn"]
-            if name not in names:
-                raise ValueError(f"activation_fn {name!r}: use one of {sorted(names)}")
-            policy_kwargs["activation_fn"] = names[name]
+            policy_kwargs["activation_fn"] = getattr(nn, _named(ACTIVATIONS, "activation_fn", policy_kwargs["activation_fn"]))
             hp["policy_kwargs"] = policy_kwargs
         return hp
 
     def _action_noise(self, kind: str, std: float):
-        from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+        from stable_baselines3.common import noise
 
-        kinds = {"normal": NormalActionNoise, "ornstein-uhlenbeck": OrnsteinUhlenbeckActionNoise}
-        if kind not in kinds:
-            raise ValueError(f"noise_type {kind!r}: use one of {sorted(kinds)}")
         n = self.action_space.shape[0]
-        return kinds[kind](mean=np.zeros(n), sigma=float(std) * np.ones(n))
+        return getattr(noise, _named(NOISE_TYPES, "noise_type", kind))(mean=np.zeros(n), sigma=float(std) * np.ones(n))
 
     @cached_property
     def _probe(self) -> gym.Env:

@@ -131,6 +131,18 @@
   env: {PYTHONPATH: "{bad_plugins}"}
   error: "unknown hyper-parameter 'learning_rat' for typo-sac on noisy-cartpole-v0: did you mean 'learning_rate'?"
   why: an unknown hyper-parameter key
+- args: [evaluate, --plugin, lone-noise-std, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter noise_std for lone-noise-std on noisy-cartpole-v0 needs a noise_type beside it (normal or ornstein-uhlenbeck)"
+  why: an action-noise scale without its kind (rl-baselines3-zoo's noise_std without noise_type)
+- args: [evaluate, --plugin, gauss-noise, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "unknown noise_type 'gauss' for gauss-noise on noisy-cartpole-v0: did you mean"
+  why: an unknown kind of action noise
+- args: [evaluate, --plugin, bad-activation, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "unknown activation_fn 'relu6' for bad-activation on noisy-cartpole-v0: did you mean 'relu'?"
+  why: an unknown activation function in policy_kwargs
 - args: [evaluate, --plugin, lqr, --task, leaky-cartpole-v0, --budget, smoke, --store, "{store}"]
   env: {PYTHONPATH: "{bad_plugins}"}
   error: "protocol 'leaky' of leaky-cartpole-v0 claims disjoint contexts, but 1 evaluation context(s) are training contexts"

@@ -29,6 +29,7 @@ def test_td3_cannot_drive_discrete_actions():
 
 def test_the_zoo_noise_keys_become_sb3_action_noise_and_typos_are_refused():
     import pytest
+    from benchsuite.errors import BenchsuiteError
     from stable_baselines3.common.noise import NormalActionNoise
 
     task, spec = plugins.get_task("drone-mapping-v0"), plugins.get_algorithm("td3")
@@ -41,6 +42,6 @@ def test_the_zoo_noise_keys_become_sb3_action_noise_and_typos_are_refused():
 
     noise = resolved(noise_type="normal", noise_std=0.3)["action_noise"]
     assert isinstance(noise, NormalActionNoise) and noise._sigma.tolist() == [0.3, 0.3]
-    with pytest.raises(ValueError, match="noise_type 'gauss': use one of"):
+    with pytest.raises(BenchsuiteError, match="unknown noise_type 'gauss'"):
         resolved(noise_type="gauss")
     assert {"noise_type", "noise_std"} <= accepted(spec) and "noise_type" not in accepted(plugins.get_algorithm("ppo"))

@@ -10,6 +10,10 @@ def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="malformed-yaml", hyperparameters="bad_plugins:malformed.yml", **SAC))
     register(AlgorithmSpec(id="list-yaml", hyperparameters="bad_plugins:a_list.yml", **SAC))
     register(AlgorithmSpec(id="typo-sac", hyperparameters={"default": {"learning_rat": 0.001}}, **SAC))
+    register(AlgorithmSpec(id="lone-noise-std", hyperparameters={"default": {"noise_std": 0.2}}, **SAC))
+    register(AlgorithmSpec(id="gauss-noise", hyperparameters={"default": {"noise_type": "gauss"}}, **SAC))
+    register(AlgorithmSpec(id="bad-activation", hyperparameters={"default": {"policy_kwargs": {"activation_fn": "relu6"}}},
+                           **SAC))
 
 
 @hookimpl
