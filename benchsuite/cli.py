@@ -103,6 +103,9 @@ def cmd_evaluate(args) -> int:
         err.print("nothing to run")
         return 0
     workers = args.workers or (1 if args.executor == "local" else None)
+    if args.dry_run:
+        _print_plan(plan.cells, _recorded(store), workers)
+        return 0
     on = " on Ray" if args.executor == "ray" else ""
     err.print(f"running {len(plan.cells)} cell(s) with {workers or 'as many'} worker(s){on}; "
               f"results -> {store.location}")
@@ -124,6 +127,49 @@ def cmd_evaluate(args) -> int:
     err.print(f"{summary.ok} ok, {len(summary.failed)} failed" +
               (f": {', '.join(summary.failed)} (see `benchsuite runs show KEY`)" if summary.failed else ""))
     return 0 if summary.all_ok else 1
+
+
+def _recorded(store) -> list[dict]:
+    """The store's successful runs, and the committed leaderboard's when run in a checkout."""
+    from .leaderboard import load_records
+
+    return load_records(RESULTS_DIR, store.runs(status="ok")) if RESULTS_DIR.is_dir() else store.runs(status="ok")
+
+
+def _print_plan(cells, records: list[dict], workers: int | None) -> None:
+    """--dry-run: each cell, its training steps, and its wall time as recorded runs suggest: the mean over
+    the same algorithm, task, protocol and budget (any seed), else over any protocol."""
+    from collections import defaultdict
+
+    from .runner import train_steps
+
+    walls = defaultdict(list)
+    for r in records:
+        for group in (r["key"].rsplit("/", 1)[0], (r["task"], r["algorithm"], r["budget"])):
+            walls[group].append(r["provenance"]["wall_time_s"])
+    table = _table("cell", "train steps", "estimate", "from")
+    total_steps, total_s, unknown = 0, 0.0, 0
+    for cell in cells:
+        steps = train_steps(cell)
+        same, similar = walls.get(cell.key.rsplit("/", 1)[0]), walls.get((cell.task, cell.algorithm, cell.budget))
+        basis = same or similar
+        total_steps += steps
+        if basis:
+            total_s += sum(basis) / len(basis)
+            table.add_row(escape(cell.key), f"{steps:,}", _hours(sum(basis) / len(basis)),
+                          f"{len(basis)} run(s), {'this' if same else 'any'} protocol")
+        else:
+            unknown += 1
+            table.add_row(escape(cell.key), f"{steps:,}", "?", "no recorded run alike")
+    out.print(table)
+    known = f"about {_hours(total_s)} of cell time" + (f", {_hours(total_s / workers)} on {workers} worker(s)"
+                                                       if workers else "")
+    out.print(f"{len(cells)} cell(s) to run, {total_steps:,} training steps; {known}"
+              + (f", plus {unknown} cell(s) with no estimate" if unknown else "") + "; nothing was run (--dry-run)")
+
+
+def _hours(seconds: float) -> str:
+    return f"{seconds / 3600:.1f} h" if seconds >= 3600 else f"{seconds / 60:.0f} min" if seconds >= 60 else f"{seconds:.0f} s"
 
 
 def cmd_runs(args) -> int:
@@ -342,6 +388,8 @@ def parser() -> argparse.ArgumentParser:
                                                                    "fails with that reason (default: the budget's, else none)")
     c.add_argument("--render", action="store_true", help="also save a GIF of one evaluation episode per run, for "
                                                          "tasks that render (into media/ beside the store)")
+    c.add_argument("--dry-run", action="store_true", help="print the cells that would run, their training steps "
+                                                          "and a time estimate from recorded runs; run nothing")
     store_option(c)
 
     c = command("runs", cmd_runs, "list recorded runs, or show one in full")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from benchsuite_tasks.drone.env import DroneMappingEnv, DroneMappingVectorEnv
 from benchsuite_tasks.drone.experts import perfect_action
-from benchsuite_tasks.drone.world import Drones, Geometry, mixture_parameters
+from benchsuite_tasks.drone.world import Drones, mixture_parameters
 from gymnasium.utils.env_checker import check_env
 from helpers import run_cli
 

@@ -19,7 +19,6 @@ import warnings
 from contextlib import contextmanager
 
 import mujoco
-import numpy as np
 from gymnasium.envs.mujoco.half_cheetah_v5 import HalfCheetahEnv
 from gymnasium.wrappers import TimeLimit
 
