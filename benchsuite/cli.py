@@ -71,6 +71,7 @@ def cmd_plugins(args) -> int:
 
 def cmd_evaluate(args) -> int:
     from . import runner
+    from .checkpoints import CheckpointSettings
     from .reporting import RichReporter
     from .store import Store
 
@@ -85,6 +86,8 @@ def cmd_evaluate(args) -> int:
         raise BenchsuiteError(f"--memory-limit must be positive MB (got {args.memory_limit:g})")
     if args.workers is not None and args.workers < 1:
         raise BenchsuiteError(f"--workers must be at least 1 (got {args.workers})")
+    if args.checkpoint_every is not None and args.checkpoint_every <= 0:
+        raise BenchsuiteError(f"--checkpoint-every must be positive minutes (got {args.checkpoint_every:g})")
     if args.executor == "local" and (args.address or args.retries is not None):
         raise BenchsuiteError("--address and --retries are for --executor ray; add it, or drop them")
     store = Store(args.store)
@@ -111,7 +114,9 @@ def cmd_evaluate(args) -> int:
               f"results -> {store.location}")
     reporter = RichReporter(len(plan.cells), err)
     options = dict(workers=workers, timeout=args.timeout, memory_mb=args.memory_limit, reporter=reporter,
-                   media_dir=store.media_dir if args.render else None)
+                   media_dir=store.media_dir if args.render else None,
+                   checkpoints=CheckpointSettings(store.checkpoint_dir.resolve(), args.checkpoint_every * 60)
+                   if args.checkpoint_every else None)
     try:
         if args.executor == "ray":
             from . import ray_executor
@@ -388,6 +393,9 @@ def parser() -> argparse.ArgumentParser:
                                                                    "fails with that reason (default: the budget's, else none)")
     c.add_argument("--render", action="store_true", help="also save a GIF of one evaluation episode per run, for "
                                                          "tasks that render (into media/ beside the store)")
+    c.add_argument("--checkpoint-every", type=float, metavar="MIN",
+                   help="save each cell's training state every MIN minutes (beside the store), so that a cell "
+                        "killed mid-training continues from there when rerun (plugins built on train_sb3)")
     c.add_argument("--dry-run", action="store_true", help="print the cells that would run, their training steps "
                                                           "and a time estimate from recorded runs; run nothing")
     store_option(c)

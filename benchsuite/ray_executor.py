@@ -9,6 +9,7 @@ with the reason; a cell past its timeout is cancelled and recorded as a timeout.
 
 from __future__ import annotations
 
+import functools
 import logging
 import os
 import socket
@@ -21,6 +22,7 @@ from importlib.metadata import entry_points
 from pathlib import Path
 
 from . import plugins, runner
+from .checkpoints import CheckpointSettings
 from .errors import BenchsuiteError
 from .runner import Cell, Summary
 
@@ -75,15 +77,19 @@ class _Running:  # what the reporter sees: .cell, .steps, .bar, .t0, as runner._
 
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: str | None = None,
             workers: int | None = None, timeout: float | None = None, retries: int = 1, reporter=None,
-            media_dir: Path | None = None, memory_mb: float | None = None, run: Callable = runner.run_cell) -> Summary:
+            media_dir: Path | None = None, memory_mb: float | None = None, run: Callable = runner.run_cell,
+            checkpoints: CheckpointSettings | None = None) -> Summary:
     """Run ``cells`` as Ray tasks, at most ``workers`` at once (None: as many as Ray's CPUs allow);
     ``record`` gets each result as it arrives. ``address``: None starts a local Ray instance with
     ``workers`` CPUs (unless this process is already connected to one), else the cluster to join
     ("auto", "HOST:6379", "ray://HOST:10001"). ``memory_mb`` (default: the budget's) is reserved for
     each cell when Ray schedules it, not enforced: Ray's memory monitor kills a task when its node runs
-    short, and that is recorded as the cell's failure. ``run`` is what a worker calls (tests inject faults)."""
+    short, and that is recorded as the cell's failure. ``run`` is what a worker calls (tests inject faults).
+    ``checkpoints`` (see `runner.run_cell`) must be on a filesystem that every node shares."""
     ray = _ray()
     runner.check_limits(workers, memory_mb)
+    if checkpoints is not None:
+        run = functools.partial(run, checkpoints=checkpoints)
     if retries < 0:
         raise BenchsuiteError(f"--retries must be at least 0 (got {retries})")
     _check_visible(cells)

@@ -47,6 +47,7 @@ class Provenance(_Strict):
     hardware: dict[str, str]
     started_at: str  # ISO 8601, UTC
     wall_time_s: float = Field(ge=0)
+    resumed_at_steps: list[int] = []  # the training steps at which a killed cell continued from its checkpoint
 
 
 class RunResult(_Strict):

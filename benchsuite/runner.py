@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from . import hyperparams, plugins, provenance
+from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved
 from .contexts import ContextSets, context_sets
 from .errors import BenchsuiteError, UnknownIdError
 from .evaluation import Evaluator
@@ -182,9 +183,12 @@ def _score(metric: str, episodes) -> float:
     return float(plugins.suite().metrics.get(metric).fn(episodes))
 
 
-def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, media_dir: Path | None = None) -> dict:
+def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, media_dir: Path | None = None,
+             checkpoints: CheckpointSettings | None = None) -> dict:
     """Train and evaluate one cell in this process; returns its record (status ok or failed). With
-    ``media_dir``, a task that renders also gets a GIF of one evaluation episode there."""
+    ``media_dir``, a task that renders also gets a GIF of one evaluation episode there. With
+    ``checkpoints``, training state is saved as it goes, and a cell killed earlier continues from its
+    last checkpoint (for plugins that save one; `TrainContext.train_sb3` does)."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.monotonic()
     resolved = _resolve(cell)
@@ -193,7 +197,11 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     record = _base_record(cell, resolved)
     evaluator = Evaluator(task, protocol, sets.eval, interface=resolved.interface, regime=resolved.regime,
                           seed=cell.seed)
-    curve: list[dict] = []
+    saves, resumed = _checkpoints(cell, checkpoints, send)
+    curve: list[dict] = resumed.suite.get("curve", []) if resumed else []
+    resumed_at = [*resumed.suite.get("resumed_at_steps", []), resumed.steps] if resumed else []
+    if saves is not None:
+        saves.suite.update(curve=curve, resumed_at_steps=resumed_at)  # live: saved with each checkpoint
     last_sent = [0.0]
 
     def on_progress(steps: int) -> None:
@@ -212,7 +220,8 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
                        budget=budget, seed=cell.seed,
                        steps=steps, contexts=sets.train, hyperparameters=copy.deepcopy(record["hyperparameters"]),
                        on_progress=on_progress, on_checkpoint=on_checkpoint,
-                       checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)))
+                       checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)),
+                       checkpoints=saves, resumed=resumed)
     try:
         _seed_everything(cell.seed)
         policy = _train_function(algorithm)(ctx)
@@ -223,12 +232,32 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
                       episodes=[vars(e) for e in episodes], curve=curve)
         if media_dir is not None and task.renders:
             record["media"] = _rollout(cell, evaluator, policy, Path(media_dir), send)
+        if saves is not None:
+            saves.clear()  # done: a rerun of this cell starts afresh
     except Exception:
         record.update(status="failed", error=traceback.format_exc(limit=20))
     finally:
         evaluator.close()
-    record["provenance"] = _provenance(cell, started_at, time.monotonic() - t0)
+    wall_time = time.monotonic() - t0 + (resumed.elapsed_s if resumed else 0.0)  # with the earlier tries' training
+    record["provenance"] = {**_provenance(cell, started_at, wall_time), "resumed_at_steps": resumed_at}
     return record
+
+
+def _checkpoints(cell: Cell, settings: CheckpointSettings | None, send) -> tuple[Checkpoints | None, Saved | None]:
+    """The cell's checkpoint folder and what it holds (None, None without ``settings``). One that cannot
+    be read is set aside with a warning, and the cell starts afresh."""
+    if settings is None:
+        return None, None
+    saves = settings.for_cell(cell.key)
+    try:
+        resumed = saves.load()
+    except CheckpointError as exc:
+        send(("warning", f"{cell.key}: {exc}; starting afresh"))
+        saves.clear()
+        return saves, None
+    if resumed is not None:
+        saves.elapsed_before = resumed.elapsed_s
+    return saves, resumed
 
 
 def _train_function(algorithm: AlgorithmSpec) -> Callable:
@@ -253,7 +282,8 @@ def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, 
 
 
 # -- many cells, one process each ------------------------------------------------------------
-def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None) -> None:
+def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None,
+            checkpoints: CheckpointSettings | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ[var] = "1"  # one core per cell; --workers sets the parallelism
@@ -267,7 +297,7 @@ def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: 
     _limit_memory(memory_mb)
     started_at, t0 = datetime.now(timezone.utc).isoformat(timespec="seconds"), time.monotonic()
     try:
-        result = run_cell(cell, conn.send, media_dir)
+        result = run_cell(cell, conn.send, media_dir, checkpoints)
     except MemoryError:  # out of memory again while recording the first failure
         result = _failure(cell, "failed", "MemoryError", started_at, time.monotonic() - t0)
     if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(_last_line(result["error"])):
@@ -366,11 +396,12 @@ def check_limits(workers: int | None, memory_mb: float | None) -> None:
 
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: int = 1,
             timeout: float | None = None, reporter=None, media_dir: Path | None = None,
-            memory_mb: float | None = None, output_limit_mb: float = OUTPUT_LIMIT_MB) -> Summary:
+            memory_mb: float | None = None, output_limit_mb: float = OUTPUT_LIMIT_MB,
+            checkpoints: CheckpointSettings | None = None) -> Summary:
     """Run ``cells`` in at most ``workers`` processes; ``record`` gets each result as it arrives
-    (with ``media_dir``: rollout GIFs of the tasks that render go there). ``timeout`` and
-    ``memory_mb`` override every cell's budget's; a cell writing more than ``output_limit_mb`` to
-    stdout/stderr is killed."""
+    (with ``media_dir``: rollout GIFs of the tasks that render go there; with ``checkpoints``: training
+    state is saved as it goes, see `run_cell`). ``timeout`` and ``memory_mb`` override every cell's
+    budget's; a cell writing more than ``output_limit_mb`` to stdout/stderr is killed."""
     check_limits(workers, memory_mb)
     if output_limit_mb <= 0:
         raise BenchsuiteError(f"the output limit must be positive MB (got {output_limit_mb:g})")
@@ -393,7 +424,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     try:
         while pending or running:
             while pending and len(running) < workers:
-                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb)
+                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb, checkpoints)
                 running[run.cell.key] = run
                 reporter.started(run)
             wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()]
@@ -410,14 +441,14 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
 
 
 def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory_mb: float | None,
-           output_limit_mb: float) -> _Running:
+           output_limit_mb: float, checkpoints: CheckpointSettings | None) -> _Running:
     budget = plugins.get_task(cell.task).budget(cell.budget)
     memory_mb = memory_mb if memory_mb is not None else budget.memory_mb
     parent_end, child_end = mp.Pipe(duplex=False)
     output, worker_output = mp.Pipe(duplex=False)  # raw bytes, not messages
     os.set_blocking(output.fileno(), False)
-    process = mp.Process(target=_worker, args=(cell, child_end, worker_output, media_dir, memory_mb), name=cell.key,
-                         daemon=True)
+    process = mp.Process(target=_worker, args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints),
+                         name=cell.key, daemon=True)
     process.start()
     child_end.close()
     worker_output.close()

@@ -126,10 +126,12 @@ class Store:
     def __init__(self, location: str | os.PathLike | None = None, *, check_schema: bool = True):
         """The database at ``location`` (a path or a URL; default $BENCHSUITE_STORE or
         .benchsuite/results.sqlite). Rollout pictures go to ``media_dir``: ``<stem>-media/``
-        beside an SQLite file, ``.benchsuite/<database>-media/`` for a server."""
+        beside an SQLite file, ``.benchsuite/<database>-media/`` for a server; training checkpoints
+        (`evaluate --checkpoint-every`) to ``checkpoint_dir``, ``<stem>-checkpoints/`` likewise."""
         url, self.location = _url(str(location) if location else default_location())
-        self.media_dir = (Path(url.database).with_name(f"{Path(url.database).stem}-media") if url.drivername == "sqlite"
-                          else Path(".benchsuite") / f"{url.database}-media")
+        beside = (Path(url.database).with_name(Path(url.database).stem) if url.drivername == "sqlite"
+                  else Path(".benchsuite") / url.database)
+        self.media_dir, self.checkpoint_dir = (beside.with_name(f"{beside.name}-{kind}") for kind in ("media", "checkpoints"))
         self.engine = _engine(url)
         if check_schema:
             with self._guard("open"):

@@ -15,6 +15,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from .checkpoints import Checkpoints, Saved
 from .contexts import Context
 from .errors import UnknownIdError
 from .hyperparams import ACTIVATIONS, NOISE_TYPES
@@ -70,9 +71,12 @@ class TrainContext:
     checkpoint_steps: tuple[int, ...] = ()
     interface: str | None = None  # the action interface this cell drives; None: the algorithm's default
     regime: str | None = None  # the observation regime of this cell; None: the algorithm's own
+    checkpoints: Checkpoints | None = None  # with `evaluate --checkpoint-every`: where training state is saved
+    resumed: Saved | None = None  # the saved state this cell continues from (restore it at the start of train)
 
     def __post_init__(self):
-        self._pending = list(self.checkpoint_steps)
+        done = self.resumed.steps if self.resumed else -1
+        self._pending = [s for s in self.checkpoint_steps if s > done]  # the curve's points still to come
         self.interface = self.interface or self.algorithm.default_interface(self.task)
         self.regime = self.regime or self.algorithm.regime
 
@@ -154,15 +158,48 @@ class TrainContext:
 
         return SuiteCallback()
 
+    # -- resumable training (benchsuite.checkpoints) -----------------------------------------------
+    def checkpoint_due(self) -> bool:
+        """Whether a plugin that can save its training state should do so now (`save_checkpoint`)."""
+        return self.checkpoints is not None and self.checkpoints.due()
+
+    def save_checkpoint(self, steps: int, *, tensors: dict | None = None, arrays: dict | None = None,
+                        meta: dict | None = None) -> None:
+        """Save the training state at ``steps``: torch state dicts and tensors, numpy arrays, JSON-able
+        values. A rerun of a cell killed later gets them back as ``resumed``."""
+        if self.checkpoints is not None:
+            self.checkpoints.save(steps, tensors=tensors, arrays=arrays, meta=meta)
+
     def train_sb3(self, algorithm_class, policy: str = "MlpPolicy") -> SB3Policy:
         """The whole train() of a stable-baselines3 plugin: the hyper-parameters (``n_envs`` and
         ``normalize`` are ours, the rest the algorithm's keyword arguments), ``steps`` of learning
-        with progress and checkpoints reported, the trained model as a suite policy."""
+        with progress and checkpoints reported, the trained model as a suite policy. Resumable:
+        with checkpoints on, the model's state is saved between rollouts and restored on a rerun."""
+        from .sb3_state import restore, state
+
         hp = self.sb3_hyperparameters()
         env = self.make_vec_env(hp.pop("n_envs", 1), normalize=hp.pop("normalize", False), gamma=hp.get("gamma", 0.99))
         model = self.sb3_quiet(algorithm_class(policy, env, seed=self.seed, device="cpu", verbose=0, **hp))
-        model.learn(self.steps, callback=self.sb3_callback())
+        done = restore(model, self.resumed) if self.resumed else 0
+        if done < self.steps:
+            model.learn(self.steps - done, callback=[self.sb3_callback(), self._sb3_saver(state)],
+                        reset_num_timesteps=not done)
         return self.policy_from_sb3(model)
+
+    def _sb3_saver(self, state: Callable):
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        ctx = self
+
+        class Saver(BaseCallback):
+            def _on_rollout_start(self) -> None:  # the last rollout's updates are done: a consistent state
+                if ctx.checkpoint_due():
+                    ctx.save_checkpoint(self.model.num_timesteps, **state(self.model))
+
+            def _on_step(self) -> bool:
+                return True
+
+        return Saver()
 
     @staticmethod
     def sb3_quiet(model):

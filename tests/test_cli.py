@@ -183,7 +183,11 @@ def test_ctrl_c_stops_the_sweep_with_130_and_keeps_what_was_recorded(tmp_path, s
     sweep, _, _ = _sweep_until_the_sleeper_starts(tmp_path, store_path, "--seeds", "2",
                                                   preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     sweep.send_signal(signal.SIGINT)
-    _, stderr = sweep.communicate(timeout=60)
+    try:
+        _, stderr = sweep.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        sweep.kill()
+        raise AssertionError(f"the sweep did not stop within 60 s of SIGINT; its stderr:\n{sweep.communicate()[1][-3000:]}")
     assert sweep.returncode == 130 and "rerun the same command" in stderr, (sweep.returncode, stderr[-3000:])
     assert len(Store(store_path).done_keys()) == 4  # lqr's 2 protocols x 2 seeds; not the interrupted sleeper
 

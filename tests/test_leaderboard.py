@@ -35,6 +35,15 @@ def test_rows_have_mean_sd_seeds_and_the_published_number():
     assert [r.published for r in noisy] == sorted(r.published for r in noisy)  # ours first, then the published
 
 
+def test_a_row_says_which_seeds_resumed_from_a_checkpoint():
+    records = _records()
+    plain = next(r for r in leaderboard.build_rows(records) if r.algorithm == "lqr" and not r.published)
+    assert "resumed from a checkpoint" not in plain.provenance
+    records[1]["provenance"]["resumed_at_steps"] = [150, 400]
+    row = next(r for r in leaderboard.build_rows(records) if r.algorithm == "lqr" and not r.published)
+    assert row.provenance["resumed from a checkpoint"] == "seed 1 at 150, 400"
+
+
 def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
     first = leaderboard.render(records)

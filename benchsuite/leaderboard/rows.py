@@ -162,7 +162,15 @@ def _provenance(runs: list[dict]) -> dict[str, str]:
             "eval contexts": distinct(r["eval_contexts_hash"] for r in runs),
             "hardware": distinct(", ".join(f"{k}={v}" for k, v in sorted(x["hardware"].items())) for x in p),
             "wall time per seed": f"{statistics.fmean(x['wall_time_s'] for x in p):.0f} s",
-            "seeds": ", ".join(str(r["seed"]) for r in runs)}
+            "seeds": ", ".join(str(r["seed"]) for r in runs),
+            **_resumed(runs)}
+
+
+def _resumed(runs: list[dict]) -> dict[str, str]:
+    """Seeds that continued from a checkpoint after a kill, and at which steps (nothing if none did)."""
+    resumed = [f"seed {r['seed']} at {', '.join(map(str, r['provenance']['resumed_at_steps']))}" for r in runs
+               if r["provenance"].get("resumed_at_steps")]
+    return {"resumed from a checkpoint": "; ".join(resumed)} if resumed else {}
 
 
 def _intervals(scores: Sequence[float]) -> tuple[stats.Interval | None, stats.Interval | None]:

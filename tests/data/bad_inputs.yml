@@ -35,6 +35,9 @@
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --seed, one, --store, "{store}"]
   error: "invalid int value: 'one'"
   why: a seed that is not a number
+- args: [evaluate, --plugin, sac, --task, noisy-cartpole-v0, --checkpoint-every, "0", --store, "{store}"]
+  error: "--checkpoint-every must be positive minutes (got 0)"
+  why: checkpoints every zero minutes
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --workers, "0", --store, "{store}"]
   error: "--workers must be at least 1"
   why: zero workers

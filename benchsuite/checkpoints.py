@@ -1,0 +1,119 @@
+"""Resumable training: a cell's training state saved every few minutes, so that a cell killed
+mid-training (the end of a SLURM job or of a session, a lost node, `kill -9`) continues from its last
+checkpoint when the sweep is rerun, instead of from step 0.
+
+Opt-in (`benchsuite evaluate --checkpoint-every MIN`). A resumed cell is a fair run of its algorithm
+but not bit-identical to an uninterrupted one: its environments start new episodes and its random
+streams restart from the seed. Its record lists the steps it resumed at (``provenance.resumed_at_steps``).
+
+One folder per cell, beside the store (``<store>-checkpoints/<cell>/``). Each save is written to a new
+``step-N`` folder, then ``latest`` names it (an atomic rename), then older folders go: a kill during
+a save leaves the previous checkpoint whole. Only safe formats: tensors through ``torch.save`` and
+``torch.load(weights_only=True)``, arrays through numpy's ``.npz`` without pickle, the rest JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .media import file_name
+
+
+@dataclass
+class Saved:
+    """What a checkpoint holds: the steps trained, the plugin's tensors (state dicts), arrays and
+    JSON-able values, and the suite's own values (the learning curve so far)."""
+    steps: int
+    tensors: dict[str, Any] = field(default_factory=dict)
+    arrays: dict[str, np.ndarray] = field(default_factory=dict)
+    meta: dict[str, Any] = field(default_factory=dict)
+    suite: dict[str, Any] = field(default_factory=dict)
+    elapsed_s: float = 0.0  # wall time the cell had spent when this was saved, over all its tries
+
+
+@dataclass(frozen=True)
+class CheckpointSettings:
+    """A sweep's choice: save each cell's training state under ``root`` every ``every_s`` seconds."""
+    root: Path
+    every_s: float
+
+    def for_cell(self, key: str) -> Checkpoints:
+        return Checkpoints(Path(self.root) / file_name(key).removesuffix(".gif"), self.every_s)
+
+
+@dataclass
+class Checkpoints:
+    """One cell's checkpoint folder; a save is ``due`` once ``every_s`` seconds have passed since the
+    last one (or since training started)."""
+    folder: Path
+    every_s: float
+    suite: dict[str, Any] = field(default_factory=dict)  # the runner's live values, saved with each checkpoint
+    elapsed_before: float = 0.0  # wall time of the cell's earlier tries, up to the checkpoint this one resumed
+    _started: float = field(default_factory=time.monotonic)
+    _last: float = field(default_factory=time.monotonic)
+
+    def due(self) -> bool:
+        return time.monotonic() - self._last >= self.every_s
+
+    def save(self, steps: int, *, tensors: dict | None = None, arrays: dict | None = None,
+             meta: dict | None = None) -> None:
+        import torch
+
+        target = self.folder / f"step-{int(steps)}"
+        shutil.rmtree(target, ignore_errors=True)
+        target.mkdir(parents=True)
+        torch.save(tensors or {}, target / "tensors.pt")
+        np.savez(target / "arrays.npz", **(arrays or {}))
+        elapsed = self.elapsed_before + time.monotonic() - self._started
+        (target / "state.json").write_text(json.dumps({"steps": int(steps), "meta": meta or {}, "suite": self.suite,
+                                                       "elapsed_s": elapsed}))
+        _fsync_dir(target)
+        pointer = self.folder / "latest.tmp"
+        pointer.write_text(target.name)
+        os.replace(pointer, self.folder / "latest")
+        for old in self.folder.glob("step-*"):
+            if old != target:
+                shutil.rmtree(old, ignore_errors=True)
+        self._last = time.monotonic()
+
+    def load(self) -> Saved | None:
+        """The latest checkpoint, or None when there is none. A checkpoint that cannot be read raises
+        `CheckpointError` (the caller starts afresh and says so)."""
+        import torch
+
+        try:
+            latest = (self.folder / "latest").read_text().strip()
+        except FileNotFoundError:
+            return None
+        where = self.folder / latest
+        try:
+            state = json.loads((where / "state.json").read_text())
+            with np.load(where / "arrays.npz", allow_pickle=False) as npz:
+                arrays = {name: npz[name] for name in npz.files}
+            tensors = torch.load(where / "tensors.pt", weights_only=True)
+            return Saved(int(state["steps"]), tensors, arrays, state["meta"], state["suite"], float(state["elapsed_s"]))
+        except Exception as exc:  # truncated, hand-edited, from another version: never half-load it
+            raise CheckpointError(f"checkpoint {where} cannot be read ({type(exc).__name__}: {exc})".splitlines()[0]) \
+                from None
+
+    def clear(self) -> None:
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+
+class CheckpointError(Exception):
+    """A checkpoint that exists but cannot be read."""
+
+
+def _fsync_dir(folder: Path) -> None:
+    """The folder's files on disk before ``latest`` points at it."""
+    for path in folder.iterdir():
+        with open(path, "rb") as f:
+            os.fsync(f.fileno())
