@@ -22,7 +22,7 @@ class RichReporter:
                                  TimeElapsedColumn(), TimeRemainingColumn(), console=self.console,
                                  auto_refresh=False, disable=not self.live)
         self.sweep = self.bars.add_task("sweep", total=total)
-        self.logged: dict[int, list] = {}  # bar -> [parts of its steps already logged, start time, total steps]
+        self.logged: dict[int, list] = {}  # bar -> [parts logged, start time, total steps, first steps reported]
         self.bars.start()
 
     def started(self, run) -> None:
@@ -31,7 +31,7 @@ class RichReporter:
         total = max(train_steps(run.cell), 1)
         run.bar = self.bars.add_task(f"  {run.cell.key}", total=total)
         if not self.live:
-            self.logged[run.bar] = [0, time.monotonic(), total]
+            self.logged[run.bar] = [0, time.monotonic(), total, None]
             self.console.print(f"started {escape(run.cell.key)}")
 
     def progress(self, run) -> None:
@@ -40,14 +40,18 @@ class RichReporter:
             self._log_progress(run)
 
     def _log_progress(self, run) -> None:
-        logged, t0, total = self.logged[run.bar]
+        state = self.logged[run.bar]
+        logged, t0, total, first = state
         done = min(run.steps, total)
+        if first is None:  # a cell resumed from a checkpoint starts past 0: its rate counts from here
+            state[3] = first = done
         parts = done * LOG_PARTS // total
         if parts <= logged:
             return
-        self.logged[run.bar][0] = parts
+        state[0] = parts
         elapsed = time.monotonic() - t0
-        left = f", about {_duration(elapsed * (total - done) / done)} left" if done < total else ""
+        rate = (done - first) / elapsed if done > first and elapsed > 0 else None
+        left = f", about {_duration((total - done) / rate)} left" if done < total and rate else ""
         self.console.print(f"  {escape(run.cell.key)}: {done:,}/{total:,} steps ({100 * done // total}%) "
                            f"in {_duration(elapsed)}{left}")
 

@@ -28,3 +28,17 @@ def test_without_a_terminal_a_cell_logs_its_start_and_each_tenth_of_its_steps():
     percents = [int(re.search(r"steps \((\d+)%\)", line).group(1)) for line in progress]
     assert [p // 10 for p in percents] == list(range(1, 11)), percents
     assert f"{total:,}/{total:,} steps (100%)" in progress[-1] and "left" not in progress[-1]
+
+
+def test_a_resumed_cell_logs_from_where_it_resumed_and_estimates_from_its_own_rate():
+    out = io.StringIO()
+    reporter = RichReporter(1, Console(file=out, width=200))
+    cell = runner.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
+    run = SimpleNamespace(cell=cell, steps=0, bar=None)
+    reporter.started(run)
+    for steps in (150, 200, 250):  # resumed at half of its 300 steps
+        run.steps = steps
+        reporter.progress(run)
+    progress = out.getvalue().splitlines()[1:]
+    assert [line.split(": ")[1].split(" steps")[0] for line in progress] == ["150/300", "200/300", "250/300"]
+    assert "left" not in progress[0] and all("left" in line for line in progress[1:])  # no rate from one point
