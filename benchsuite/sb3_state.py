@@ -26,7 +26,7 @@ def state(model) -> dict[str, Any]:
     tensors |= {f"variable:{name}": attrgetter(name)(model).detach().clone() for name in variables}
     meta = {name: int(getattr(model, name)) for name in COUNTERS if hasattr(model, name)}
     arrays = {}
-    for name, rms in _running_stats(model.get_env()).items():
+    for name, rms in _running_stats(model.get_vec_normalize_env()).items():
         arrays |= {f"{name}.mean": rms.mean, f"{name}.var": rms.var, f"{name}.count": np.asarray(rms.count)}
     buffer = getattr(model, "replay_buffer", None)
     if buffer is not None:
@@ -50,7 +50,7 @@ def restore(model, saved: Saved) -> int:
     for name in COUNTERS:
         if name in saved.meta:
             setattr(model, name, saved.meta[name])
-    for name, rms in _running_stats(model.get_env()).items():
+    for name, rms in _running_stats(model.get_vec_normalize_env()).items():
         rms.mean, rms.var = saved.arrays[f"{name}.mean"].copy(), saved.arrays[f"{name}.var"].copy()
         rms.count = float(saved.arrays[f"{name}.count"])
     buffer = getattr(model, "replay_buffer", None)
@@ -62,10 +62,9 @@ def restore(model, saved: Saved) -> int:
 
 
 def _running_stats(env) -> dict:
-    """VecNormalize's RunningMeanStd objects by name (observations per key for dict spaces)."""
-    from stable_baselines3.common.vec_env import VecNormalize
-
-    if not isinstance(env, VecNormalize):
+    """VecNormalize's RunningMeanStd objects by name (observations per key for dict spaces); ``env``
+    is the model's VecNormalize, wherever it sits among its wrappers, or None."""
+    if env is None:
         return {}
     found = {"ret_rms": env.ret_rms}
     if isinstance(env.obs_rms, dict):

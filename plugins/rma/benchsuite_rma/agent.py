@@ -41,7 +41,8 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.vec_env import VecEnvWrapper
 from torch import nn
 
-from benchsuite import Policy
+from benchsuite import Policy, sb3_state
+from benchsuite.checkpoints import Saved
 
 VARIANTS = ("state-representation", "intrinsic-reward", "policy-change")
 
@@ -278,23 +279,65 @@ class Switching(Policy):
 
 # -- training ---------------------------------------------------------------------------------------
 class _Phase1(BaseCallback):
-    """Report progress and checkpoints to the suite; fit phi on each PPO rollout."""
+    """Report progress and checkpoints to the suite; fit phi on each PPO rollout; save the training
+    state between rollouts when the suite asks for checkpoints."""
 
-    def __init__(self, report, fit_phi):
+    def __init__(self, report, fit_phi, save):
         super().__init__()
-        self.report, self.fit_phi = report, fit_phi
+        self.report, self.fit_phi, self.save = report, fit_phi, save
 
     def _on_step(self) -> bool:
         self.report(self.num_timesteps)
         return True
 
+    def _on_rollout_start(self) -> None:
+        self.save()
+
     def _on_rollout_end(self) -> None:
         self.fit_phi()
 
 
+class _Saves:
+    """Checkpoints of one cell's agents (policy-change trains two, one after the other): each agent's
+    state under its name, a finished agent's final state kept in every later checkpoint. A kill in
+    phase 2 resumes from phase 1's last checkpoint."""
+
+    def __init__(self, ctx):
+        self.ctx, self.finished = ctx, {}
+
+    def save(self, steps: int, name: str, parts: dict) -> None:
+        agents = {**self.finished, name: parts}
+        self.ctx.save_checkpoint(steps, tensors={n: p["tensors"] for n, p in agents.items()},
+                                 arrays={f"{n}/{k}": v for n, p in agents.items() for k, v in p["arrays"].items()},
+                                 meta={"agents": {n: p["meta"] for n, p in agents.items()}, "finished": sorted(self.finished)})
+
+    def saved(self, name: str) -> Saved | None:
+        resumed = self.ctx.resumed
+        if resumed is None or name not in resumed.meta.get("agents", {}):
+            return None
+        arrays = {k.split("/", 1)[1]: v for k, v in resumed.arrays.items() if k.startswith(f"{name}/")}
+        return Saved(resumed.steps, resumed.tensors[name], arrays, resumed.meta["agents"][name])
+
+    def is_finished(self, name: str) -> bool:
+        return self.ctx.resumed is not None and name in self.ctx.resumed.meta.get("finished", [])
+
+
+def _agent_state(model: PPO, phi: AdaptationModule, optimizer) -> dict:
+    parts = sb3_state.state(model)
+    parts["tensors"] |= {"phi": phi.state_dict(), "phi.optimizer": optimizer.state_dict()}
+    return parts
+
+
+def _restore_agent(model: PPO, phi: AdaptationModule, optimizer, saved: Saved) -> None:
+    sb3_state.restore(model, saved)
+    phi.load_state_dict(saved.tensors["phi"])
+    optimizer.load_state_dict(saved.tensors["phi.optimizer"])
+
+
 def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrinsic: bool, seed: int,
-                report) -> Student:
-    """Phases 1 and 2 within ``steps`` environment steps; ``report(steps, student)`` after each step."""
+                report, saves: _Saves, name: str = "agent", offset: int = 0) -> Student:
+    """Phases 1 and 2 within ``steps`` environment steps; ``report(steps, student)`` after each step.
+    ``name`` and ``offset`` (the cell's steps before this agent's) place it in the cell's checkpoints."""
     n_envs, normalize = ppo_kwargs.pop("n_envs", 1), ppo_kwargs.pop("normalize", False)
     venv = ctx.make_vec_env(n_envs, normalize=normalize, gamma=ppo_kwargs.get("gamma", 0.99))
     n_context = len(ctx.task.context_space.parameters)
@@ -314,14 +357,27 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
         if env.histories:
             fit(phi, optimizer, mu, *env.take_samples(), settings)
 
+    def save() -> None:
+        if ctx.checkpoint_due():
+            saves.save(offset + model.num_timesteps, name, _agent_state(model, phi, optimizer))
+
+    saved = saves.saved(name)
+    if saved is not None:
+        _restore_agent(model, phi, optimizer, saved)
+    finished = saves.is_finished(name)
     env.intrinsic_scale = settings.intrinsic_scale if intrinsic else 0.0
     teacher_steps = steps - round(steps * settings.adaptation_fraction)
-    model.learn(teacher_steps, callback=_Phase1(lambda t: report(t, student), fit_phi))
+    if not finished and model.num_timesteps < teacher_steps:
+        model.learn(teacher_steps - model.num_timesteps, callback=_Phase1(lambda t: report(t, student), fit_phi, save),
+                    reset_num_timesteps=saved is None)
 
     # phase 2: pi and mu frozen, observation statistics frozen; phi fits on the student's own rollouts
     model.policy.set_training_mode(False)
     if normalize:
         venv.training = False
+    if finished:  # trained to the end before the kill: as it was
+        saves.finished[name] = _agent_state(model, phi, optimizer)
+        return student
     env.intrinsic_scale = 0.0
     done_steps, obs = model.num_timesteps, env.reset()
     while done_steps < steps:
@@ -332,18 +388,20 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
             done_steps += n_envs
             report(done_steps, student)
         fit_phi()
+    saves.finished[name] = _agent_state(model, phi, optimizer)
     return student
 
 
 def train(ctx) -> Policy:
     settings, ppo_kwargs = Settings.split(ctx.sb3_hyperparameters())
+    saves = _Saves(ctx)
     if settings.variant != "policy-change":
         intrinsic = settings.variant == "intrinsic-reward"
         return train_agent(ctx, settings, ppo_kwargs, steps=ctx.steps, intrinsic=intrinsic, seed=ctx.seed,
-                           report=ctx.report)
+                           report=ctx.report, saves=saves)
     half = ctx.steps // 2
     task = train_agent(ctx, settings, dict(ppo_kwargs), steps=half, intrinsic=False, seed=ctx.seed,
-                       report=ctx.report)
+                       report=ctx.report, saves=saves, name="task")
     switching = []  # the exploration agent's checkpoints are scored as the full switching policy
 
     def report(steps: int, explore: Student) -> None:
@@ -352,5 +410,5 @@ def train(ctx) -> Policy:
         ctx.report(half + steps, switching[0])
 
     explore = train_agent(ctx, settings, dict(ppo_kwargs), steps=ctx.steps - half, intrinsic=True,
-                          seed=ctx.seed + 1, report=report)
+                          seed=ctx.seed + 1, report=report, saves=saves, name="explore", offset=half)
     return Switching(task, explore, settings.switch_threshold)

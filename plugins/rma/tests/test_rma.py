@@ -142,3 +142,55 @@ def test_cli_records_an_rma_run(tmp_path):
     assert result.returncode == 0, result.stderr
     (row,) = Store(db).runs()
     assert row["algorithm"] == "rma" and row["status"] == "ok" and row["regime"] == "privileged-training"
+
+
+def test_a_killed_rma_cell_resumes_from_its_checkpoint(tmp_path, monkeypatch):
+    """rma saves between phase-1 rollouts (512 steps on cheetah); a rerun continues from there."""
+    from benchsuite import runner
+    from benchsuite.checkpoints import CheckpointSettings
+
+    class Killed(Exception):
+        pass
+
+    def kill_at(message):
+        if message[0] == "progress" and message[1] >= killed_at:
+            raise Killed
+
+    monkeypatch.setattr(runner, "PROGRESS_INTERVAL", 0.0)
+    killed_at, saved_at = 600, 512
+    settings, cell = CheckpointSettings(tmp_path, every_s=0.0), runner.Cell("cheetah-v0", "train-to-test", "rma", "smoke", 0)
+    assert runner.run_cell(cell, kill_at, checkpoints=settings)["status"] == "failed"
+    assert settings.for_cell(cell.key).load().steps == saved_at
+    progress = []
+    record = runner.run_cell(cell, lambda m: progress.append(m[1]) if m[0] == "progress" else None, checkpoints=settings)
+    assert record["status"] == "ok", record["error"]
+    assert record["provenance"]["resumed_at_steps"] == [saved_at] and min(progress) > saved_at
+
+
+def test_policy_change_resumes_with_its_finished_task_agent_as_it_was(tmp_path):
+    """2560 steps: each agent 1280, 1024 of them phase 1 (two rollouts), 256 phase 2. Killed in the
+    exploration agent's second rollout, the rerun restores the task agent whole (no step of it is
+    trained or reported again) and the exploration agent from its checkpoint at 1280 + 512."""
+    from benchsuite.checkpoints import Checkpoints
+
+    class Killed(Exception):
+        pass
+
+    def context(on_progress, resumed=None):
+        ctx = cheetah_ctx("rma-policy-change", steps=2560)
+        ctx.checkpoints, ctx.resumed, ctx.on_progress = Checkpoints(tmp_path / "cell", every_s=0.0), resumed, on_progress
+        return ctx
+
+    def kill_at(steps):
+        if steps >= 1280 + 600:
+            raise Killed
+
+    with pytest.raises(Killed):
+        train(context(kill_at))
+    saved = Checkpoints(tmp_path / "cell", every_s=0.0).load()
+    assert saved.steps == 1280 + 512 and saved.meta["finished"] == ["task"]
+    progress = []
+    policy = train(context(progress.append, resumed=saved))
+    assert min(progress) > saved.steps and max(progress) == 2560
+    policy.reset(1)
+    assert policy.act(np.zeros((1, 17), dtype=np.float32)).shape == (1, 6)
