@@ -7,8 +7,8 @@ but not bit-identical to an uninterrupted one: its environments start new episod
 streams restart from the seed. Its record lists the steps it resumed at (``provenance.resumed_at_steps``).
 
 One folder per cell, beside the store (``<store>-checkpoints/<cell>/``). Each save is written to a new
-``step-N`` folder, then ``latest`` names it (an atomic rename), then older folders go: a kill during
-a save leaves the previous checkpoint whole. Only safe formats: tensors through ``torch.save`` and
+``step-N-<time>`` folder, then ``latest`` names it (an atomic rename), then older folders go: a kill
+during a save leaves the previous checkpoint whole. Only safe formats: tensors through ``torch.save`` and
 ``torch.load(weights_only=True)``, arrays through numpy's ``.npz`` without pickle, the rest JSON.
 """
 
@@ -67,8 +67,7 @@ class Checkpoints:
              meta: dict | None = None) -> None:
         import torch
 
-        target = self.folder / f"step-{int(steps)}"
-        shutil.rmtree(target, ignore_errors=True)
+        target = self.folder / f"step-{int(steps)}-{time.time_ns()}"  # new, even when saving the same step again
         target.mkdir(parents=True)
         torch.save(tensors or {}, target / "tensors.pt")
         np.savez(target / "arrays.npz", **(arrays or {}))
