@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from .media import file_name
+from .media import flat_name
 
 
 @dataclass
@@ -46,7 +46,7 @@ class CheckpointSettings:
     every_s: float
 
     def for_cell(self, key: str) -> Checkpoints:
-        return Checkpoints(Path(self.root) / file_name(key).removesuffix(".gif"), self.every_s)
+        return Checkpoints(Path(self.root) / flat_name(key), self.every_s)
 
 
 @dataclass

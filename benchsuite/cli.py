@@ -138,7 +138,8 @@ def _recorded(store) -> list[dict]:
     """The store's successful runs, and the committed leaderboard's when run in a checkout."""
     from .leaderboard import load_records
 
-    return load_records(RESULTS_DIR, store.runs(status="ok")) if RESULTS_DIR.is_dir() else store.runs(status="ok")
+    runs = store.runs(status="ok")
+    return load_records(RESULTS_DIR, runs) if RESULTS_DIR.is_dir() else runs
 
 
 def _print_plan(cells, records: list[dict], workers: int | None) -> None:
@@ -146,6 +147,7 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     the same algorithm, task, protocol and budget (any seed), else over any protocol."""
     from collections import defaultdict
 
+    from .reporting import duration
     from .runner import train_steps
 
     walls = defaultdict(list)
@@ -160,21 +162,18 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
         basis = same or similar
         total_steps += steps
         if basis:
-            total_s += sum(basis) / len(basis)
-            table.add_row(escape(cell.key), f"{steps:,}", _hours(sum(basis) / len(basis)),
+            estimate = sum(basis) / len(basis)
+            total_s += estimate
+            table.add_row(escape(cell.key), f"{steps:,}", duration(estimate),
                           f"{len(basis)} run(s), {'this' if same else 'any'} protocol")
         else:
             unknown += 1
             table.add_row(escape(cell.key), f"{steps:,}", "?", "no recorded run alike")
     out.print(table)
-    known = f"about {_hours(total_s)} of cell time" + (f", {_hours(total_s / workers)} on {workers} worker(s)"
+    known = f"about {duration(total_s)} of cell time" + (f", {duration(total_s / workers)} on {workers} worker(s)"
                                                        if workers else "")
     out.print(f"{len(cells)} cell(s) to run, {total_steps:,} training steps; {known}"
               + (f", plus {unknown} cell(s) with no estimate" if unknown else "") + "; nothing was run (--dry-run)")
-
-
-def _hours(seconds: float) -> str:
-    return f"{seconds / 3600:.1f} h" if seconds >= 3600 else f"{seconds / 60:.0f} min" if seconds >= 60 else f"{seconds:.0f} s"
 
 
 def cmd_runs(args) -> int:
@@ -395,7 +394,8 @@ def parser() -> argparse.ArgumentParser:
                                                          "tasks that render (into media/ beside the store)")
     c.add_argument("--checkpoint-every", type=float, metavar="MIN",
                    help="save each cell's training state every MIN minutes (beside the store), so that a cell "
-                        "killed mid-training continues from there when rerun (plugins built on train_sb3)")
+                        "killed mid-training continues from there when rerun (plugins that save through their TrainContext: "
+                        "those built on train_sb3, and rma)")
     c.add_argument("--dry-run", action="store_true", help="print the cells that would run, their training steps "
                                                           "and a time estimate from recorded runs; run nothing")
     store_option(c)

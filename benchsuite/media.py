@@ -22,9 +22,14 @@ FPS = 15
 COLOURS = 48
 
 
+def flat_name(key: str) -> str:
+    """A run key as one path component: ``task/protocol/algo/budget/seed0`` -> ``task__protocol__...__seed0``."""
+    return re.sub(r"[^A-Za-z0-9@+.-]", "_", key.replace("/", "__"))
+
+
 def file_name(key: str) -> str:
-    """A run key as a flat file name: ``task/protocol/algo/budget/seed0`` -> ``task__protocol__...gif``."""
-    return re.sub(r"[^A-Za-z0-9@+.-]", "_", key.replace("/", "__")) + ".gif"
+    """The file name of a run's rollout GIF."""
+    return flat_name(key) + ".gif"
 
 
 def render_episode(env, policy: Policy, seed: int) -> list[np.ndarray]:

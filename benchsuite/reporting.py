@@ -51,9 +51,9 @@ class RichReporter:
         state[0] = parts
         elapsed = time.monotonic() - t0
         rate = (done - first) / elapsed if done > first and elapsed > 0 else None
-        left = f", about {_duration((total - done) / rate)} left" if done < total and rate else ""
+        left = f", about {duration((total - done) / rate)} left" if done < total and rate else ""
         self.console.print(f"  {escape(run.cell.key)}: {done:,}/{total:,} steps ({100 * done // total}%) "
-                           f"in {_duration(elapsed)}{left}")
+                           f"in {duration(elapsed)}{left}")
 
     def warning(self, run, text: str) -> None:
         self.console.print(f"[yellow]warning[/] {escape(text)}")
@@ -84,7 +84,8 @@ class RichReporter:
 
 
 
-def _duration(seconds: float) -> str:
-    minutes, secs = divmod(int(seconds), 60)
+def duration(seconds: float) -> str:
+    """``3h05m``, ``8m45s`` or ``12s``: wall times in progress lines and estimates."""
+    minutes, secs = divmod(round(seconds), 60)
     hours, minutes = divmod(minutes, 60)
-    return f"{hours}h{minutes:02d}m" if hours else f"{minutes}m{secs:02d}s"
+    return f"{hours}h{minutes:02d}m" if hours else f"{minutes}m{secs:02d}s" if minutes else f"{secs}s"

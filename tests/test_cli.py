@@ -52,6 +52,7 @@ def test_evaluate_records_a_run_then_skips_it(store_path):
 def test_dry_run_lists_the_cells_with_estimates_from_recorded_runs_and_runs_nothing(tmp_path, store_path):
     common = ("--task", "noisy-cartpole-v0", "--protocol", "noisy", "--budget", "smoke", "--store", str(store_path))
     assert run_cli("evaluate", "--plugin", "lqr", "--seed", "0", *common).returncode == 0
+    from benchsuite.reporting import duration
     from benchsuite.store import Store
 
     wall = Store(store_path).get("noisy-cartpole-v0/noisy/lqr/smoke/seed0")["provenance"]["wall_time_s"]
@@ -61,7 +62,7 @@ def test_dry_run_lists_the_cells_with_estimates_from_recorded_runs_and_runs_noth
     rows = {line.split()[0]: line for line in result.stdout.splitlines() if line.startswith("noisy-cartpole-v0/")}
     assert sorted(rows) == ["noisy-cartpole-v0/noisy/lqr/smoke/seed1", "noisy-cartpole-v0/noisy/random/smoke/seed0",
                             "noisy-cartpole-v0/noisy/random/smoke/seed1"]
-    assert f"{wall:.0f} s" in rows["noisy-cartpole-v0/noisy/lqr/smoke/seed1"] and "1 run(s), this protocol" in \
+    assert duration(wall) in rows["noisy-cartpole-v0/noisy/lqr/smoke/seed1"] and "1 run(s), this protocol" in \
         rows["noisy-cartpole-v0/noisy/lqr/smoke/seed1"]
     assert "no recorded run alike" in rows["noisy-cartpole-v0/noisy/random/smoke/seed0"]
     assert "3 cell(s) to run" in result.stdout and "plus 2 cell(s) with no estimate" in result.stdout
