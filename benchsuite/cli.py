@@ -144,7 +144,8 @@ def _recorded(store) -> list[dict]:
 
 def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     """--dry-run: each cell, its training steps, and its wall time as recorded runs suggest: the mean over
-    the same algorithm, task, protocol and budget (any seed), else over any protocol."""
+    the same algorithm, task, protocol and budget (any seed), else over any protocol. Cells whose key the
+    committed leaderboard already holds are marked: running them reproduces a recorded run."""
     from collections import defaultdict
 
     from .reporting import duration
@@ -154,9 +155,12 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     for r in records:
         for group in (r["key"].rsplit("/", 1)[0], (r["task"], r["algorithm"], r["budget"])):
             walls[group].append(r["provenance"]["wall_time_s"])
-    table = _table("cell", "train steps", "estimate", "from")
+    table = _table("cell", "train steps", "estimate", "from", "committed")
     total_steps, total_s, unknown = 0, 0.0, 0
+    recorded_keys = {r["key"] for r in records}  # the store's are not among the cells, so these are committed ones
+    committed = [cell.key for cell in cells if cell.key in recorded_keys]
     for cell in cells:
+        mark = "yes" if cell.key in committed else ""
         steps = train_steps(cell)
         same, similar = walls.get(cell.key.rsplit("/", 1)[0]), walls.get((cell.task, cell.algorithm, cell.budget))
         basis = same or similar
@@ -165,15 +169,18 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
             estimate = sum(basis) / len(basis)
             total_s += estimate
             table.add_row(escape(cell.key), f"{steps:,}", duration(estimate),
-                          f"{len(basis)} run(s), {'this' if same else 'any'} protocol")
+                          f"{len(basis)} run(s), {'this' if same else 'any'} protocol", mark)
         else:
             unknown += 1
-            table.add_row(escape(cell.key), f"{steps:,}", "?", "no recorded run alike")
+            table.add_row(escape(cell.key), f"{steps:,}", "?", "no recorded run alike", mark)
     out.print(table)
     known = f"about {duration(total_s)} of cell time" + (f", {duration(total_s / workers)} on {workers} worker(s)"
                                                        if workers else "")
     out.print(f"{len(cells)} cell(s) to run, {total_steps:,} training steps; {known}"
               + (f", plus {unknown} cell(s) with no estimate" if unknown else "") + "; nothing was run (--dry-run)")
+    if committed:
+        out.print(f"{len(committed)} of these are in {RESULTS_DIR} already (committed): running them reproduces "
+                  "those runs; --seed picks the others")
 
 
 def cmd_runs(args) -> int:

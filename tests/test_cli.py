@@ -70,6 +70,16 @@ def test_dry_run_lists_the_cells_with_estimates_from_recorded_runs_and_runs_noth
     assert [r["key"] for r in Store(store_path).runs()] == ["noisy-cartpole-v0/noisy/lqr/smoke/seed0"]
 
 
+def test_dry_run_in_a_checkout_marks_the_cells_the_committed_leaderboard_holds(store_path):
+    result = run_cli("evaluate", "--plugin", "lqr", "--task", "noisy-cartpole-v0", "--protocol", "noisy",
+                     "--budget", "paper", "--seeds", "4", "--dry-run", "--store", str(store_path), cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    marked = {line.split()[0]: line.rstrip().endswith("yes") for line in result.stdout.splitlines()
+              if line.startswith("noisy-cartpole-v0/")}
+    assert marked == {f"noisy-cartpole-v0/noisy/lqr/paper/seed{i}": i < 3 for i in range(4)}
+    assert "3 of these are in leaderboard/results already" in result.stdout
+
+
 def test_export_import_and_leaderboard_check(tmp_path, store_path):
     run_cli("evaluate", "-p", "lqr,random", "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path))
     results_dir, out = tmp_path / "results", tmp_path / "board"
