@@ -154,6 +154,20 @@ def test_each_variant_passes_gymnasiums_checker_and_is_a_gymnasium_id(task):
     assert env.reset(seed=0)[0].shape == env.observation_space.shape
 
 
+@pytest.mark.parametrize("body", sorted(BODIES))
+def test_the_rollout_camera_follows_the_body_along_the_track(body):
+    env = ObstacleCourseEnv(body=body, render_mode="rgb_array", width=64, height=48)
+    env.reset(seed=0)
+    model, data = env.body.model, env.body.data
+    camera = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "course")
+    assert camera >= 0 and env.body.mujoco_renderer.camera_id == camera  # the picture's, not a free camera
+    start = data.cam_xpos[camera].copy()
+    data.qpos[0] += 5.0  # the body 5 m down the track
+    mujoco.mj_forward(model, data)
+    np.testing.assert_allclose(data.cam_xpos[camera] - start, [5.0, 0.0, 0.0], atol=0.05)
+    env.close()
+
+
 def test_randomized_protocol_evaluates_on_held_out_courses_and_static_on_one():
     task = plugins.get_task("obstacle-course-walker-v0")
     sets = context_sets(task, task.protocol("randomized"))

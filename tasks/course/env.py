@@ -42,8 +42,11 @@ from benchsuite.specs import load_object
 from .course import BODIES, STATIC, Body, Course, generate
 
 N_OBSTACLES = 11
-CAMERA = {"trackbodyid": 1, "distance": 6.0, "lookat": np.array([0.0, 0.0, 1.0]), "elevation": -10.0,
-          "azimuth": 90.0}  # follows the torso from the side, the obstacles ahead in view
+# The picture's camera: from the side, 6 m away, 1.5 m ahead and 10 degrees down, the obstacles ahead in
+# view. In the world body with mode "trackcom" it keeps that offset from the centre of mass of all that
+# moves (the body), so it follows the body along the track. Named and passed explicitly: gymnasium's
+# renderer ignores a body env's own "track" camera and renders a free camera that stays at the start.
+CAMERA = '<camera name="course" mode="trackcom" pos="1.5 -5.9 2.05" xyaxes="1 0 0 0 0.17 0.98"/>'
 COLOURS = np.array([[0.85, 0.45, 0.2, 1.0], [0.25, 0.45, 0.85, 1.0]])  # by kind: LOW, HIGH
 
 
@@ -78,7 +81,7 @@ def _course_xml(body: Body) -> str:
     geoms = "".join(f'<geom name="obstacle{i}" type="box" pos="{_xyz(c)}" size="{_xyz(h)}" contype="0" '
                     'conaffinity="1" condim="3"/>' for i, (c, h) in enumerate(zip(centres, half)))
     goal = f'<site name="goal" type="cylinder" pos="{body.layout.goal_x} 0 0.01" size="0.3 0.01" rgba="0.2 0.8 0.2 0.6"/>'
-    text = source.replace("</worldbody>", geoms + goal + "</worldbody>", 1)
+    text = source.replace("</worldbody>", geoms + goal + CAMERA + "</worldbody>", 1)
     path = Path(tempfile.gettempdir()) / f"benchsuite-course-{hashlib.sha256(text.encode()).hexdigest()[:12]}.xml"
     if not path.exists():
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
@@ -100,7 +103,7 @@ class ObstacleCourseEnv(gym.Env):
         self.obstacle_obs = obstacle_obs
         self.body = load_object(self.profile.env_class)(
             xml_file=_course_xml(self.profile), terminate_when_unhealthy=False, render_mode=render_mode,
-            **{"default_camera_config": CAMERA, **self.profile.kwargs, **body_kwargs})
+            **{"camera_name": "course", **self.profile.kwargs, **body_kwargs})
         self.render_mode = render_mode
         self._goal_x, self._planar = self.layout.goal_x, self.profile.planar
         model = self.body.model
