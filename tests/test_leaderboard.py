@@ -89,11 +89,12 @@ def test_numbers_the_readme_quotes_are_the_leaderboards():
     from helpers import ROOT
 
     board = (ROOT / "leaderboard" / "README.md").read_text()
-    quoted = [line for line in (ROOT / "README.md").read_text().splitlines() if "(ours)" in line]
-    assert quoted
-    for line in quoted:
-        for number in re.findall(r"-?\d+\.\d+ ± \d+\.\d+", line):
-            assert number in board, f"README quotes {number}, which the leaderboard does not show"
+    results = (ROOT / "README.md").read_text().split("## Results so far")[1].split("\n## ")[0]
+    ours = [line for line in results.splitlines() if not line.startswith("|") or "(ours)" in line]  # not a paper's
+    quoted = re.findall(r"-?\d+\.\d+ ± \d+\.\d+", " ".join(" ".join(ours).split()))  # tables and prose
+    assert len(quoted) > 20
+    for number in quoted:
+        assert number in board, f"README quotes {number}, which the leaderboard does not show"
 
 
 PROVENANCE = dict(suite_version="0", task_plugin="t==0", algorithm_plugin="a==0", git_sha=None, python="3",
