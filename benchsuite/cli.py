@@ -160,7 +160,7 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     recorded_keys = {r["key"] for r in records}  # the store's are not among the cells, so these are committed ones
     committed = [cell.key for cell in cells if cell.key in recorded_keys]
     for cell in cells:
-        mark = "yes" if cell.key in committed else ""
+        mark = "yes" if cell.key in recorded_keys else ""
         steps = train_steps(cell)
         same, similar = walls.get(cell.key.rsplit("/", 1)[0]), walls.get((cell.task, cell.algorithm, cell.budget))
         basis = same or similar
@@ -401,8 +401,8 @@ def parser() -> argparse.ArgumentParser:
                                                          "tasks that render (into media/ beside the store)")
     c.add_argument("--checkpoint-every", type=float, metavar="MIN",
                    help="save each cell's training state every MIN minutes (beside the store), so that a cell "
-                        "killed mid-training continues from there when rerun (plugins that save through their TrainContext: "
-                        "those built on train_sb3, and rma)")
+                        "killed mid-training continues from there when rerun (plugins that save through their "
+                        "TrainContext: those built on train_sb3, and rma)")
     c.add_argument("--dry-run", action="store_true", help="print the cells that would run, their training steps "
                                                           "and a time estimate from recorded runs; run nothing")
     store_option(c)
