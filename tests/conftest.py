@@ -3,9 +3,12 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: tests render headless, as the evaluator does
 
 from benchsuite import plugins
 

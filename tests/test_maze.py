@@ -94,6 +94,16 @@ def test_set_context_switches_the_walls_in_the_same_env():
     assert view[2, 3] == 1
 
 
+def test_the_rollout_picture_shows_the_layouts_walls():
+    env = MazeCourseEnv({"layout": _seed_where(True)}, render_mode="rgb_array", width=64, height=48)
+    env.reset(seed=0)
+    blocked = env.render()
+    env.set_context({"layout": _seed_where(False)})
+    env.reset(seed=0)
+    assert blocked.shape == (48, 64, 3) and not np.array_equal(env.render(), blocked)
+    env.close()
+
+
 def test_reset_uses_the_layouts_cells_and_info_carries_success_and_distance():
     env = make({"layout": 7})
     lay = layout(7)

@@ -74,5 +74,6 @@ SPEC = TaskSpec(
     threshold=0.5,  # steps to a 50% success rate: ours
     main_protocol="randomized",
     source="001_0ced9115f97385f7.txt",
+    renders=True,  # invisible blocks are off: the picture shows the layout's walls
     card=CARD,
 )

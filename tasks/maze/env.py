@@ -110,7 +110,8 @@ class MazeCourseEnv(gym.Env):
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 100}
 
     def __init__(self, context: dict | None = None, *, body: str = "point", view: int = 5,
-                 reward_type: str = "progress", render_mode: str | None = None):
+                 reward_type: str = "progress", render_mode: str | None = None, width: int = 480,
+                 height: int = 480):
         if body not in BODIES:
             raise ValueError(f"body {body!r}: use one of {sorted(BODIES)}")
         if reward_type not in ("progress", "dense", "sparse") or view < 1 or view % 2 == 0:
@@ -119,7 +120,7 @@ class MazeCourseEnv(gym.Env):
         self.body, self.view, self.reward_type, self.render_mode = body, view, reward_type, render_mode
         everywhere = [[1] * SIZE for _ in range(SIZE)]  # a block in every cell; layouts switch them off
         self.maze_env = BODIES[body](maze_map=everywhere, reward_type="dense" if reward_type == "dense" else "sparse",
-                                     continuing_task=False, render_mode=render_mode)
+                                     continuing_task=False, render_mode=render_mode, width=width, height=height)
         os.remove(self.maze_env.tmp_xml_file_path)  # compiled already; gymnasium-robotics leaves it in /tmp
         self.maze = self.maze_env.maze
         model = self.maze_env.model
