@@ -30,7 +30,7 @@ for this, so every choice below is ours; the simulation is gymnasium-robotics' P
 | `static` | one layout (seed 2) for training and evaluation; 20 evaluation contexts (copies), so as many episodes as `randomized` | ours |
 | `randomized` | 20 000 training layouts drawn once from seeds [0, 1e9), one per episode; 20 held-out layouts from seeds [1e9, 2e9) | ours, as `drone-mapping-v0` |
 | evaluation | 5 episodes per evaluation context at `cpu` (100 per run), 10 at `paper`; deterministic actions | ours |
-| `cpu` budget | 1M steps (SAC 200k), 3 seeds | ours: on one core PPO trains at about 3k steps/s (1M in minutes), SAC at about 100-150 (200k in about half an hour) |
+| `cpu` budget | 1M steps (SAC 200k), 3 seeds | ours: on one core PPO trains at about 3k steps/s (1M in minutes), SAC at about 35-60 (a 200k-step cell took 58-96 min in the recorded runs, beside one or two other trainings) |
 | `paper` budget | 5M steps (SAC 1M), 3 seeds | ours: 001 gives no budget for this task |
 | references | low: `random` | ours |
 | ant | env option `body="ant"`: gymnasium-robotics' `AntMazeEnv` (v5; 4 m cells, 8 actions, its 105-float observation in place of the velocity, 1000 steps) in the same layouts; no protocol or budget uses it, nothing is recorded for it | ours |
