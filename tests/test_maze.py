@@ -95,12 +95,14 @@ def test_set_context_switches_the_walls_in_the_same_env():
 
 
 def test_the_rollout_picture_shows_the_layouts_walls():
-    env = MazeCourseEnv({"layout": _seed_where(True)}, render_mode="rgb_array", width=64, height=48)
+    blocked, open_ = _seed_where(True), _seed_where(False)
+    env = MazeCourseEnv({"layout": blocked}, render_mode="rgb_array", width=64, height=48)
     env.reset(seed=0)
-    blocked = env.render()
-    env.set_context({"layout": _seed_where(False)})
-    env.reset(seed=0)
-    assert blocked.shape == (48, 64, 3) and not np.array_equal(env.render(), blocked)
+    walled = env.render()
+    env.set_context({"layout": open_})  # the walls switch at once; ball and goal stay until the next reset
+    assert walled.shape == (48, 64, 3) and not np.array_equal(env.render(), walled)  # a block switched off is gone
+    env.set_context({"layout": blocked})
+    np.testing.assert_array_equal(env.render(), walled)
     env.close()
 
 
