@@ -95,7 +95,8 @@ def cmd_evaluate(args) -> int:
     algorithms = _csv(args.plugin)
     plan = runner.plan(algorithms, tasks, protocols=_csv(args.protocol) if args.protocol else None,
                        budget=args.budget, seeds=seeds, interfaces=_csv(args.interface) if args.interface else None,
-                       regimes=_csv(args.regime) if args.regime else None, done=store.done_keys())
+                       regimes=_csv(args.regime) if args.regime else None, table=args.table or "",
+                       done=store.done_keys())
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
@@ -144,32 +145,39 @@ def _recorded(store) -> list[dict]:
 
 def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     """--dry-run: each cell, its training steps, and its wall time as recorded runs suggest: the mean over
-    the same algorithm, task, protocol and budget (any seed), else over any protocol. Cells whose key the
-    committed leaderboard already holds are marked: running them reproduces a recorded run."""
+    runs of the same configuration (algorithm, task, protocol, budget, fingerprint; any seed), else over
+    any protocol, else the rate of runs of the same hyper-parameters at other steps, times the cell's
+    steps. Cells the committed leaderboard already holds are marked: running them reproduces a recorded run."""
     from collections import defaultdict
 
     from .reporting import duration
+    from .results import identity, record_fingerprint
     from .runner import train_steps
 
-    walls = defaultdict(list)
+    walls, rates = defaultdict(list), defaultdict(list)
     for r in records:
-        for group in (r["key"].rsplit("/", 1)[0], (r["task"], r["algorithm"], r["budget"])):
-            walls[group].append(r["provenance"]["wall_time_s"])
+        wall = r["provenance"]["wall_time_s"]
+        for group in (identity(r).rsplit("/", 1)[0], (r["task"], r["algorithm"], r["budget"], record_fingerprint(r))):
+            walls[group].append(wall)
+        if r["train_steps"]:
+            rates[(r["task"], r["algorithm"], json.dumps(r["hyperparameters"], sort_keys=True))].append(wall / r["train_steps"])
     table = _table("cell", "train steps", "estimate", "from", "committed")
     total_steps, total_s, unknown = 0, 0.0, 0
-    recorded_keys = {r["key"] for r in records}  # the store's are not among the cells, so these are committed ones
+    recorded_keys = {identity(r) for r in records}  # the store's are not among the cells, so these are committed ones
     committed = [cell.key for cell in cells if cell.key in recorded_keys]
     for cell in cells:
         mark = "yes" if cell.key in recorded_keys else ""
         steps = train_steps(cell)
-        same, similar = walls.get(cell.key.rsplit("/", 1)[0]), walls.get((cell.task, cell.algorithm, cell.budget))
-        basis = same or similar
+        same = walls.get(cell.key.rsplit("/", 1)[0])
+        similar = walls.get((cell.task, cell.algorithm, cell.budget, cell.fingerprint))
+        scaled = rates.get((cell.task, cell.algorithm, json.dumps(runner_hyperparameters(cell), sort_keys=True)))
+        basis = same or similar or ([rate * steps for rate in scaled] if scaled and steps else None)
         total_steps += steps
         if basis:
             estimate = sum(basis) / len(basis)
             total_s += estimate
-            table.add_row(escape(cell.key), f"{steps:,}", duration(estimate),
-                          f"{len(basis)} run(s), {'this' if same else 'any'} protocol", mark)
+            how = "this protocol" if same else "any protocol" if similar else "their rate, at other steps"
+            table.add_row(escape(cell.key), f"{steps:,}", duration(estimate), f"{len(basis)} run(s), {how}", mark)
         else:
             unknown += 1
             table.add_row(escape(cell.key), f"{steps:,}", "?", "no recorded run alike", mark)
@@ -181,6 +189,13 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     if committed:
         out.print(f"{len(committed)} of these are in {RESULTS_DIR} already (committed): running them reproduces "
                   "those runs; --seed picks the others")
+
+
+def runner_hyperparameters(cell) -> dict:
+    """The cell's resolved hyper-parameters, as its record will hold them."""
+    from .hyperparams import hyperparameters, plain
+
+    return plain(hyperparameters(plugins.get_algorithm(cell.algorithm), cell.task, cell.table))
 
 
 def cmd_runs(args) -> int:
@@ -205,7 +220,7 @@ def cmd_runs(args) -> int:
 
 
 def cmd_export(args) -> int:
-    from .results import read_jsonl, write_jsonl
+    from .results import identity, read_jsonl, write_jsonl
     from .store import Store
 
     store = Store(args.store)
@@ -216,8 +231,8 @@ def cmd_export(args) -> int:
     for task, new in sorted(by_task.items()):
         path = Path(args.out) / f"{task}.jsonl"
         _copy_media(new, store.media_dir, Path(args.out).parent / "media")
-        merged = {r["key"]: r for r in (read_jsonl(path) if path.exists() else [])}
-        merged.update((r["key"], r) for r in new)
+        merged = {identity(r): r for r in (read_jsonl(path) if path.exists() else [])}
+        merged.update((identity(r), r) for r in new)
         write_jsonl(path, merged.values())
         err.print(f"{len(new)} run(s) of {task} -> {path} ({len(merged)} in the file)")
     if not records:
@@ -386,6 +401,8 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--interface", help="action interface(s), comma-separated (default: each algorithm's own)")
     c.add_argument("--regime", help="observation regime(s), comma-separated: the task's own ablations such as "
                                     "no-obstacle-obs (default: each algorithm's own)")
+    c.add_argument("--table", help="a named hyper-parameter table instead of each algorithm's default (e.g. zoo: "
+                                   "rl-baselines3-zoo's PPO on cheetah); its rows are labelled 'ppo (zoo)'")
     c.add_argument("--workers", "-w", type=int, help="cells run in parallel, one process each (default 1; with "
                                                      "--executor ray: as many as the cluster has CPUs for)")
     c.add_argument("--executor", choices=["local", "ray"], default="local",
@@ -409,7 +426,8 @@ def parser() -> argparse.ArgumentParser:
 
     c = command("runs", cmd_runs, "list recorded runs, or show one in full")
     c.add_argument("action", nargs="?", choices=["list", "show"], default="list")
-    c.add_argument("key", nargs="?", help="with `show`: the run's key")
+    c.add_argument("key", nargs="?", help="with `show`: the run's key (its fingerprint segment may be left out "
+                                          "where one run matches)")
     c.add_argument("--task")
     c.add_argument("--algorithm")
     c.add_argument("--status", choices=["ok", "failed", "timeout"])

@@ -1,9 +1,16 @@
 """Hyper-parameters per algorithm x task, from YAML keyed by task family or id, with a ``default``;
-names checked against what the algorithm accepts before any cell runs."""
+names checked against what the algorithm accepts before any cell runs.
+
+A section keyed ``<family or id>@<name>`` is a named table (``cheetah@zoo``): ``--table zoo`` runs it
+instead of the task's default section, and its rows are labelled ``ppo (zoo)``. A named table
+replaces the family's and the id's sections whole (``default`` and the algorithm's ``overrides``
+still apply), so it reads as the complete table it names.
+"""
 
 from __future__ import annotations
 
 import inspect
+import json
 from collections.abc import Mapping
 from importlib import resources
 from typing import Any
@@ -38,13 +45,39 @@ def _table(source: Mapping[str, Any] | str) -> Mapping[str, Any]:
     return table
 
 
-def hyperparameters(algorithm: AlgorithmSpec, task_id: str) -> dict[str, Any]:
+def hyperparameters(algorithm: AlgorithmSpec, task_id: str, table: str = "") -> dict[str, Any]:
     """``default``, overlaid with the task family's section (the id without its version, e.g.
     ``noisy-cartpole``, for every version), overlaid with the exact id's section, overlaid with
-    the algorithm's own ``overrides``."""
-    table = _table(algorithm.hyperparameters)
+    the algorithm's own ``overrides``. With ``table``: the sections ``<family>@<table>`` and
+    ``<id>@<table>`` in place of the family's and the id's."""
+    sections = _table(algorithm.hyperparameters)
     family = task_id.rsplit("-v", 1)[0]
-    return {**table.get("default", {}), **table.get(family, {}), **table.get(task_id, {}), **algorithm.overrides}
+    if table and table not in tables(algorithm, task_id):
+        raise UnknownIdError("hyper-parameter table", table, tables(algorithm, task_id), f"{algorithm.id} on {task_id}")
+    suffix = f"@{table}" if table else ""
+    return {**sections.get("default", {}), **sections.get(family + suffix, {}), **sections.get(task_id + suffix, {}),
+            **algorithm.overrides}
+
+
+def tables(algorithm: AlgorithmSpec, task_id: str) -> list[str]:
+    """The names of the tables ``algorithm`` offers on ``task_id`` besides its default one."""
+    family = task_id.rsplit("-v", 1)[0]
+    return sorted({name.partition("@")[2] for name in _table(algorithm.hyperparameters)
+                   if name.partition("@")[0] in (family, task_id) and "@" in name})
+
+
+def table_of(algorithm: AlgorithmSpec, task_id: str, resolved: Mapping[str, Any]) -> str | None:
+    """The name of the table whose resolution is ``resolved`` ("" for the default table; None for none
+    of today's): how the rows of records made before records named their table get their label."""
+    for name in ["", *tables(algorithm, task_id)]:
+        if plain(hyperparameters(algorithm, task_id, name)) == plain(resolved):
+            return name
+    return None
+
+
+def plain(value: Any) -> Any:
+    """``value`` as JSON holds it (tuples as lists): the form records keep and fingerprints hash."""
+    return json.loads(json.dumps(value, sort_keys=True))
 
 
 def accepted(algorithm: AlgorithmSpec) -> set[str] | None:
@@ -57,10 +90,10 @@ def accepted(algorithm: AlgorithmSpec) -> set[str] | None:
     return {name for name in parameters if not name.startswith("_")} - SUITE_OWNED | SUITE_KEYS | noise
 
 
-def check(algorithm: AlgorithmSpec, task_id: str) -> None:
-    """Raise on a broken hyper-parameter file, a name the algorithm does not take (a typo), or, for an
-    algorithm that names its SB3 class, a value the suite would fail to turn into an object."""
-    given, names, where = hyperparameters(algorithm, task_id), accepted(algorithm), f"{algorithm.id} on {task_id}"
+def check(algorithm: AlgorithmSpec, task_id: str, table: str = "") -> None:
+    """Raise on a broken hyper-parameter file, an unknown table, a name the algorithm does not take (a
+    typo), or, for an algorithm that names its SB3 class, a value the suite would fail to turn into an object."""
+    given, names, where = hyperparameters(algorithm, task_id, table), accepted(algorithm), f"{algorithm.id} on {task_id}"
     for key in given if names is not None else ():
         if key not in names:
             raise UnknownIdError("hyper-parameter", key, names, where)

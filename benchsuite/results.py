@@ -6,7 +6,9 @@ against the schema and rejects a file whole, naming file and line, rather than h
 
 from __future__ import annotations
 
+import hashlib
 import json
+import re
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -16,6 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints, Validation
 from .errors import RecordError
 
 SCHEMA_VERSION = 1
+FINGERPRINT = re.compile(r"^[0-9a-f]{8}$")
 # A plain file name: a record can come from anyone's results file, and its media names are joined to folders.
 MediaName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9@+_-][A-Za-z0-9@+._-]*$", max_length=255)]
 
@@ -48,6 +51,9 @@ class Provenance(_Strict):
     started_at: str  # ISO 8601, UTC
     wall_time_s: float = Field(ge=0)
     resumed_at_steps: list[int] = []  # the training steps at which a killed cell continued from its checkpoint
+    curve_eval_s: float | None = Field(None, ge=0)  # of wall_time_s, the seconds the learning curve's evaluations took
+    curve_wall_s: list[float] | None = None  # the cell's wall time at each curve point (earlier evaluations
+    # included): the curve against wall time. None in records made before they kept it
 
 
 class RunResult(_Strict):
@@ -72,20 +78,74 @@ class RunResult(_Strict):
     episodes: list[EpisodeRecord] = []
     curve: list[CurvePoint] = []
     hyperparameters: dict[str, Any] = {}
+    table: str | None = None  # the hyper-parameter table's name ("" its default one; None: made before tables had names)
+    fingerprint: str | None = Field(None, pattern=r"^[0-9a-f]{8}$")  # of the hyper-parameters, training steps and
+    # algorithm plugin's major version (`fingerprint`); None in records made before keys carried it
     media: dict[str, MediaName] = {}  # e.g. {"rollout": file name of a GIF in the media folder beside the results}
     error: str | None = None
     provenance: Provenance
 
 
+def fingerprint(hyperparameters: dict, train_steps: int, algorithm_plugin: str) -> str:
+    """8 hex digits that change with the resolved hyper-parameters, the training steps or the algorithm
+    plugin's major version (``algorithm_plugin`` is "distribution==version"): a leaderboard row pools
+    only runs of one fingerprint, and a cell's key carries it, so a new table or budget never blends
+    into the rows, or skips the cells, of an old one."""
+    distribution, _, version = algorithm_plugin.partition("==")
+    payload = {"hyperparameters": hyperparameters, "train_steps": train_steps,
+               "plugin": f"{distribution}=={version.split('.')[0]}"}
+    return hashlib.sha256(dumps(payload).encode()).hexdigest()[:8]
+
+
+def record_fingerprint(record: dict) -> str:
+    """The record's fingerprint: the one it carries, or for an older record the one its fields give."""
+    return record.get("fingerprint") or fingerprint(record["hyperparameters"], record["train_steps"],
+                                                    record["provenance"]["algorithm_plugin"])
+
+
+def identity(record: dict) -> str:
+    """What the record is a run of, as a cell key with its fingerprint: the key itself for records that
+    carry a fingerprint, the key with its computed fingerprint inserted for older ones."""
+    if record.get("fingerprint"):
+        return record["key"]
+    head, seed = record["key"].rsplit("/", 1)
+    return f"{head}/{record_fingerprint(record)}/{seed}"
+
+
+def unfingerprinted(key: str) -> str:
+    """``key`` without its fingerprint segment (how a person types a key: `runs show`)."""
+    parts = key.split("/")
+    return "/".join(parts[:-2] + parts[-1:]) if len(parts) >= 6 and FINGERPRINT.match(parts[-2]) else key
+
+
+def _without_new_nones(record: dict) -> dict:
+    """Older records as they were: the fields added later stay out of them while unset."""
+    for name in ("table", "fingerprint"):
+        if record[name] is None:
+            del record[name]
+    for name in ("curve_eval_s", "curve_wall_s"):
+        if record["provenance"][name] is None:
+            del record["provenance"][name]
+    return record
+
+
 def validate(record: dict, where: str = "record") -> dict:
-    """The record as the schema normalizes it, or a RecordError naming where it came from."""
+    """The record as the schema normalizes it, or a RecordError naming where it came from. A record that
+    carries a fingerprint must carry the one its fields give: a row cannot be joined by editing
+    hyper-parameters or steps and keeping the fingerprint."""
     try:
-        return RunResult.model_validate(record).model_dump(mode="json")
+        valid = _without_new_nones(RunResult.model_validate(record).model_dump(mode="json"))
     except ValidationError as exc:
         first = exc.errors()[0]
         loc = ".".join(str(p) for p in first["loc"]) or "(root)"
         raise RecordError(f"{where}: invalid run record at {loc}: {first['msg']} "
                           f"({exc.error_count()} error(s); see leaderboard/schema.json)") from None
+    if "fingerprint" in valid:
+        computed = fingerprint(valid["hyperparameters"], valid["train_steps"], valid["provenance"]["algorithm_plugin"])
+        if computed != valid["fingerprint"]:
+            raise RecordError(f"{where}: run record {valid['key']!r} carries fingerprint {valid['fingerprint']} but its "
+                              f"hyper-parameters, steps and plugin give {computed}; the record was edited: re-run it")
+    return valid
 
 
 def dumps(record: dict) -> str:

@@ -25,6 +25,7 @@ import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from datetime import datetime, timezone
 from multiprocessing.connection import wait
 from pathlib import Path
@@ -36,8 +37,9 @@ from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved
 from .contexts import ContextSets, context_sets
 from .errors import BenchsuiteError, UnknownIdError
 from .evaluation import Evaluator
-from .hyperparams import hyperparameters
+from .hyperparams import plain, hyperparameters
 from .policies import Policy
+from .results import fingerprint
 from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec, load_object
 from .training import TrainContext
 
@@ -58,12 +60,20 @@ class Cell:
     seed: int
     interface: str = ""  # "": the algorithm's default interface on the task
     regime: str = ""  # "": the algorithm's own; else one of the task's observation regimes
+    table: str = ""  # "": the algorithm's default hyper-parameter table on the task; else a named one
+
+    @cached_property
+    def fingerprint(self) -> str:
+        """Of the cell's resolved hyper-parameters, training steps and algorithm plugin major version."""
+        resolved = _resolve(self)
+        return fingerprint(plain(hyperparameters(resolved.algorithm, self.task, self.table)), _train_steps(resolved),
+                           "==".join(plugins.plugin_version("algorithms", self.algorithm)))
 
     @property
     def key(self) -> str:
         algorithm = self.algorithm + (f"@{self.interface}" if self.interface else "") + (
             f"+{self.regime}" if self.regime else "")
-        return f"{self.task}/{self.protocol}/{algorithm}/{self.budget}/seed{self.seed}"
+        return f"{self.task}/{self.protocol}/{algorithm}/{self.budget}/{self.fingerprint}/seed{self.seed}"
 
 
 @dataclass
@@ -75,9 +85,11 @@ class Plan:
 
 def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence[str] | None = None,
          budget: str | None = None, seeds: Sequence[int] | None = None, interfaces: Sequence[str] | None = None,
-         regimes: Sequence[str] | None = None, done: Iterable[str] = ()) -> Plan:
+         regimes: Sequence[str] | None = None, table: str = "", done: Iterable[str] = ()) -> Plan:
     """Every compatible algorithm x task x interface x regime x protocol x seed at one budget
-    (interfaces and regimes: default each algorithm's own); raises on unknown ids."""
+    (interfaces and regimes: default each algorithm's own; ``table``: a named hyper-parameter table
+    instead of each algorithm's default); raises on unknown ids. ``done`` holds the `results.identity`
+    of recorded runs: a cell is skipped only if its fingerprint matches too."""
     done, result = set(done), Plan()
     specs = [plugins.get_algorithm(a) for a in algorithms]
     offered = {i for t in tasks for i in plugins.get_task(t).interfaces}
@@ -102,12 +114,12 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
                     if reason := spec.compatible(task, interface, regime):
                         result.incompatible.append((spec.id, task.id, reason))
                         continue
-                    hyperparams.check(spec, task.id)  # a broken hyper-parameter file fails here, not in every cell
+                    hyperparams.check(spec, task.id, table)  # a broken hyper-parameter file fails here, not in every cell
                     explicit = "" if interface in (None, spec.default_interface(task)) else interface
                     own = "" if regime in (None, spec.regime) else regime
                     for protocol in chosen_protocols:
                         for seed in seeds if seeds is not None else range(chosen.seeds):
-                            cell = Cell(task.id, protocol.name, spec.id, chosen.name, seed, explicit, own)
+                            cell = Cell(task.id, protocol.name, spec.id, chosen.name, seed, explicit, own, table)
                             (result.recorded if cell.key in done else result.cells).append(cell)
     return result
 
@@ -152,7 +164,8 @@ def _base_record(cell: Cell, resolved: _Resolved) -> dict:
         "train_steps": _train_steps(resolved),
         "eval_episodes": budget.eval_episodes, "n_train_contexts": len(sets.train),
         "n_eval_contexts": len(sets.eval), "train_contexts_hash": sets.train_hash,
-        "eval_contexts_hash": sets.eval_hash, "hyperparameters": hyperparameters(algorithm, task.id), "media": {},
+        "eval_contexts_hash": sets.eval_hash, "hyperparameters": plain(hyperparameters(algorithm, task.id, cell.table)),
+        "table": cell.table, "fingerprint": cell.fingerprint, "media": {},
     }
 
 
@@ -198,10 +211,14 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     evaluator = Evaluator(task, protocol, sets.eval, interface=resolved.interface, regime=resolved.regime,
                           seed=cell.seed)
     saves, resumed = _checkpoints(cell, checkpoints, send)
-    curve: list[dict] = resumed.suite.get("curve", []) if resumed else []
-    resumed_at = [*resumed.suite.get("resumed_at_steps", []), resumed.steps] if resumed else []
-    if saves is not None:
-        saves.suite.update(curve=curve, resumed_at_steps=resumed_at)  # live: saved with each checkpoint
+    earlier = resumed.suite if resumed else {}  # what the killed tries of this cell measured
+    curve: list[dict] = earlier.get("curve", [])
+    curve_wall: list[float] = earlier.get("curve_wall_s", [])  # the cell's wall time at each curve point
+    eval_s = [earlier.get("curve_eval_s", 0.0)]  # seconds spent evaluating for the curve
+    resumed_at = [*earlier.get("resumed_at_steps", []), resumed.steps] if resumed else []
+    elapsed_before = resumed.elapsed_s if resumed else 0.0
+    if saves is not None:  # live: saved with each checkpoint
+        saves.suite.update(curve=curve, curve_wall_s=curve_wall, resumed_at_steps=resumed_at)
     last_sent = [0.0]
 
     def on_progress(steps: int) -> None:
@@ -211,7 +228,13 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
             send(("progress", steps))
 
     def on_checkpoint(steps: int, policy: Policy) -> None:
-        curve.append({"step": int(steps), "value": _score(task.primary_metric, evaluator.run(policy, budget.curve_episodes))})
+        start = time.monotonic()
+        value = _score(task.primary_metric, evaluator.run(policy, budget.curve_episodes))
+        eval_s[0] += time.monotonic() - start
+        curve.append({"step": int(steps), "value": value})
+        curve_wall.append(round(start - t0 + elapsed_before, 3))
+        if saves is not None:
+            saves.suite["curve_eval_s"] = eval_s[0]
 
     steps = record["train_steps"]
     n_checkpoints = budget.checkpoints if steps else 0
@@ -238,8 +261,9 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
         record.update(status="failed", error=traceback.format_exc(limit=20))
     finally:
         evaluator.close()
-    wall_time = time.monotonic() - t0 + (resumed.elapsed_s if resumed else 0.0)  # with the earlier tries' training
-    record["provenance"] = {**_provenance(cell, started_at, wall_time), "resumed_at_steps": resumed_at}
+    wall_time = time.monotonic() - t0 + elapsed_before  # with the earlier tries' training
+    record["provenance"] = {**_provenance(cell, started_at, wall_time), "resumed_at_steps": resumed_at,
+                            "curve_eval_s": round(eval_s[0], 3), "curve_wall_s": curve_wall}
     return record
 
 

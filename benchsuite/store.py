@@ -20,7 +20,7 @@ import sqlalchemy as sa
 from sqlalchemy.pool import NullPool
 
 from .errors import StoreError
-from .results import dumps, validate
+from .results import dumps, identity, unfingerprinted, validate
 
 DEFAULT_STORE = Path(".benchsuite") / "results.sqlite"
 STORE_VARIABLE = "BENCHSUITE_STORE"
@@ -216,9 +216,8 @@ class Store:
             return conn.execute(statement).first() is not None
 
     def done_keys(self) -> set[str]:
-        query = sa.select(runs_table.c.key).where(runs_table.c.status == "ok")
-        with self._guard("read"), self.engine.connect() as conn:
-            return set(conn.execute(query).scalars())
+        """The `results.identity` (key with fingerprint) of every run recorded ok."""
+        return {identity(r) for r in self.runs(status="ok")}
 
     def runs(self, **filters: str | None) -> list[dict]:
         """Records in key order, filtered by equality on the FILTERABLE columns."""
@@ -231,10 +230,17 @@ class Store:
             return [json.loads(text) for text in conn.execute(query).scalars()]
 
     def get(self, key: str) -> dict | None:
+        """The run of ``key``; a key typed without its fingerprint finds the one run it can mean."""
         query = sa.select(runs_table.c.record).where(runs_table.c.key == key)
         with self._guard("read"), self.engine.connect() as conn:
             text = conn.execute(query).scalar()
-        return json.loads(text) if text else None
+        if text:
+            return json.loads(text)
+        matches = [r for r in self.runs() if unfingerprinted(r["key"]) == key]
+        if len(matches) > 1:
+            raise StoreError(f"{key!r} matches {len(matches)} runs of different configurations: "
+                             f"{', '.join(r['key'] for r in matches)}; pass one of those keys")
+        return matches[0] if matches else None
 
     def close(self) -> None:
         self.engine.dispose()

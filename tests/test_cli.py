@@ -2,10 +2,13 @@
 
 import json
 import os
+import re
 import subprocess
 import sys
 
 from helpers import ROOT, plugin_distribution, run_cli
+
+from benchsuite.results import unfingerprinted
 
 
 def test_list_tasks_shows_the_cartpole():
@@ -42,9 +45,11 @@ def test_evaluate_records_a_run_then_skips_it(store_path):
     again = run_cli(*args)
     assert again.returncode == 0 and "2 cell(s) already recorded" in again.stderr and "nothing to run" in again.stderr
     listing = run_cli("runs", "--store", str(store_path))
-    assert "noisy-cartpole-v0/noisy/lqr/smoke/seed0" in listing.stdout
-    shown = run_cli("runs", "show", "noisy-cartpole-v0/noisy/lqr/smoke/seed0", "--store", str(store_path))
-    assert json.loads(shown.stdout)["status"] == "ok"
+    key = next(k for k in listing.stdout.split() if k.startswith("noisy-cartpole-v0/noisy/lqr/"))
+    assert re.fullmatch(r"noisy-cartpole-v0/noisy/lqr/smoke/[0-9a-f]{8}/seed0", key)  # with its fingerprint
+    for typed in (key, "noisy-cartpole-v0/noisy/lqr/smoke/seed0"):  # the fingerprint may be left out
+        shown = run_cli("runs", "show", typed, "--store", str(store_path))
+        assert json.loads(shown.stdout)["key"] == key
     missing = run_cli("runs", "show", "noisy-cartpole-v0/noisy/lqr/smoke/seed9", "--store", str(store_path))
     assert missing.returncode == 2 and "did you mean" in missing.stderr
 
@@ -59,7 +64,8 @@ def test_dry_run_lists_the_cells_with_estimates_from_recorded_runs_and_runs_noth
     result = run_cli("evaluate", "--plugin", "lqr,random", "--seeds", "2", "--dry-run", "--workers", "2", *common,
                      cwd=tmp_path)  # outside a checkout: the store's runs only
     assert result.returncode == 0, result.stderr
-    rows = {line.split()[0]: line for line in result.stdout.splitlines() if line.startswith("noisy-cartpole-v0/")}
+    rows = {unfingerprinted(line.split()[0]): line for line in result.stdout.splitlines()
+            if line.startswith("noisy-cartpole-v0/")}
     assert sorted(rows) == ["noisy-cartpole-v0/noisy/lqr/smoke/seed1", "noisy-cartpole-v0/noisy/random/smoke/seed0",
                             "noisy-cartpole-v0/noisy/random/smoke/seed1"]
     assert duration(wall) in rows["noisy-cartpole-v0/noisy/lqr/smoke/seed1"] and "1 run(s), this protocol" in \
@@ -67,14 +73,14 @@ def test_dry_run_lists_the_cells_with_estimates_from_recorded_runs_and_runs_noth
     assert "no recorded run alike" in rows["noisy-cartpole-v0/noisy/random/smoke/seed0"]
     assert "3 cell(s) to run" in result.stdout and "plus 2 cell(s) with no estimate" in result.stdout
     assert "1 cell(s) already recorded" in result.stderr
-    assert [r["key"] for r in Store(store_path).runs()] == ["noisy-cartpole-v0/noisy/lqr/smoke/seed0"]
+    assert [unfingerprinted(r["key"]) for r in Store(store_path).runs()] == ["noisy-cartpole-v0/noisy/lqr/smoke/seed0"]
 
 
 def test_dry_run_in_a_checkout_marks_the_cells_the_committed_leaderboard_holds(store_path):
     result = run_cli("evaluate", "--plugin", "lqr", "--task", "noisy-cartpole-v0", "--protocol", "noisy",
                      "--budget", "paper", "--seeds", "4", "--dry-run", "--store", str(store_path), cwd=ROOT)
     assert result.returncode == 0, result.stderr
-    marked = {line.split()[0]: line.rstrip().endswith("yes") for line in result.stdout.splitlines()
+    marked = {unfingerprinted(line.split()[0]): line.rstrip().endswith("yes") for line in result.stdout.splitlines()
               if line.startswith("noisy-cartpole-v0/")}
     assert marked == {f"noisy-cartpole-v0/noisy/lqr/paper/seed{i}": i < 3 for i in range(4)}
     assert "3 of these are in leaderboard/results already" in result.stdout
@@ -216,5 +222,5 @@ def test_runs_filters_by_protocol_and_budget(tmp_path):
     assert run_cli("evaluate", "--plugin", "lqr", "--task", "noisy-cartpole-v0", "--budget", "smoke",
                    "--store", store).returncode == 0
     listed = run_cli("runs", "--store", store, "--protocol", "noisy", "--budget", "smoke")
-    assert "noisy-cartpole-v0/noisy/lqr/smoke/seed0" in listed.stdout and "/noiseless/" not in listed.stdout
+    assert "noisy-cartpole-v0/noisy/lqr/smoke/" in listed.stdout and "/noiseless/" not in listed.stdout
     assert "/lqr/" not in run_cli("runs", "--store", store, "--budget", "paper").stdout

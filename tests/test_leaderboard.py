@@ -7,7 +7,7 @@ import statistics
 
 import pytest
 
-from benchsuite import leaderboard, runner
+from benchsuite import leaderboard, results, runner
 
 
 def _records():
@@ -283,3 +283,40 @@ def test_normalized_scores_run_from_the_low_to_the_high_reference_and_aggregate_
     (sac,) = [a for a in leaderboard.aggregate(list(rows.values())) if a.algorithm == "sac"]
     assert sac.tasks == ("noisy-cartpole-v0 (smoke)",) and sac.iqm.low <= sac.iqm.point <= sac.iqm.high
     assert "## Across tasks" in leaderboard.render(records)["README.md"]
+
+
+def _reconfigured(record: dict, table: str | None, **changes) -> dict:
+    """``record`` as a run of another configuration: new fields, the fingerprint and key they give."""
+    r = {**copy.deepcopy(record), **changes, "table": table}
+    r["fingerprint"] = results.fingerprint(r["hyperparameters"], r["train_steps"], r["provenance"]["algorithm_plugin"])
+    head, _, seed = record["key"].rsplit("/", 2)
+    r["key"] = f"{head}/{r['fingerprint']}/{seed}"
+    return r
+
+
+def test_runs_with_different_fingerprints_land_in_rows_of_their_own_named_by_their_table():
+    default = _records()
+    tuned = [_reconfigured(r, "tuned", hyperparameters={"gain": 2.0}) for r in default[:2]]
+    longer = [_reconfigured(r, "", train_steps=r["train_steps"] + 1000) for r in default[:2]]  # a budget's steps changed
+    rows = [r for r in leaderboard.build_rows(default + tuned + longer) if not r.published]
+    by_name = {r.name: r for r in rows}
+    fingerprints = {r["fingerprint"] for r in (default[0], longer[0])}
+    assert len(rows) == 3 and {r.seeds for r in rows} == {3, 2}
+    assert by_name["lqr (tuned)"].scores == (190.0, 196.0)
+    # two unnamed tables of one cell: told apart by their fingerprints
+    assert {n for n in by_name if n.startswith("lqr [")} == {f"lqr [{f}]" for f in fingerprints}
+    table = leaderboard.render(default + tuned + longer)["README.md"]
+    assert "| lqr (tuned) | smoke |" in table
+
+
+def test_a_record_whose_configuration_was_edited_under_its_fingerprint_is_rejected():
+    from benchsuite.errors import RecordError
+
+    record = _records()[0]
+    assert results.validate(record)["fingerprint"] == record["fingerprint"]
+    with pytest.raises(RecordError, match="carries fingerprint .* the record was edited"):
+        results.validate({**record, "hyperparameters": {"gain": 2.0}})
+    older = {k: v for k, v in record.items() if k not in ("fingerprint", "table")}  # made before fingerprints:
+    older["key"] = results.unfingerprinted(record["key"])  # keys without them
+    assert results.identity(older).endswith(f"/{record['fingerprint']}/seed0")
+    assert not {"fingerprint", "table"} & set(results.validate(older))  # read as it was written

@@ -1,5 +1,7 @@
 """Observation regimes and non-stationary contexts, generic in the core (a toy contextual task)."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -111,8 +113,8 @@ def test_evaluation_of_a_nonstationary_protocol_is_the_same_at_every_checkpoint(
 def test_a_task_observation_regime_applies_its_env_options_in_training_and_evaluation(toy):
     observed, eval_widths = _train_and_peek("proprioceptive", cell_regime="no-velocity")
     assert observed["obs"].shape == (1,) and eval_widths == {1}
-    assert runner.Cell("toy-context-v0", "p", "ppo", "smoke", 0, regime="no-velocity").key.endswith(
-        "/ppo+no-velocity/smoke/seed0")
+    key = runner.Cell("toy-context-v0", "train-to-test", "ppo", "smoke", 0, regime="no-velocity").key
+    assert re.fullmatch(r"toy-context-v0/train-to-test/ppo\+no-velocity/smoke/[0-9a-f]{8}/seed0", key)
 
 
 def test_only_proprioceptive_algorithms_take_a_task_observation_regime(toy):

@@ -58,7 +58,7 @@ def test_a_plugin_that_raises_fails_only_its_cell(store_path):
     store = Store(store_path)
     cells = runner.plan(["broken", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
     summary = runner.execute(cells, store.put, workers=2)
-    assert summary.ok == 1 and summary.failed == ["noisy-cartpole-v0/noiseless/broken/smoke/seed0"]
+    assert summary.ok == 1 and summary.failed == [cells[0].key] and cells[0].algorithm == "broken"
     failed = store.get(summary.failed[0])
     assert failed["status"] == "failed" and "boom in train" in failed["error"]
 

@@ -6,7 +6,22 @@ noisy-cartpole:  # every version of the task
   n_steps: 1024
   batch_size: 64
   policy_kwargs: {net_arch: [64, 64]}
-cheetah:  # every version; rl-baselines3-zoo's tuned PPO for HalfCheetah (its ppo.yml), with observation/reward normalization
+# cheetah, every version: a large-batch vectorized table, the default since issue 18's study (README, the
+# cheetah card): 16 envs x 256 steps per rollout, minibatches of 1024, 5 epochs; ~6k env steps/s on one core,
+# against ~520 for rl-baselines3-zoo's table below, which learns no better per step.
+cheetah:
+  normalize: true
+  n_envs: 16
+  n_steps: 256
+  batch_size: 1024
+  n_epochs: 5
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  policy_kwargs: {log_std_init: -1, activation_fn: relu, net_arch: {pi: [256, 256], vf: [256, 256]}}
+cheetah@zoo:  # `--table zoo`: rl-baselines3-zoo's tuned PPO for HalfCheetah (its ppo.yml), with observation/reward
+  # normalization; the table of the cheetah rows recorded before issue 18, labelled "ppo (zoo)"
   normalize: true
   n_envs: 1
   batch_size: 64

@@ -12,7 +12,18 @@ default:
   adaptation_rollout: 2048   # phase-2 steps between two fits of the adaptation module
   intrinsic_scale: 0.1       # ours: the information gain's weight in the intrinsic-reward variant (000 tunes it, gives no value)
   switch_threshold: 0.05     # ours: nats of information gain above which policy-change explores
-cheetah:  # PPO as ppo.yml's cheetah section (rl-baselines3-zoo's HalfCheetah), so the rows differ only in the adaptation
+cheetah:  # PPO as ppo.yml's cheetah section (its default, large-batch table), so the rows differ only in the adaptation
+  normalize: true
+  n_envs: 16
+  n_steps: 256
+  batch_size: 1024
+  n_epochs: 5
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  policy_kwargs: {log_std_init: -1, activation_fn: relu, net_arch: {pi: [256, 256], vf: [256, 256]}}
+cheetah@zoo:  # `--table zoo`: PPO as ppo.yml's cheetah@zoo (rl-baselines3-zoo's), the table of the rows recorded before issue 18
   normalize: true
   n_envs: 1
   batch_size: 64

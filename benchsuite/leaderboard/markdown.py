@@ -69,7 +69,7 @@ def _aggregate_table(aggregates: Sequence[Aggregate], plots: Sequence[str]) -> l
 
 def _gap_table(task, rows: Sequence[Row]) -> list[str]:
     """Each algorithm's generalization gap: its in-distribution score minus its out-of-distribution one."""
-    by = {(r.protocol, r.algorithm, r.budget, r.regime, r.interface): r for r in rows
+    by = {(r.protocol, r.name, r.budget, r.regime, r.interface): r for r in rows
           if r.mean is not None and not r.published}
     out = []
     for inside, outside in generalization_pairs(task):
@@ -110,12 +110,12 @@ def _markdown_row(r: Row, rollouts: bool = False) -> str:
     values = dict((m, (mean, sd)) for m, mean, sd in r.shown)
     shown = "".join(f" {_mean_pm_sd(*values[m]) if m in values else ''} |" for m in (task.shown if task else ()))
     budget = "**published**" if r.published else cell(r.budget)
-    rollout = f"![{cell(r.algorithm)} rollout](media/{r.rollout})" if r.rollout else ""
+    rollout = f"![{cell(r.name)} rollout](media/{r.rollout})" if r.rollout else ""
     threshold = ""
     if task and task.threshold is not None:
         reached = r.steps_to_threshold if r.steps_to_threshold is not None else ("not reached" if r.curve else "")
         threshold = f" {reached} |"
-    return (f"| {cell(r.algorithm)} | {budget} | {cell(regime)} | {_interval(r.iqm, None)} | "
+    return (f"| {cell(r.name)} | {budget} | {cell(regime)} | {_interval(r.iqm, None)} | "
             f"{_interval(r.mean_ci, r.mean)} | {number(r.median)} | {_mean_pm_sd(r.mean, r.sd)} | "
             f"{_interval(r.normalized, None)} | {number(r.auc)} |{threshold}{shown} {r.seeds or ''} | "
             f"{r.contexts or ''} | {r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | "

@@ -9,7 +9,8 @@ from collections import defaultdict
 from collections.abc import Sequence
 
 from .. import plugins, stats
-from .rows import Aggregate, Row, arrow, higher_is_better, main_rows, registered_task
+from ..results import identity
+from .rows import Aggregate, Row, arrow, higher_is_better, main_rows, names, registered_task
 
 
 def plot_path(task_id: str, budget: str, kind: str) -> str:
@@ -47,48 +48,77 @@ def _svg(figure) -> str:
 
 
 def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
-    """Learning curves (the mean across seeds, its bootstrap 95% interval as a band), one panel per
-    protocol, as deterministic SVG.
+    """Learning curves (the mean across seeds, its bootstrap 95% interval as a band), one column per
+    protocol: against environment steps (top) and against the cell's wall time (bottom), as
+    deterministic SVG. Records made before curves kept their wall time place their points at the
+    run's mean rate (marked "wall time interpolated").
 
     The task's references (e.g. random, LQR) appear as dashed lines at their final mean score, and
     frame the y axis when both are recorded.
     """
     task = registered_task(task_id)
     protocols = list(dict.fromkeys(r["protocol"] for r in records if r["curve"]))
-    figure, axes = _figure(1, len(protocols), 5, 3.6)
-    for ax, protocol in zip(axes[0], protocols):
+    figure, axes = _figure(2, len(protocols), 5, 3.6)
+    named = names(records)
+    for column, protocol in enumerate(protocols):
         runs = [r for r in records if r["protocol"] == protocol]
-        for algorithm in sorted({r["algorithm"] for r in runs if r["curve"]}):
-            curves = [r["curve"] for r in runs if r["algorithm"] == algorithm and r["curve"]]
-            length = min(len(c) for c in curves)
-            steps = [p["step"] for p in curves[0][:length]]
-            values = [[c[i]["value"] for c in curves] for i in range(length)]
-            bands = [stats.interval([sorted(v)], stats.mean, reps=500) for v in values]  # a picture: fewer resamples
-            ax.plot(steps, [b.point for b in bands], label=f"{algorithm} ({len(curves)} seeds)")
-            ax.fill_between(steps, [b.low for b in bands], [b.high for b in bands], alpha=0.2)
-        levels = {}
-        for role, algorithm in sorted((task.references if task else {}).items()):
-            finals = [r["metrics"][task.primary_metric] for r in runs if r["algorithm"] == algorithm]
-            if finals:
-                levels[role] = statistics.fmean(finals)
-                ax.axhline(levels[role], linestyle="--" if role == "high" else ":", color="gray",
-                           label=f"{algorithm} ({role} reference)")
-        if len(levels) == 2:  # frame the references; early curve points far below them are cut off
-            span = levels["high"] - levels["low"]
-            ax.set_ylim(min(levels.values()) - 0.1 * abs(span), max(levels.values()) + 0.1 * abs(span))
-        ax.set(title=f"{task_id} · {protocol} · budget {budget}", xlabel="environment steps",
-               ylabel=task.primary_metric if task else "score")
-        ax.legend(fontsize="small", loc="lower right")
+        for ax, against in zip((axes[0][column], axes[1][column]), ("steps", "wall")):
+            for name in sorted({named[identity(r)] for r in runs if r["curve"]}):
+                _draw_curve(ax, name, [r for r in runs if named[identity(r)] == name and r["curve"]], against)
+            _references(ax, task, [r for r in runs if r["status"] == "ok"], named)
+            ax.set(title=f"{task_id} · {protocol} · budget {budget}", ylabel=task.primary_metric if task else "score",
+                   xlabel="environment steps" if against == "steps" else "wall time (minutes)")
+            ax.legend(fontsize="small", loc="lower right")
     return _svg(figure)
+
+
+def _draw_curve(ax, name: str, runs: Sequence[dict], against: str) -> None:
+    """One row's curve: the seeds' mean at each checkpoint (as far as every seed's goes) and its band."""
+    curves = [r["curve"] for r in runs]
+    length = min(len(c) for c in curves)
+    if against == "steps":
+        xs, note = [p["step"] for p in curves[0][:length]], ""
+    else:
+        walls = [_wall_times(r)[:length] for r in runs]
+        xs = [statistics.fmean(w[i] for w in walls) / 60 for i in range(length)]
+        note = "" if all(r["provenance"].get("curve_wall_s") for r in runs) else ", wall time interpolated"
+    values = [[c[i]["value"] for c in curves] for i in range(length)]
+    bands = [stats.interval([sorted(v)], stats.mean, reps=500) for v in values]  # a picture: fewer resamples
+    ax.plot(xs, [b.point for b in bands], label=f"{name} ({len(curves)} seeds{note})")
+    ax.fill_between(xs, [b.low for b in bands], [b.high for b in bands], alpha=0.2)
+
+
+def _wall_times(record: dict) -> list[float]:
+    """Seconds into the cell of each curve point: recorded, or at the run's mean rate for older records."""
+    recorded = record["provenance"].get("curve_wall_s")
+    if recorded and len(recorded) == len(record["curve"]):
+        return recorded
+    rate = record["provenance"]["wall_time_s"] / max(record["train_steps"], 1)
+    return [p["step"] * rate for p in record["curve"]]
+
+
+def _references(ax, task, runs: Sequence[dict], named: dict[str, str]) -> None:
+    """The task's references at their final mean score (their default tables' runs), framing the y axis."""
+    levels = {}
+    for role, algorithm in sorted((task.references if task else {}).items()):
+        finals = [r["metrics"][task.primary_metric] for r in runs if named[identity(r)] == algorithm]
+        if finals:
+            levels[role] = statistics.fmean(finals)
+            ax.axhline(levels[role], linestyle="--" if role == "high" else ":", color="gray",
+                       label=f"{algorithm} ({role} reference)")
+    if len(levels) == 2:  # frame the references; early curve points far below them are cut off
+        span = levels["high"] - levels["low"]
+        ax.set_ylim(min(levels.values()) - 0.1 * abs(span), max(levels.values()) + 0.1 * abs(span))
 
 
 def _panels(task, records: Sequence[dict]) -> dict[tuple[str, str], dict[str, list[dict]]]:
     """(protocol, interface) -> algorithm -> records with episodes; in the task's order of protocols
     and interfaces, algorithms by name."""
     panels: dict[tuple[str, str], dict[str, list[dict]]] = defaultdict(lambda: defaultdict(list))
+    named = names(records)
     for r in records:
         if r["episodes"]:
-            panels[(r["protocol"], r["interface"])][r["algorithm"]].append(r)
+            panels[(r["protocol"], r["interface"])][named[identity(r)]].append(r)
     protocols, interfaces = [p.name for p in task.protocols], list(task.interfaces)
 
     def rank(key):
@@ -196,7 +226,7 @@ def interval_plots(rows: Sequence[Row]) -> dict[str, str]:
             ax.errorbar([r.iqm.point for r in panel], ys, xerr=[[r.iqm.point - r.iqm.low for r in panel],
                                                                [r.iqm.high - r.iqm.point for r in panel]],
                         fmt="o", capsize=3)
-            ax.set_yticks(ys, [r.algorithm + (" (oracle)" if r.regime == "privileged" else "")
+            ax.set_yticks(ys, [r.name + (" (oracle)" if r.regime == "privileged" else "")
                                + (f" [{r.regime}]" if r.regime not in ("privileged", "proprioceptive") else "")
                                for r in panel], fontsize="small")
             ax.set(title=f"{protocol} · {interface}",
@@ -224,7 +254,7 @@ def improvement_plots(rows: Sequence[Row]) -> dict[str, str]:
                                f"{task_id} · {of[0].protocol}\nP(row better than column)")
         ax = axes[0][0]
         image = ax.imshow(matrix, vmin=0, vmax=1, cmap="RdBu")
-        names = [r.algorithm for r in of]
+        names = [r.name for r in of]
         ax.set_xticks(range(len(of)), names, rotation=45, ha="right", fontsize="small")
         ax.set_yticks(range(len(of)), names, fontsize="small")
         for i, line in enumerate(matrix):
@@ -242,7 +272,7 @@ def profile_plot(aggregates: Sequence[Aggregate], rows: Sequence[Row]) -> dict[s
         return {}
     runs = defaultdict(list)
     for r in main_rows(rows):
-        runs[(r.algorithm, r.regime)] += [float(stats.normalize(x, *r.references)) for x in r.scores]
+        runs[(r.name, r.regime)] += [float(stats.normalize(x, *r.references)) for x in r.scores]
     taus = [i / 50 for i in range(-25, 76)]  # -0.5 .. 1.5
     figure, axes = _figure(1, 1, 8, 4, "performance profiles: normalized scores, all tasks")
     ax = axes[0][0]

@@ -1,4 +1,9 @@
-"""Leaderboard rows: one per (task, protocol, regime, budget, algorithm, interface), from records only."""
+"""Leaderboard rows: one per (task, protocol, regime, budget, algorithm, interface, fingerprint), from records only.
+
+A row pools only runs of one fingerprint (the same resolved hyper-parameters, training steps and
+algorithm plugin major version), and is named by its algorithm and, for a named hyper-parameter
+table, the table (`ppo (zoo)`); two rows that would still share a name add their fingerprints.
+"""
 
 from __future__ import annotations
 
@@ -12,7 +17,7 @@ from pathlib import Path
 
 from .. import plugins, stats
 from ..errors import BenchsuiteError, UnknownIdError
-from ..results import read_jsonl
+from ..results import identity, read_jsonl, record_fingerprint
 
 
 @dataclass(frozen=True)
@@ -46,16 +51,22 @@ class Row:
     normalized: stats.Interval | None = None  # IQM of the seeds' normalized scores, with its interval
     auc: float | None = None  # mean height of the normalized learning curve
     steps_to_threshold: int | None = None  # first checkpoint at the task's threshold (None: not reached)
+    fingerprint: str = ""  # of every run in the row (`results.fingerprint`)
+    name: str = ""  # what the tables call the row: the algorithm, its table's name, its fingerprint if needed
+
+    def __post_init__(self):
+        if not self.name:
+            object.__setattr__(self, "name", self.algorithm)
 
 
 def load_records(results_dir: Path, extra: Iterable[dict] = ()) -> list[dict]:
     """Successful runs from every ``*.jsonl`` under ``results_dir``, then ``extra`` (which wins by key)."""
     if not Path(results_dir).is_dir():
         raise BenchsuiteError(f"results folder {results_dir} does not exist; pass --results DIR (the folder of *.jsonl)")
-    by_key = {}
+    by_key = {}  # by `identity`: a run of an older record's cell made again with the same fingerprint replaces it
     for path in sorted(Path(results_dir).glob("*.jsonl")):
-        by_key.update((r["key"], r) for r in read_jsonl(path))
-    by_key.update((r["key"], r) for r in extra)
+        by_key.update((identity(r), r) for r in read_jsonl(path))
+    by_key.update((identity(r), r) for r in extra)
     return [by_key[k] for k in sorted(by_key) if by_key[k]["status"] == "ok"]
 
 
@@ -67,11 +78,43 @@ def registered_task(task_id: str):
         return None
 
 
+ROW_FIELDS = ("task", "protocol", "regime", "budget", "algorithm", "interface")
+
+
+def table_name(record: dict) -> str:
+    """The name of the hyper-parameter table the record ran ("" the default): as the record says, or for
+    a record made before records named it, the installed algorithm's table that resolves to its
+    hyper-parameters ("" if none does: `names` then tells its row apart by its fingerprint)."""
+    if record.get("table") is not None:
+        return record["table"]
+    from ..hyperparams import table_of
+
+    algorithm = plugins.suite().algorithms.get(record["algorithm"]) if record["algorithm"] in plugins.suite().algorithms \
+        else None
+    found = table_of(algorithm, record["task"], record["hyperparameters"]) if algorithm else ""
+    return found or ""
+
+
+def names(records: Sequence[dict]) -> dict[str, str]:
+    """Each record's row name by `identity`: its algorithm, with its table's name where that is not the
+    default table (``ppo (zoo)``), with its fingerprint where rows of one cell would share a name."""
+    named = {identity(r): r["algorithm"] + (f" ({t})" if (t := table_name(r)) else "") for r in records}
+    fingerprints = defaultdict(set)
+    for r in records:
+        fingerprints[(*(r[f] for f in ROW_FIELDS if f != "algorithm"), named[identity(r)])].add(record_fingerprint(r))
+    for r in records:
+        if len(fingerprints[(*(r[f] for f in ROW_FIELDS if f != "algorithm"), named[identity(r)])]) > 1:
+            named[identity(r)] += f" [{record_fingerprint(r)}]"
+    return named
+
+
 def build_rows(records: Sequence[dict]) -> list[Row]:
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for r in records:
-        groups[(r["task"], r["protocol"], r["regime"], r["budget"], r["algorithm"], r["interface"])].append(r)
-    rows = [_row(sorted(runs, key=lambda r: r["seed"]), registered_task(runs[0]["task"])) for runs in groups.values()]
+        groups[(*(r[f] for f in ROW_FIELDS), record_fingerprint(r))].append(r)
+    named = names(records)
+    rows = [_row(sorted(runs, key=lambda r: r["seed"]), registered_task(runs[0]["task"]), named[identity(runs[0])])
+            for runs in groups.values()]
     for task in filter(None, map(registered_task, sorted({r.task for r in rows}))):
         rows += [_published_row(task, p) for p in task.published]
     return sorted(normalize(rows), key=_order)
@@ -79,11 +122,12 @@ def build_rows(records: Sequence[dict]) -> list[Row]:
 
 def _level(rows: Sequence[Row], like: Row, algorithm: str) -> float | None:
     """``algorithm``'s score where ``like`` was measured (same task and protocol): our recorded mean,
-    through the same interface and at the same budget where recorded (the interface first); else the
-    best published number; else None."""
+    through the same interface and at the same budget where recorded (the interface first), with its
+    default hyper-parameter table where recorded; else the best published number; else None."""
     same = [r for r in rows if (r.task, r.protocol, r.algorithm) == (like.task, like.protocol, algorithm)
             and r.metric == like.metric]
-    ours = sorted((r.interface != like.interface, r.budget != like.budget, r.interface, r.budget, r.mean)
+    ours = sorted((r.interface != like.interface, r.budget != like.budget, r.name != algorithm, r.interface, r.budget,
+                   r.name, r.mean)
                   for r in same if not r.published)
     if ours:
         return ours[0][-1]
@@ -122,9 +166,11 @@ def _published_row(task, p) -> Row:
                source=p.source + (f" ({p.note})" if p.note else ""))
 
 
-def _row(runs: list[dict], task) -> Row:
-    """The row of one group's runs (sorted by seed)."""
+def _row(runs: list[dict], task, name: str) -> Row:
+    """The row of one group's runs (sorted by seed; one fingerprint)."""
     first = runs[0]
+    if len({record_fingerprint(r) for r in runs}) != 1:
+        raise BenchsuiteError(f"a leaderboard row would mix fingerprints: {sorted(identity(r) for r in runs)}")
     metric = task.primary_metric if task else "return"
     scores = [r["metrics"][metric] for r in runs]
     iqm, mean_ci = _intervals(scores)
@@ -137,7 +183,8 @@ def _row(runs: list[dict], task) -> Row:
                iqm=iqm, mean_ci=mean_ci, median=statistics.median(scores), contexts=first["n_eval_contexts"],
                provenance=_provenance(runs), scores=tuple(scores), curve=curve,
                steps_to_threshold=stats.steps_to_threshold(*zip(*curve), task.threshold, higher_is_better(metric))
-               if curve and task and task.threshold is not None else None)
+               if curve and task and task.threshold is not None else None,
+               fingerprint=record_fingerprint(first), name=name)
 
 
 def _mean_curve(runs: list[dict]) -> tuple[tuple[int, float], ...]:
@@ -197,7 +244,7 @@ def _order(row: Row):
     rank = protocols.index(row.protocol) if row.protocol in protocols else len(protocols)
     score = -math.inf if row.mean is None else (row.mean if row.higher_is_better else -row.mean)
     oracle = row.regime == "privileged"  # oracles and published rows are never ranked among ours
-    return (row.task, rank, row.protocol, row.published, row.budget, oracle, -score, row.algorithm)
+    return (row.task, rank, row.protocol, row.published, row.budget, oracle, -score, row.name)
 
 
 @dataclass(frozen=True)
@@ -227,10 +274,10 @@ def main_rows(rows: Sequence[Row]) -> list[Row]:
             continue
         budgets = [b.name for b in task.budgets]
         rank = budgets.index(r.budget) if r.budget in budgets else -1
-        key = (r.task, r.algorithm, r.regime)
+        key = (r.task, r.name, r.regime)
         if key not in best or rank > best[key][0]:
             best[key] = (rank, r)
-    return [r for _, r in sorted(best.values(), key=lambda x: (x[1].task, x[1].algorithm, x[1].regime))]
+    return [r for _, r in sorted(best.values(), key=lambda x: (x[1].task, x[1].name, x[1].regime))]
 
 
 def aggregate(rows: Sequence[Row]) -> list[Aggregate]:
@@ -238,7 +285,7 @@ def aggregate(rows: Sequence[Row]) -> list[Aggregate]:
     (`main_rows`), with stratified-bootstrap intervals (rliable's suite-level aggregate), best first."""
     groups: dict[tuple[str, str], list[Row]] = defaultdict(list)
     for r in main_rows(rows):
-        groups[(r.algorithm, r.regime)].append(r)
+        groups[(r.name, r.regime)].append(r)
     out = []
     for (algorithm, regime), of in groups.items():
         strata = [sorted(float(stats.normalize(x, *r.references)) for x in r.scores) for r in of]

@@ -24,11 +24,13 @@ def csv_text(text: str) -> str:
 def render_csv(rows: Sequence[Row]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["task", "protocol", "regime", "budget", "algorithm", "interface", "metric", "higher_is_better", "seeds",
+    writer.writerow(["task", "protocol", "regime", "budget", "algorithm", "name", "fingerprint", "interface",
+                     "metric", "higher_is_better", "seeds",
                      "mean", "sd", "episodes_per_seed", "train_steps", "published", "source", "shown",
                      "iqm", "iqm_low", "iqm_high", "mean_low", "mean_high", "median", "contexts"])
     for r in rows:
-        text = [csv_text(x) for x in (r.task, r.protocol, r.regime, r.budget, r.algorithm, r.interface, r.metric)]
+        text = [csv_text(x) for x in (r.task, r.protocol, r.regime, r.budget, r.algorithm, r.name, r.fingerprint,
+                                        r.interface, r.metric)]
         writer.writerow([*text, r.higher_is_better, r.seeds, number(r.mean, ".4f"), number(r.sd, ".4f"),
                          r.episodes_per_seed or "", "" if r.train_steps is None else r.train_steps, r.published,
                          csv_text(r.source),

@@ -14,12 +14,12 @@ from benchsuite.testing import run_smoke
 from benchsuite.training import TrainContext
 
 
-def cheetah_ctx(algorithm="rma", steps=1024):
+def cheetah_ctx(algorithm="rma", steps=1024, table=""):
     task, spec = plugins.get_task("cheetah-v0"), plugins.get_algorithm(algorithm)
     protocol = task.protocol("train-to-test")
     return TrainContext(task=task, protocol=protocol, algorithm=spec, budget=task.budget("smoke"), seed=0,
                         steps=steps, contexts=context_sets(task, protocol).train,
-                        hyperparameters=hyperparameters(spec, task.id))
+                        hyperparameters=hyperparameters(spec, task.id, table))
 
 
 def test_history_keeps_the_last_k_entries_newest_last_and_clears_per_episode():
@@ -145,7 +145,7 @@ def test_cli_records_an_rma_run(tmp_path):
 
 
 def test_a_killed_rma_cell_resumes_from_its_checkpoint(tmp_path, monkeypatch):
-    """rma saves between phase-1 rollouts (512 steps on cheetah); a rerun continues from there."""
+    """rma saves between phase-1 rollouts (512 steps on cheetah with the zoo table); a rerun continues from there."""
     from benchsuite import runner
     from benchsuite.checkpoints import CheckpointSettings
 
@@ -158,7 +158,8 @@ def test_a_killed_rma_cell_resumes_from_its_checkpoint(tmp_path, monkeypatch):
 
     monkeypatch.setattr(runner, "PROGRESS_INTERVAL", 0.0)
     killed_at, saved_at = 600, 512
-    settings, cell = CheckpointSettings(tmp_path, every_s=0.0), runner.Cell("cheetah-v0", "train-to-test", "rma", "smoke", 0)
+    settings, cell = CheckpointSettings(tmp_path, every_s=0.0), runner.Cell("cheetah-v0", "train-to-test", "rma", "smoke", 0,
+                                                                          table="zoo")
     assert runner.run_cell(cell, kill_at, checkpoints=settings)["status"] == "failed"
     assert settings.for_cell(cell.key).load().steps == saved_at
     progress = []
@@ -168,7 +169,7 @@ def test_a_killed_rma_cell_resumes_from_its_checkpoint(tmp_path, monkeypatch):
 
 
 def test_policy_change_resumes_with_its_finished_task_agent_as_it_was(tmp_path):
-    """2560 steps: each agent 1280, 1024 of them phase 1 (two rollouts), 256 phase 2. Killed in the
+    """2560 steps with the zoo table: each agent 1280, 1024 of them phase 1 (two rollouts), 256 phase 2. Killed in the
     exploration agent's second rollout, the rerun restores the task agent whole (no step of it is
     trained or reported again) and the exploration agent from its checkpoint at 1280 + 512."""
     from benchsuite.checkpoints import Checkpoints
@@ -177,7 +178,7 @@ def test_policy_change_resumes_with_its_finished_task_agent_as_it_was(tmp_path):
         pass
 
     def context(on_progress, resumed=None):
-        ctx = cheetah_ctx("rma-policy-change", steps=2560)
+        ctx = cheetah_ctx("rma-policy-change", steps=2560, table="zoo")
         ctx.checkpoints, ctx.resumed, ctx.on_progress = Checkpoints(tmp_path / "cell", every_s=0.0), resumed, on_progress
         return ctx
 
