@@ -36,10 +36,29 @@ def pytest_terminal_summary(terminalreporter, config):
     session = getattr(config, "_benchmarksession", None)
     if not session or not session.benchmarks:
         return
-    ours = _ratios([{"name": b.name, "group": b.group, "stats": {"min": b.stats.min}} for b in session.benchmarks
-                    if b.stats is not None])
+    measured = [b for b in session.benchmarks if b.stats is not None]
+    ours = _ratios([{"name": b.name, "group": b.group, "stats": {"min": b.stats.min}} for b in measured])
     reference = _reference()
     terminalreporter.section("benchsuite speed ratios (suite / bare, min time; lower is better)")
     for group, ratio in ours.items():
         ref = f"   reference run: {reference[group]:.3f}" if group in reference else ""
         terminalreporter.write_line(f"{group:<28} {ratio:.3f}{ref}")
+    rates = _rates(measured)
+    if rates:
+        terminalreporter.section("env steps per second (min time); training as a fraction of the bare env's step rate")
+        for (group, variant), rate in sorted(rates.items()):
+            task = group.split("-step")[0].split("-training-")[0]
+            raw = rates.get((f"{task}-step", "bare"))
+            fraction = f"   {rate / raw:.3f} of the raw step rate" if "-training-" in group and raw else ""
+            terminalreporter.write_line(f"{group:<44} {variant:<6} {rate:>10,.0f}{fraction}")
+
+
+def _rates(benchmarks) -> dict[tuple[str, str], float]:
+    """(group, variant) -> env steps per second, for the benchmarks that note their steps (`speed.py`)."""
+    rates = {}
+    for b in benchmarks:
+        steps = b.extra_info.get("env_steps")
+        variant = next((v for v in ("bare", "suite") if v in b.name.rsplit("[", 1)[-1].rstrip("]").split("-")), "")
+        if steps and b.stats.min > 0:
+            rates[(b.group, variant)] = steps / b.stats.min
+    return rates

@@ -1,12 +1,16 @@
 """Speed of cheetah-v0 against plain HalfCheetah-v5 (`make bench TASK=cheetah-v0`).
 
-Pairs report ratios (suite / bare): stepping (target <= 1/0.95, i.e. at least 0.95x the step rate)
-and resetting into a new context (target: a plain reset plus microseconds).
+Pairs report ratios (suite / bare): stepping (target <= 1/0.95, i.e. at least 0.95x the step rate),
+resetting into a new context (target: a plain reset plus microseconds), and PPO's training with the
+default table through the suite against plain stable-baselines3 on HalfCheetah-v5 (target: >= 0.95x
+the rate, and >= 5,000 env steps/s on a quiet core).
 """
 
 import gymnasium
 import numpy as np
 import pytest
+
+from speed import bench_training
 
 from benchsuite import plugins
 from benchsuite.contexts import context_sets
@@ -76,3 +80,10 @@ def test_reset_into_a_new_context(benchmark, envs, variant):
 
     benchmark.group = "cheetah-reset"
     benchmark(reset)
+
+
+@pytest.mark.parametrize("variant", ["bare", "suite"])
+def test_ppo_training(benchmark, variant):
+    """Four rollouts of the default table (16 envs x 256 steps each)."""
+    bench_training(benchmark, "cheetah-v0", "ppo", variant, lambda: gymnasium.make("HalfCheetah-v5"), steps=16384,
+                   protocol="train-to-test")

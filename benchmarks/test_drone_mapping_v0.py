@@ -5,11 +5,16 @@ Each round runs 64 whole episodes (64 x 20 = 1280 environment steps): one after 
 single env (``bare``), or side by side in the vector env (``suite``). Targets: ratio <= 0.1 (the
 vector env >= 10x faster per environment step) and >= 100k environment steps per second in
 total, i.e. a ``suite`` round under 12.8 ms; the 1024-env group shows the throughput at scale.
+The `speed.py` pairs: stepping the env as training sees it against the raw env, and PPO (002's SB3
+defaults) through the suite against plain stable-baselines3 (target: >= 0.95x the rate).
 """
 
 import numpy as np
 import pytest
 from benchsuite_tasks.drone.env import EPISODE_STEPS, DroneMappingEnv, DroneMappingVectorEnv
+from speed import bench_step, bench_training, raw_env
+
+TASK = "drone-mapping-v0"
 
 MAPS = list(range(1000))
 
@@ -56,3 +61,13 @@ def test_1024_envs_throughput(benchmark):
 
     benchmark.group = "drone-1024-envs (20480 steps per round)"
     benchmark.pedantic(episodes, rounds=10, warmup_rounds=1)
+
+
+@pytest.mark.parametrize("variant", ["bare", "suite"])
+def test_step(benchmark, variant):
+    bench_step(benchmark, TASK, variant, lambda: raw_env(TASK))
+
+
+@pytest.mark.parametrize("variant", ["bare", "suite"])
+def test_ppo_training(benchmark, variant):
+    bench_training(benchmark, TASK, "ppo", variant, lambda: raw_env(TASK), 4096)

@@ -2,7 +2,8 @@
 
 Pairs (``[bare]`` / ``[suite]``) report ratios: the evaluation loop against a bare rollout loop
 (target: the harness costs <= 5%), training through the suite against plain stable-baselines3
-(target: >= 0.95x the fps). No timed asserts: the figures are reported, not enforced.
+(target: >= 0.95x the fps), stepping the env as training sees it against the raw env. No timed
+asserts: the figures are reported, not enforced.
 """
 
 import subprocess
@@ -11,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from speed import bench_step, bench_training, raw_env
 
 from benchsuite import plugins
 from benchsuite.contexts import context_sets
@@ -36,18 +39,9 @@ def lqr_policy(task):
     return LinearPolicy(lqr_gain(model, [1, 0, 0.5, 0], 1e-4), model["u_low"], model["u_high"])
 
 
-def test_step(benchmark, task):
-    env = task.make_env(protocol=task.protocol("noisy"))
-    env.reset(seed=0)
-    action = np.zeros(1, np.float32)
-
-    def steps():
-        for _ in range(1000):
-            env.step(action)
-        env.reset()
-
-    benchmark.group = "cartpole-step-x1000"
-    benchmark(steps)
+@pytest.mark.parametrize("variant", ["bare", "suite"])
+def test_step(benchmark, variant):
+    bench_step(benchmark, TASK, variant, lambda: raw_env(TASK, "noisy"), protocol="noisy")
 
 
 @pytest.mark.parametrize("variant", ["bare", "suite"])
@@ -70,28 +64,9 @@ def test_evaluation_loop(benchmark, task, lqr_policy, variant):
 
 
 @pytest.mark.parametrize("variant", ["bare", "suite"])
-def test_sac_training(benchmark, task, variant):
-    from stable_baselines3 import SAC
-    from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv
-
-    from benchsuite.training import TrainContext
-
-    protocol = task.protocol("noisy")
-    ctx = TrainContext(task=task, protocol=protocol, algorithm=plugins.get_algorithm("sac"),
-                       budget=task.budget("smoke"), seed=0, steps=TRAIN_STEPS, contexts=context_sets(task, protocol).train)
-    kwargs = dict(policy_kwargs={"net_arch": [64, 64]}, seed=0, device="cpu", verbose=0, learning_starts=100)
-
-    def train():
-        if variant == "bare":
-            model = SAC("MlpPolicy", DummyVecEnv([lambda: Monitor(task.make_env(protocol=protocol))]), **kwargs)
-            model.learn(TRAIN_STEPS)
-        else:
-            model = SAC("MlpPolicy", ctx.make_vec_env(), **kwargs)
-            model.learn(TRAIN_STEPS, callback=ctx.sb3_callback())
-
-    benchmark.group = "sac-training"
-    benchmark.pedantic(train, rounds=5, warmup_rounds=1)
+def test_sac_training(benchmark, variant):
+    bench_training(benchmark, TASK, "sac", variant, lambda: raw_env(TASK, "noisy"), TRAIN_STEPS, protocol="noisy",
+                   rounds=5)
 
 
 def test_list_startup(benchmark):

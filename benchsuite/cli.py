@@ -108,7 +108,7 @@ def cmd_evaluate(args) -> int:
         return 0
     workers = args.workers or (1 if args.executor == "local" else None)
     if args.dry_run:
-        _print_plan(plan.cells, _recorded(store), workers)
+        _print_plan(plan.cells, _recorded(store, sorted({c.task for c in plan.cells})), workers)
         return 0
     on = " on Ray" if args.executor == "ray" else ""
     err.print(f"running {len(plan.cells)} cell(s) with {workers or 'as many'} worker(s){on}; "
@@ -135,12 +135,12 @@ def cmd_evaluate(args) -> int:
     return 0 if summary.all_ok else 1
 
 
-def _recorded(store) -> list[dict]:
-    """The store's successful runs, and the committed leaderboard's when run in a checkout."""
-    from .leaderboard import load_records
+def _recorded(store, tasks: list[str]) -> list[dict]:
+    """The store's successful runs of ``tasks``, and the committed leaderboard's when run in a checkout."""
+    from .results import load_records
 
-    runs = store.runs(status="ok")
-    return load_records(RESULTS_DIR, runs) if RESULTS_DIR.is_dir() else runs
+    runs = [r for r in store.runs(status="ok") if r["task"] in tasks]
+    return load_records(RESULTS_DIR, runs, tasks) if RESULTS_DIR.is_dir() else runs
 
 
 def _print_plan(cells, records: list[dict], workers: int | None) -> None:

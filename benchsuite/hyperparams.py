@@ -9,10 +9,16 @@ still apply), so it reads as the complete table it names.
 
 from __future__ import annotations
 
+import copy
+import functools
 import inspect
 import json
+import os
+import subprocess
+import sys
 from collections.abc import Mapping
 from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import yaml
@@ -26,9 +32,15 @@ NOISE_KEYS = {"noise_type", "noise_std"}  # rl-baselines3-zoo's spelling of an o
 NOISE_TYPES = {"normal": "NormalActionNoise", "ornstein-uhlenbeck": "OrnsteinUhlenbeckActionNoise"}
 ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU"}  # torch.nn's
 SUITE_OWNED = {"self", "policy", "env", "seed", "device", "verbose"}  # the suite passes these itself
+CACHE = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "benchsuite" / "signatures.json"
 
 
 def _read(source: str) -> Any:
+    return copy.deepcopy(_parsed(source))  # callers may change what they get
+
+
+@functools.lru_cache(maxsize=64)
+def _parsed(source: str) -> Any:
     package, _, name = source.partition(":")
     try:
         return yaml.safe_load(resources.files(package).joinpath(name).read_text()) or {}
@@ -85,9 +97,64 @@ def accepted(algorithm: AlgorithmSpec) -> set[str] | None:
     the keyword arguments of the class it names ("stable_baselines3:SAC") plus the suite's own."""
     if algorithm.accepts is None or not isinstance(algorithm.accepts, str):
         return None if algorithm.accepts is None else set(algorithm.accepts)
-    parameters = inspect.signature(load_object(algorithm.accepts)).parameters
+    parameters = keyword_arguments(algorithm.accepts)
     noise = NOISE_KEYS if "action_noise" in parameters else set()
     return {name for name in parameters if not name.startswith("_")} - SUITE_OWNED | SUITE_KEYS | noise
+
+
+def keyword_arguments(target: str) -> list[str]:
+    """The parameter names of the class ``target`` ("module:Class"), without importing it here: the
+    planning process must not import torch before it forks cells (a fork after torch's threads start
+    is unsafe, and `evaluate --dry-run` must answer at once). A child process reads them once per
+    installation of the module (its file and modification time); the answer is cached in ``CACHE``."""
+    module = target.partition(":")[0]
+    if module in sys.modules:  # imported already (a test, a notebook): nothing to save
+        return list(inspect.signature(load_object(target)).parameters)
+    key = f"{target}@{_installation(module)}"
+    cache = _read_cache()
+    if key not in cache:
+        cache[key] = _ask_a_child(target)
+        _write_cache(cache)
+    return cache[key]
+
+
+def _installation(module: str) -> str:
+    """Where ``module``'s top-level package is installed, and when: a reinstall or an upgrade changes it."""
+    from importlib.util import find_spec
+
+    spec = find_spec(module.split(".")[0])
+    if spec is None or not spec.origin:
+        raise BenchsuiteError(f"cannot find the module {module!r}; install the package that provides it")
+    return f"{spec.origin}:{Path(spec.origin).stat().st_mtime_ns}"
+
+
+def _ask_a_child(target: str) -> list[str]:
+    code = ("import inspect, json, sys; from benchsuite.specs import load_object; "
+            "print(json.dumps(list(inspect.signature(load_object(sys.argv[1])).parameters)))")
+    done = subprocess.run([sys.executable, "-c", code, target], capture_output=True, text=True)
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["no output"])[-1]
+        raise BenchsuiteError(f"cannot read the keyword arguments of {target!r}: {last}")
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def _read_cache() -> dict[str, list[str]]:
+    try:
+        cache = json.loads(CACHE.read_text())
+    except (OSError, ValueError):
+        return {}
+    return {k: v for k, v in cache.items() if isinstance(v, list) and all(isinstance(x, str) for x in v)} \
+        if isinstance(cache, dict) else {}
+
+
+def _write_cache(cache: dict[str, list[str]]) -> None:
+    try:
+        CACHE.parent.mkdir(parents=True, exist_ok=True)
+        tmp = CACHE.with_name(f"{CACHE.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(cache, sort_keys=True))
+        tmp.replace(CACHE)
+    except OSError:
+        pass  # a read-only home: ask again next time
 
 
 def check(algorithm: AlgorithmSpec, task_id: str, table: str = "") -> None:

@@ -170,6 +170,21 @@ def read_jsonl(path: Path) -> list[dict]:
     return records
 
 
+def load_records(results_dir: Path, extra: Iterable[dict] = (), tasks: Iterable[str] | None = None) -> list[dict]:
+    """Successful runs from every ``*.jsonl`` under ``results_dir`` (with ``tasks``: only those tasks'
+    files, ``<task>.jsonl``), then ``extra`` (which wins), one per `identity`: a run of an older
+    record's cell made again with the same fingerprint replaces it."""
+    if not Path(results_dir).is_dir():
+        raise RecordError(f"results folder {results_dir} does not exist; pass --results DIR (the folder of *.jsonl)")
+    by_identity = {}
+    paths = sorted(Path(results_dir).glob("*.jsonl")) if tasks is None else \
+        [p for p in (Path(results_dir) / f"{t}.jsonl" for t in sorted(set(tasks))) if p.exists()]
+    for path in paths:
+        by_identity.update((identity(r), r) for r in read_jsonl(path))
+    by_identity.update((identity(r), r) for r in extra)
+    return [by_identity[k] for k in sorted(by_identity) if by_identity[k]["status"] == "ok"]
+
+
 def write_jsonl(path: Path, records: Iterable[dict]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     text = "".join(dumps(r) + "\n" for r in sorted(records, key=lambda r: r["key"]))

@@ -76,3 +76,12 @@ def test_hyperparameters_layer_default_family_and_exact_id():
 def test_a_budget_that_cannot_run_is_refused_where_it_is_declared(field, value, message):
     with pytest.raises(BenchsuiteError, match=message):
         Budget("cpu", **{"steps": 10, field: value})
+
+
+def test_every_registered_task_has_a_benchmark_file():
+    """`make bench TASK=...` works for every task: each has benchmarks/test_<task>.py (speed.py's pairs)."""
+    from helpers import ROOT
+
+    missing = [t for t in plugins.suite().tasks.ids()
+               if not (ROOT / "benchmarks" / f"test_{t.replace('-', '_')}.py").exists()]
+    assert not missing, f"tasks without a benchmark file: {missing}; write benchmarks/test_<task>.py (see speed.py)"

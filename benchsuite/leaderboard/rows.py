@@ -17,7 +17,7 @@ from pathlib import Path
 
 from .. import plugins, stats
 from ..errors import BenchsuiteError, UnknownIdError
-from ..results import identity, read_jsonl, record_fingerprint
+from ..results import identity, load_records, record_fingerprint  # noqa: F401 (load_records: the package's API)
 
 
 @dataclass(frozen=True)
@@ -57,17 +57,6 @@ class Row:
     def __post_init__(self):
         if not self.name:
             object.__setattr__(self, "name", self.algorithm)
-
-
-def load_records(results_dir: Path, extra: Iterable[dict] = ()) -> list[dict]:
-    """Successful runs from every ``*.jsonl`` under ``results_dir``, then ``extra`` (which wins by key)."""
-    if not Path(results_dir).is_dir():
-        raise BenchsuiteError(f"results folder {results_dir} does not exist; pass --results DIR (the folder of *.jsonl)")
-    by_key = {}  # by `identity`: a run of an older record's cell made again with the same fingerprint replaces it
-    for path in sorted(Path(results_dir).glob("*.jsonl")):
-        by_key.update((identity(r), r) for r in read_jsonl(path))
-    by_key.update((identity(r), r) for r in extra)
-    return [by_key[k] for k in sorted(by_key) if by_key[k]["status"] == "ok"]
 
 
 def registered_task(task_id: str):
