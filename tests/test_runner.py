@@ -32,9 +32,11 @@ def test_same_seed_twice_gives_identical_metrics_and_another_seed_does_not():
     assert other["metrics"] != first["metrics"]
 
 
-def test_checkpoints_give_a_learning_curve():
+def test_checkpoints_give_a_learning_curve_against_steps_and_wall_time():
     record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "sac", "smoke", 0))
     assert [p["step"] for p in record["curve"]] == [150, 300]
+    walls, spent, total = (record["provenance"][k] for k in ("curve_wall_s", "curve_eval_s", "wall_time_s"))
+    assert len(walls) == 2 and 0 < walls[0] < walls[1] < total and 0 < spent < total
 
 
 def test_the_plugin_only_ever_sees_training_contexts():

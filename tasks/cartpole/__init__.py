@@ -24,6 +24,7 @@ using policy modulated PD controller*).
 | observation | [x, x_dot, theta, theta_dot], theta wrapped to [-pi, pi) | wrapping is our choice |
 | noise (`noisy`) | N(0, 0.05^2) added to all four observed states, every step; reward uses the true state | 003 III-B |
 | `paper` budget | 100k steps noiseless, 200k noisy, 3 seeds, 10 evaluation episodes | 003 III-B |
+| SAC | stable-baselines3's SAC (two Q networks with Polyak-averaged targets, no V network, alpha tuned to a target entropy), two 64-unit hidden layers for the Qs and pi, otherwise SB3's defaults | 003 III-A: "four neural networks to approximate V, Q [two] and pi", "two 64-neuron fully connected hidden layers", alpha "some scaling constant"; it cites [6], whose SAC is SB3's (no V, tuned alpha); we run that |
 
 Evaluation: each run's policy is scored by the suite on 10 episodes (initial states and noise
 seeded from the protocol seed, run seed and episode index, so every algorithm with the same seed
