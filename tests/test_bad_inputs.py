@@ -36,12 +36,14 @@ def files(tmp_path_factory):
     Store(tmp / "store.sqlite").put(record)
     (tmp / "bad.jsonl").write_text(json.dumps(record) + "\n{not json\n")
     (tmp / "record.jsonl").write_text(json.dumps({**record, "seed": -1}) + "\n")
+    (tmp / "edited").mkdir()  # a run whose hyper-parameters were changed under its fingerprint
+    (tmp / "edited" / "noisy-cartpole-v0.jsonl").write_text(json.dumps({**record, "hyperparameters": {"q": 1}}) + "\n")
     (tmp / "not-a-store.sqlite").write_text("seeds: [1, 2\n")
     with sqlite3.connect(tmp / "legacy.sqlite") as conn:
         conn.executescript(LEGACY_SCHEMA)
     return {"store": str(tmp / "store.sqlite"), "tmp": str(tmp), "bad_json": str(tmp / "bad.jsonl"),
             "bad_record": str(tmp / "record.jsonl"), "bad_yaml": str(tmp / "not-a-store.sqlite"),
-            "legacy": str(tmp / "legacy.sqlite"), "bad_plugins": str(Path(__file__).parent / "data" / "bad_plugins")}
+            "legacy": str(tmp / "legacy.sqlite"), "edited": str(tmp / "edited"), "bad_plugins": str(Path(__file__).parent / "data" / "bad_plugins")}
 
 
 def _contents(path: str) -> list:

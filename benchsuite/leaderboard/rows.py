@@ -158,8 +158,6 @@ def _published_row(task, p) -> Row:
 def _row(runs: list[dict], task, name: str) -> Row:
     """The row of one group's runs (sorted by seed; one fingerprint)."""
     first = runs[0]
-    if len({record_fingerprint(r) for r in runs}) != 1:
-        raise BenchsuiteError(f"a leaderboard row would mix fingerprints: {sorted(identity(r) for r in runs)}")
     metric = task.primary_metric if task else "return"
     scores = [r["metrics"][metric] for r in runs]
     iqm, mean_ci = _intervals(scores)

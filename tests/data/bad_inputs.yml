@@ -1,7 +1,7 @@
 # Bad input, one case per entry: the command line (after `benchsuite`), a substring of the one-line error
 # it must print, and why. Every case must exit 2 and leave the store unchanged. {store} is a store that
 # holds one recorded run; {tmp} a fresh folder; {bad_json} / {bad_record} / {bad_yaml} files written by
-# the test. `docs/errors.md` is generated from this file (a test keeps it current).
+# the test; {edited} a results folder whose one record's hyper-parameters were edited under its fingerprint. `docs/errors.md` is generated from this file (a test keeps it current).
 - args: [evaluate, --plugin, lqrr, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   error: "unknown algorithm 'lqrr': did you mean 'lqr'?"
   why: an unknown algorithm id
@@ -83,6 +83,15 @@
 - args: [import, "{tmp}/missing.jsonl", --store, "{store}"]
   error: "missing.jsonl: No such file or directory; pass the path of a *.jsonl file"
   why: a results file that does not exist
+- args: [import, "{edited}/noisy-cartpole-v0.jsonl", --store, "{store}"]
+  error: "the record was edited: re-run it"
+  why: a record whose hyper-parameters disagree with its fingerprint (it would join another row)
+- args: [leaderboard, --check, --results, "{edited}", --out, "{tmp}/board"]
+  error: "the record was edited: re-run it"
+  why: the leaderboard from a results file with an edited record
+- args: [evaluate, --plugin, ppo, --task, cheetah-v0, --table, zo, --budget, smoke, --store, "{store}"]
+  error: "unknown hyper-parameter table 'zo' for ppo on cheetah-v0: did you mean 'zoo'?"
+  why: an unknown hyper-parameter table
 - args: [leaderboard, --results, "{tmp}/nowhere"]
   error: "does not exist; pass --results DIR"
   why: a results folder that does not exist
