@@ -46,19 +46,19 @@ def pytest_terminal_summary(terminalreporter, config):
     rates = _rates(measured)
     if rates:
         terminalreporter.section("env steps per second (min time); training as a fraction of the bare env's step rate")
-        for (group, variant), rate in sorted(rates.items()):
-            task = group.split("-step")[0].split("-training-")[0]
-            raw = rates.get((f"{task}-step", "bare"))
-            fraction = f"   {rate / raw:.3f} of the raw step rate" if "-training-" in group and raw else ""
+        raw = {task: rate for (task, kind, _, variant), rate in sorted(rates.items(), reverse=True)
+               if kind == "step" and variant == "bare"}  # per task, its first bare step group's rate
+        for (task, kind, group, variant), rate in sorted(rates.items()):
+            fraction = f"   {rate / raw[task]:.3f} of the raw step rate" if kind == "training" and task in raw else ""
             terminalreporter.write_line(f"{group:<44} {variant:<6} {rate:>10,.0f}{fraction}")
 
 
-def _rates(benchmarks) -> dict[tuple[str, str], float]:
-    """(group, variant) -> env steps per second, for the benchmarks that note their steps (`speed.py`)."""
+def _rates(benchmarks) -> dict[tuple[str, str, str, str], float]:
+    """(task, kind, group, variant) -> env steps per second, for the benchmarks that note them (`speed.note`)."""
     rates = {}
     for b in benchmarks:
-        steps = b.extra_info.get("env_steps")
+        info = b.extra_info
         variant = next((v for v in ("bare", "suite") if v in b.name.rsplit("[", 1)[-1].rstrip("]").split("-")), "")
-        if steps and b.stats.min > 0:
-            rates[(b.group, variant)] = steps / b.stats.min
+        if info.get("env_steps") and b.stats.min > 0:
+            rates[(info["task"], info["kind"], b.group, variant)] = info["env_steps"] / b.stats.min
     return rates

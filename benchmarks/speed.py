@@ -24,6 +24,11 @@ from benchsuite.specs import load_object
 from benchsuite.training import TrainContext
 
 
+def note(benchmark, task_id: str, kind: str, steps: int) -> None:
+    """What `conftest.py` needs to print rates: the task, the kind (``step`` or ``training``), env steps a round."""
+    benchmark.extra_info.update(task=task_id, kind=kind, env_steps=steps)
+
+
 def raw_env(task_id: str, protocol: str | None = None) -> gymnasium.Env:
     """The task's own env in its first training context, without any of the suite's wrappers."""
     task = plugins.get_task(task_id)
@@ -66,7 +71,8 @@ def bench_step(benchmark, task_id: str, variant: str, bare: Callable[[], gymnasi
             if terminated or truncated:
                 env.reset()
 
-    benchmark.group, benchmark.extra_info["env_steps"] = f"{task_id}-step", steps
+    note(benchmark, task_id, "step", steps)
+    benchmark.group = f"{task_id}-step"
     benchmark.pedantic(run, rounds=rounds, warmup_rounds=1)
 
 
@@ -95,5 +101,6 @@ def bench_training(benchmark, task_id: str, algorithm: str, variant: str, bare: 
                                                                  **hp))
         model.learn(steps * getattr(venv, "k", 1))
 
-    benchmark.group, benchmark.extra_info["env_steps"] = f"{task_id}-training-{algorithm}", steps
+    note(benchmark, task_id, "training", steps)
+    benchmark.group = f"{task_id}-training-{algorithm}"
     benchmark.pedantic(library if variant == "bare" else suite, rounds=rounds, warmup_rounds=0)

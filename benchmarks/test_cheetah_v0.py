@@ -10,7 +10,7 @@ import gymnasium
 import numpy as np
 import pytest
 
-from speed import bench_training
+from speed import bench_training, note
 
 from benchsuite import plugins
 from benchsuite.contexts import context_sets
@@ -64,6 +64,8 @@ def test_step(benchmark, envs, variant, physics):
             env.step(action)
 
     benchmark.group = f"cheetah-step-x1000-{physics}"
+    if physics == "nominal":  # the raw step rate training is measured against
+        note(benchmark, "cheetah-v0", "step", STEPS)
     benchmark.pedantic(steps, rounds=30, warmup_rounds=1)
 
 
@@ -84,6 +86,7 @@ def test_reset_into_a_new_context(benchmark, envs, variant):
 
 @pytest.mark.parametrize("variant", ["bare", "suite"])
 def test_ppo_training(benchmark, variant):
-    """Four rollouts of the default table (16 envs x 256 steps each)."""
-    bench_training(benchmark, "cheetah-v0", "ppo", variant, lambda: gymnasium.make("HalfCheetah-v5"), steps=16384,
-                   protocol="train-to-test")
+    """Two rollouts of the default table (16 envs x 256 steps each), in the nominal model (`normal`): both
+    variants step the same physics (randomized contexts cost MuJoCo more, as the step pairs show)."""
+    bench_training(benchmark, "cheetah-v0", "ppo", variant, lambda: gymnasium.make("HalfCheetah-v5"), steps=8192,
+                   protocol="normal", rounds=8)
