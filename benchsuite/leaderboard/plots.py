@@ -68,7 +68,7 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
             _references(ax, task, [r for r in runs if r["status"] == "ok"], named)
             ax.set(title=f"{task_id} · {protocol} · budget {budget}", ylabel=task.primary_metric if task else "score",
                    xlabel="environment steps" if against == "steps" else "wall time (minutes)")
-            ax.legend(fontsize="small", loc="lower right")
+            ax.legend(fontsize="x-small", loc="best")
     return _svg(figure)
 
 
