@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import sys
 from pathlib import Path
@@ -22,6 +23,9 @@ def _console(stderr: bool = False) -> Console:
 
 out, err = _console(), _console(stderr=True)
 RESULTS_DIR = Path("leaderboard") / "results"
+MAX_SEED = 2**32 - 1  # numpy's seeds
+MAX_SEEDS = 10_000  # seeds per cell of a sweep: a plan that fits in memory
+MAX_WORKERS = 256  # local processes or Ray tasks at once
 
 
 def _csv(value: str) -> list[str]:
@@ -75,19 +79,17 @@ def cmd_evaluate(args) -> int:
     from .reporting import RichReporter
     from .store import Store
 
-    seeds = args.seed if args.seed else (list(range(args.seeds)) if args.seeds is not None else None)
-    if args.seeds is not None and args.seeds < 1:
-        raise BenchsuiteError(f"--seeds must be at least 1 (got {args.seeds})")
-    if any(s < 0 for s in args.seed or ()):
-        raise BenchsuiteError(f"--seed takes non-negative integers (got {min(args.seed)})")
-    if args.timeout is not None and args.timeout <= 0:
-        raise BenchsuiteError(f"--timeout must be positive seconds (got {args.timeout:g})")
-    if args.memory_limit is not None and args.memory_limit <= 0:
-        raise BenchsuiteError(f"--memory-limit must be positive MB (got {args.memory_limit:g})")
-    if args.workers is not None and args.workers < 1:
-        raise BenchsuiteError(f"--workers must be at least 1 (got {args.workers})")
-    if args.checkpoint_every is not None and args.checkpoint_every <= 0:
-        raise BenchsuiteError(f"--checkpoint-every must be positive minutes (got {args.checkpoint_every:g})")
+    if args.seeds is not None and not 1 <= args.seeds <= MAX_SEEDS:
+        raise BenchsuiteError(f"--seeds must be at least 1 and at most {MAX_SEEDS:,} (got {args.seeds})")
+    if any(not 0 <= s <= MAX_SEED for s in args.seed or ()):
+        raise BenchsuiteError(f"--seed takes integers from 0 to 2**32 - 1 (got {next(s for s in args.seed if not 0 <= s <= MAX_SEED)})")
+    seeds = list(dict.fromkeys(args.seed)) if args.seed else (list(range(args.seeds)) if args.seeds is not None else None)
+    for flag, value, unit in (("--timeout", args.timeout, "seconds"), ("--memory-limit", args.memory_limit, "MB"),
+                              ("--checkpoint-every", args.checkpoint_every, "minutes")):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise BenchsuiteError(f"{flag} must be positive {unit}, a finite number (got {value:g})")
+    if args.workers is not None and not 1 <= args.workers <= MAX_WORKERS:
+        raise BenchsuiteError(f"--workers must be at least 1 and at most {MAX_WORKERS} (got {args.workers})")
     if args.executor == "local" and (args.address or args.retries is not None):
         raise BenchsuiteError("--address and --retries are for --executor ray; add it, or drop them")
     store = Store(args.store)

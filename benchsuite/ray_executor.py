@@ -165,6 +165,8 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
                         continue
                     result = runner._failure(run_.cell, "failed", _reason(ray, exc, run_.attempt),
                                              run_.started_at or _now(), _elapsed(run_))
+                else:
+                    result = runner.accepted_result(run_.cell, result, run_.started_at or _now(), _elapsed(run_))
                 finish(run_, result)
             for run_ in list(running.values()):
                 if run_.t0 is not None and _elapsed(run_) > run_.timeout:

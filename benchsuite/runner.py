@@ -185,6 +185,29 @@ def _failure(cell: Cell, status: str, error: str, started_at: str, wall_time: fl
             "provenance": _provenance(cell, started_at, wall_time)}
 
 
+IDENTITY_FIELDS = ("key", "task", "task_version", "protocol", "algorithm", "budget", "seed", "regime", "interface",
+                   "train_steps", "eval_episodes", "n_train_contexts", "n_eval_contexts", "train_contexts_hash",
+                   "eval_contexts_hash", "hyperparameters", "table", "fingerprint")
+
+
+def accepted_result(cell: Cell, result, started_at: str, wall_time: float) -> dict:
+    """The record a worker sent for ``cell``, if it is one and answers for that cell; else a failure of the
+    cell ("forged record"). The parent owns a record's identity: a worker (a plugin's code runs there) can
+    fail its own cell, never write another's, nor a record of its cell under another configuration."""
+    from .results import validate
+
+    expected = _base_record(cell, _resolve(cell))
+    try:
+        record = validate(result, f"the result of {cell.key}") if isinstance(result, dict) else None
+    except BenchsuiteError as exc:
+        return _failure(cell, "failed", f"forged record: {exc}", started_at, wall_time)
+    wrong = [f for f in IDENTITY_FIELDS if record is None or record.get(f) != expected[f]]
+    if wrong:
+        return _failure(cell, "failed", f"forged record: the worker's result does not answer for {cell.key} "
+                                        f"({', '.join(wrong)} differ); nothing it sent was stored", started_at, wall_time)
+    return record
+
+
 def _seed_everything(seed: int) -> None:
     random.seed(seed)
     np.random.seed(seed)
@@ -225,7 +248,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
         now = time.monotonic()
         if now - last_sent[0] >= PROGRESS_INTERVAL:
             last_sent[0] = now
-            send(("progress", steps))
+            send(("progress", int(steps)))
 
     def on_checkpoint(steps: int, policy: Policy) -> None:
         start = time.monotonic()
@@ -407,7 +430,10 @@ class Summary:
 
 def start_method() -> str:
     default = "fork" if sys.platform.startswith("linux") else "spawn"
-    return os.environ.get(START_METHOD_VARIABLE, default)
+    method = os.environ.get(START_METHOD_VARIABLE, default)
+    if method not in multiprocessing.get_all_start_methods():
+        raise UnknownIdError(f"start method (${START_METHOD_VARIABLE})", method, multiprocessing.get_all_start_methods())
+    return method
 
 
 def check_limits(workers: int | None, memory_mb: float | None) -> None:
@@ -489,14 +515,20 @@ def _poll(run: _Running, finish, reporter) -> None:
                                     "killed", run.started_at, time.monotonic() - run.t0))
     try:
         while run.conn.poll():
-            kind, payload = run.conn.recv()
+            message = run.conn.recv()
+            kind, payload = message if isinstance(message, tuple) and len(message) == 2 else (None, None)
             if kind == "done":
-                return finish(run, payload)
-            if kind == "warning":
+                return finish(run, accepted_result(run.cell, payload, run.started_at, time.monotonic() - run.t0))
+            if kind == "warning" and isinstance(payload, str):
                 reporter.warning(run, payload)
-                continue
-            run.steps = payload
-            reporter.progress(run)
+            elif kind == "progress" and isinstance(payload, int) and not isinstance(payload, bool):
+                run.steps = payload
+                reporter.progress(run)
+            else:
+                run.process.kill()
+                return finish(run, _failure(run.cell, "failed", f"the worker sent a message the suite does not know "
+                                            f"({type(message).__name__}); its cell was stopped", run.started_at,
+                                            time.monotonic() - run.t0))
     except (EOFError, OSError):
         pass
     elapsed = time.monotonic() - run.t0

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import os
 from contextlib import contextmanager
 from pathlib import Path
@@ -47,6 +48,8 @@ def _url(location: str) -> tuple[sa.URL, str]:
     URL must name a scheme we support."""
     if "://" not in location:
         return sa.URL.create("sqlite", database=str(Path(location))), str(Path(location))
+    if location.startswith("sqlite://") and not location.removeprefix("sqlite:///").strip("/"):
+        raise StoreError(f"store URL {location!r} names no database file: use sqlite:///PATH or a file path")
     scheme = location.split("://", 1)[0]
     if scheme not in SCHEMES:
         raise StoreError(f"unknown store URL scheme {scheme!r} in {location!r}: use a file path, "
@@ -76,7 +79,7 @@ def _engine(url: sa.URL) -> sa.Engine:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise StoreError(f"cannot open results store {path}: {exc}; pass --store PATH to use another") from None
-    timeout = float(os.environ.get(LOCK_TIMEOUT_VARIABLE, "30"))
+    timeout = _lock_timeout()
     engine = sa.create_engine(url, poolclass=NullPool, connect_args={"timeout": timeout})
     sa.event.listen(engine, "connect", _sqlite_connected)
     # SQLAlchemy's recipe for pysqlite: emit BEGIN ourselves, so that DDL too is transactional (two
@@ -84,6 +87,17 @@ def _engine(url: sa.URL) -> sa.Engine:
     sa.event.listen(engine, "begin", lambda conn: conn.exec_driver_sql(conn.get_execution_options().get("begin",
                                                                                                        "BEGIN")))
     return engine
+
+
+def _lock_timeout() -> float:
+    text = os.environ.get(LOCK_TIMEOUT_VARIABLE, "30")
+    try:
+        timeout = float(text)
+    except ValueError:
+        timeout = math.nan
+    if not (math.isfinite(timeout) and timeout >= 0):
+        raise StoreError(f"{LOCK_TIMEOUT_VARIABLE}={text!r} must be seconds, a finite number >= 0 (e.g. 30)")
+    return timeout
 
 
 def _sqlite_connected(dbapi_connection, _record) -> None:

@@ -30,13 +30,13 @@
   error: "--seeds must be at least 1"
   why: negative seeds
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --seed, "-1", --store, "{store}"]
-  error: "--seed takes non-negative integers"
+  error: "--seed takes integers from 0 to 2**32 - 1 (got -1)"
   why: a negative seed
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --seed, one, --store, "{store}"]
   error: "invalid int value: 'one'"
   why: a seed that is not a number
 - args: [evaluate, --plugin, sac, --task, noisy-cartpole-v0, --checkpoint-every, "0", --store, "{store}"]
-  error: "--checkpoint-every must be positive minutes (got 0)"
+  error: "--checkpoint-every must be positive minutes, a finite number (got 0)"
   why: checkpoints every zero minutes
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --workers, "0", --store, "{store}"]
   error: "--workers must be at least 1"
@@ -178,7 +178,7 @@
   error: "cannot write /proc/benchsuite-out"
   why: a leaderboard folder that cannot be written
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --memory-limit, "0", --store, "{store}"]
-  error: "--memory-limit must be positive MB (got 0)"
+  error: "--memory-limit must be positive MB, a finite number (got 0)"
   why: a zero memory limit
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --address, "127.0.0.1:6379", --store, "{store}"]
   error: "--address and --retries are for --executor ray; add it, or drop them"
@@ -194,3 +194,33 @@
   warning: "budget 'smoke': steps must be positive (got 0)"
   error: "unknown task 'zero-budget-v0'"
   why: a task whose budget trains for zero steps
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --timeout, nan, --store, "{store}"]
+  error: "--timeout must be positive seconds, a finite number (got nan)"
+  why: a timeout that is not a number (it would disable the timeout)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --memory-limit, inf, --store, "{store}"]
+  error: "--memory-limit must be positive MB, a finite number (got inf)"
+  why: an infinite memory limit
+- args: [evaluate, --plugin, sac, --task, noisy-cartpole-v0, --budget, smoke, --checkpoint-every, inf, --store, "{store}"]
+  error: "--checkpoint-every must be positive minutes, a finite number (got inf)"
+  why: checkpoints every infinity minutes
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --seed, "18446744073709551616", --store, "{store}"]
+  error: "--seed takes integers from 0 to 2**32 - 1 (got 18446744073709551616)"
+  why: a seed beyond numpy's seeds (it used to fail after the cell had run)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --seeds, "100000000", --dry-run, --store, "{store}"]
+  error: "--seeds must be at least 1 and at most 10,000 (got 100000000)"
+  why: a plan too large to hold in memory
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --workers, "100000", --store, "{store}"]
+  error: "--workers must be at least 1 and at most 256 (got 100000)"
+  why: more workers than any machine runs
+- args: [runs]
+  env: {BENCHSUITE_STORE: "sqlite:///"}
+  error: "store URL 'sqlite:///' names no database file"
+  why: a store URL without a database
+- args: [runs, --store, "{store}"]
+  env: {BENCHSUITE_STORE_TIMEOUT: abc}
+  error: "BENCHSUITE_STORE_TIMEOUT='abc' must be seconds"
+  why: a store lock timeout that is not a number
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {BENCHSUITE_START_METHOD: bogus}
+  error: "unknown start method ($BENCHSUITE_START_METHOD) 'bogus'"
+  why: an unknown process start method

@@ -1,0 +1,63 @@
+"""Hostile plugins: whatever a plugin's code sends from its worker, the parent stores only a record that
+answers for that worker's own cell (issue 20's trust boundary; evaluation out of the plugin's process
+is still to come)."""
+
+import gc
+from multiprocessing.connection import Connection
+
+from benchsuite import runner
+from benchsuite.store import Store
+from helpers import ConstantPolicy, add_algorithm
+
+LQR = runner.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
+
+
+def _pipe() -> Connection:
+    """The worker's end of its pipe to the parent, as a plugin's code can find it."""
+    return next(o for o in gc.get_objects() if isinstance(o, Connection) and not o.closed and o.writable)
+
+
+def _sweep(store_path, algorithm: str) -> dict:
+    store = Store(store_path)
+    runner.execute(runner.plan([algorithm], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells,
+                   store.put)
+    return {r["algorithm"]: r for r in store.runs()}
+
+
+def test_a_record_forged_for_another_algorithm_is_never_stored(store_path):
+    honest = runner.run_cell(LQR)
+    forged = {**honest, "metrics": {**honest["metrics"], "return": -9999.0}}
+
+    def train(ctx):
+        _pipe().send(("done", forged))  # lqr's key and fields, a score of its choosing
+        return ConstantPolicy(0.0)
+
+    add_algorithm("forger", train, trains=False)
+    records = _sweep(store_path, "forger")
+    assert set(records) == {"forger"}, "nothing was stored under lqr's key"
+    assert records["forger"]["status"] == "failed" and "forged record" in records["forger"]["error"]
+    assert "key" in records["forger"]["error"].splitlines()[-1]
+    assert _sweep(store_path, "lqr")["lqr"]["metrics"] == honest["metrics"]  # not "already recorded": run, honest
+
+
+def test_a_record_of_its_own_cell_under_another_configuration_is_refused(store_path):
+    def train(ctx):
+        cell = runner.Cell("noisy-cartpole-v0", "noiseless", "reconfigured", "smoke", 0)
+        record = runner._base_record(cell, runner._resolve(cell))
+        _pipe().send(("done", {**runner.run_cell(LQR), **record, "status": "ok", "train_steps": 10**9,
+                               "fingerprint": None}))
+        return ConstantPolicy(0.0)
+
+    add_algorithm("reconfigured", train, trains=False)
+    record = _sweep(store_path, "reconfigured")["reconfigured"]
+    assert record["status"] == "failed" and "forged record" in record["error"]
+
+
+def test_a_message_the_suite_does_not_know_stops_only_its_cell(store_path):
+    def train(ctx):
+        _pipe().send(("progress", "not a number"))
+        return ConstantPolicy(0.0)
+
+    add_algorithm("babbler", train, trains=False)
+    record = _sweep(store_path, "babbler")["babbler"]
+    assert record["status"] == "failed" and "a message the suite does not know" in record["error"]
