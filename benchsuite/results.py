@@ -21,10 +21,13 @@ SCHEMA_VERSION = 1
 FINGERPRINT = re.compile(r"^[0-9a-f]{8}$")
 # A plain file name: a record can come from anyone's results file, and its media names are joined to folders.
 MediaName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9@+_-][A-Za-z0-9@+._-]*$", max_length=255)]
+# The names of tasks, protocols, budgets, algorithms, interfaces, regimes and metrics: output paths are made of
+# them (results/<task>.jsonl, plots/<task>-<budget>-...), so no separator, no leading dot, nothing to escape.
+Name = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=100)]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)  # a NaN or inf score is no score
 
 
 class EpisodeRecord(_Strict):
@@ -59,26 +62,27 @@ class Provenance(_Strict):
 class RunResult(_Strict):
     schema_version: Literal[1] = SCHEMA_VERSION
     key: str
-    task: str
+    task: Name
     task_version: int
-    protocol: str
-    algorithm: str
-    budget: str
-    seed: int = Field(ge=0)
+    protocol: Name
+    algorithm: Name
+    budget: Name
+    seed: int = Field(ge=0, le=2**32 - 1)
     status: Literal["ok", "failed", "timeout"]
-    regime: str
-    interface: str
+    regime: Name
+    interface: Name
     train_steps: int = Field(ge=0)
     eval_episodes: int = Field(ge=0)  # per evaluation context
     n_train_contexts: int = Field(ge=0)
     n_eval_contexts: int = Field(ge=0)
     train_contexts_hash: str
     eval_contexts_hash: str
-    metrics: dict[str, float] = {}
+    metrics: dict[Name, float] = {}
     episodes: list[EpisodeRecord] = []
     curve: list[CurvePoint] = []
     hyperparameters: dict[str, Any] = {}
-    table: str | None = None  # the hyper-parameter table's name ("" its default one; None: made before tables had names)
+    table: Name | Literal[""] | None = None  # the hyper-parameter table's name ("" its default one; None: made
+    # before tables had names)
     fingerprint: str | None = Field(None, pattern=r"^[0-9a-f]{8}$")  # of the hyper-parameters, training steps and
     # algorithm plugin's major version (`fingerprint`); None in records made before keys carried it
     media: dict[str, MediaName] = {}  # e.g. {"rollout": file name of a GIF in the media folder beside the results}

@@ -198,9 +198,9 @@ def accepted_result(cell: Cell, result, started_at: str, wall_time: float) -> di
 
     expected = _base_record(cell, _resolve(cell))
     try:
-        record = validate(result, f"the result of {cell.key}") if isinstance(result, dict) else None
-    except BenchsuiteError as exc:
-        return _failure(cell, "failed", f"forged record: {exc}", started_at, wall_time)
+        record = validate(result, f"the record of {cell.key}") if isinstance(result, dict) else None
+    except BenchsuiteError as exc:  # a NaN score, a name that is no name, ...
+        return _failure(cell, "failed", f"invalid record: {exc}", started_at, wall_time)
     wrong = [f for f in IDENTITY_FIELDS if record is None or record.get(f) != expected[f]]
     if wrong:
         return _failure(cell, "failed", f"forged record: the worker's result does not answer for {cell.key} "

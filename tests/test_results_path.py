@@ -32,19 +32,28 @@ def _write(path: Path, records) -> str:
     return str(path)
 
 
+@pytest.mark.parametrize("field", ["task", "protocol", "budget", "algorithm", "interface", "regime"])
+@pytest.mark.parametrize("name", [HOSTILE, FORMULA, "../../x", "/etc/passwd", ".hidden", "a/b"])
+def test_a_name_that_is_no_name_is_refused_at_import(record, tmp_path, store_path, field, name):
+    """Output paths are built from these names (results/<task>.jsonl, plots/<task>-<budget>-...)."""
+    result = run_cli("import", _write(tmp_path / "bad.jsonl", [{**record, field: name}]), "--store", str(store_path))
+    assert result.returncode == 2 and f"at {field}: String should match pattern" in result.stderr
+    assert not store_path.exists() or run_cli("runs", "--store", str(store_path)).stdout.count("seed0") == 0
+
+
 def test_hostile_text_imported_into_a_store_is_escaped_on_every_page(record, tmp_path, store_path):
-    hostile = [{**record, "algorithm": name, "key": record["key"].replace("/lqr/", f"/{i}{seed}/"), "seed": seed}
-               for i, name in enumerate([HOSTILE, FORMULA]) for seed in range(3)]
+    """Free text of a record (its provenance) reaches the page: escaped there, and never into the tables."""
+    hostile = [{**record, "key": record["key"].replace("/seed0", f"/seed{seed}"), "seed": seed,
+                "provenance": {**record["provenance"], "task_plugin": HOSTILE, "hardware": {"cpu": FORMULA}}}
+               for seed in range(3)]
     assert run_cli("import", _write(tmp_path / "hostile.jsonl", hostile), "--store", str(store_path)).returncode == 0
     (tmp_path / "none").mkdir()
     out = tmp_path / "board"
     built = run_cli("leaderboard", "--results", str(tmp_path / "none"), "--store", str(store_path), "--out", str(out))
     assert built.returncode == 0, built.stderr
     readme, page = (out / "README.md").read_text(), (out / "index.html").read_text()
-    assert "<script>alert" not in readme and "&lt;script&gt;alert(1)&lt;/script&gt;\\|=cmd()" in readme
-    assert "<script>alert" not in page and "\\u003cscript\\u003ealert(1)" in page  # JSON in the page, escaped
-    algorithms = {row["algorithm"] for row in csv.DictReader(io.StringIO((out / "leaderboard.csv").read_text()))}
-    assert {HOSTILE, "'" + FORMULA} <= algorithms and FORMULA not in algorithms  # a formula never starts a cell
+    assert "<script>alert" not in readme and "<script>alert" not in page
+    assert "\\u003cscript\\u003ealert(1)" in page  # the provenance, as JSON in the page, escaped
     assert not any("<script" in p.read_text() for p in (out / "plots").glob("*.svg"))
 
 
