@@ -104,3 +104,24 @@ def bench_training(benchmark, task_id: str, algorithm: str, variant: str, bare: 
     note(benchmark, task_id, "training", steps)
     benchmark.group = f"{task_id}-training-{algorithm}"
     benchmark.pedantic(library if variant == "bare" else suite, rounds=rounds, warmup_rounds=0)
+
+
+def pair(task_id: str, algorithm: str, bare: Callable[[], gymnasium.Env], train_steps: int, *,
+         protocol: str | None = None, step_steps: int = 1000, step_rounds: int = 10, train_rounds: int = 3, **training):
+    """A task file's two benchmark pairs, as test functions: `bench_step` and `bench_training` of
+    ``algorithm`` (``training``: `bench_training`'s other options). Usage, in benchmarks/test_<task>.py:
+    ``test_step, test_training = pair("my-task-v0", "ppo", lambda: gymnasium.make("Base-v5"), 4096)``."""
+    import pytest
+
+    variants = pytest.mark.parametrize("variant", ["bare", "suite"])
+
+    @variants
+    def test_step(benchmark, variant):
+        bench_step(benchmark, task_id, variant, bare, steps=step_steps, protocol=protocol, rounds=step_rounds)
+
+    @variants
+    def test_training(benchmark, variant):
+        bench_training(benchmark, task_id, algorithm, variant, bare, train_steps, protocol=protocol,
+                       rounds=train_rounds, **training)
+
+    return test_step, test_training

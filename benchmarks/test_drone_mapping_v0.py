@@ -12,7 +12,7 @@ defaults) through the suite against plain stable-baselines3 (target: >= 0.95x th
 import numpy as np
 import pytest
 from benchsuite_tasks.drone.env import EPISODE_STEPS, DroneMappingEnv, DroneMappingVectorEnv
-from speed import bench_step, bench_training, raw_env
+from speed import pair, raw_env
 
 TASK = "drone-mapping-v0"
 
@@ -63,11 +63,5 @@ def test_1024_envs_throughput(benchmark):
     benchmark.pedantic(episodes, rounds=10, warmup_rounds=1)
 
 
-@pytest.mark.parametrize("variant", ["bare", "suite"])
-def test_step(benchmark, variant):
-    bench_step(benchmark, TASK, variant, lambda: raw_env(TASK))
 
-
-@pytest.mark.parametrize("variant", ["bare", "suite"])
-def test_ppo_training(benchmark, variant):
-    bench_training(benchmark, TASK, "ppo", variant, lambda: raw_env(TASK), 4096)
+test_step, test_ppo_training = pair(TASK, "ppo", lambda: raw_env(TASK), 4096)
