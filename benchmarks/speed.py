@@ -97,8 +97,8 @@ def bench_training(benchmark, task_id: str, algorithm: str, variant: str, bare: 
         envs = [bare() for _ in range(n_envs)]
         venv = bare_venv(envs) if bare_venv else DummyVecEnv([lambda e=e: Monitor(e) for e in envs])
         venv = VecNormalize(venv, gamma=hp.get("gamma", 0.99)) if normalize else venv
-        model = TrainContext.sb3_quiet(load_object(sb3_class or spec.accepts)("MlpPolicy", venv, seed=0, device="cpu", verbose=0,
-                                                                 **hp))
+        algorithm_class = load_object(sb3_class or spec.accepts)
+        model = TrainContext.sb3_quiet(algorithm_class("MlpPolicy", venv, seed=0, device="cpu", verbose=0, **hp))
         model.learn(steps * getattr(venv, "k", 1))
 
     note(benchmark, task_id, "training", steps)

@@ -81,9 +81,10 @@ def cmd_evaluate(args) -> int:
 
     if args.seeds is not None and not 1 <= args.seeds <= MAX_SEEDS:
         raise BenchsuiteError(f"--seeds must be at least 1 and at most {MAX_SEEDS:,} (got {args.seeds})")
-    if any(not 0 <= s <= MAX_SEED for s in args.seed or ()):
-        raise BenchsuiteError(f"--seed takes integers from 0 to 2**32 - 1 (got {next(s for s in args.seed if not 0 <= s <= MAX_SEED)})")
-    seeds = list(dict.fromkeys(args.seed)) if args.seed else (list(range(args.seeds)) if args.seeds is not None else None)
+    for seed in args.seed or ():
+        if not 0 <= seed <= MAX_SEED:
+            raise BenchsuiteError(f"--seed takes integers from 0 to 2**32 - 1 (got {seed})")
+    seeds = list(dict.fromkeys(args.seed)) if args.seed else list(range(args.seeds)) if args.seeds is not None else None
     for flag, value, unit in (("--timeout", args.timeout, "seconds"), ("--memory-limit", args.memory_limit, "MB"),
                               ("--checkpoint-every", args.checkpoint_every, "minutes")):
         if value is not None and not (math.isfinite(value) and value > 0):
@@ -162,7 +163,8 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
         for group in (identity(r).rsplit("/", 1)[0], (r["task"], r["algorithm"], r["budget"], record_fingerprint(r))):
             walls[group].append(wall)
         if r["train_steps"]:
-            rates[(r["task"], r["algorithm"], json.dumps(r["hyperparameters"], sort_keys=True))].append(wall / r["train_steps"])
+            same_table = (r["task"], r["algorithm"], json.dumps(r["hyperparameters"], sort_keys=True))
+            rates[same_table].append(wall / r["train_steps"])
     table = _table("cell", "train steps", "estimate", "from", "committed")
     total_steps, total_s, unknown = 0, 0.0, 0
     recorded_keys = {identity(r) for r in records}  # the store's are not among the cells, so these are committed ones
