@@ -39,15 +39,36 @@ def _read(source: str) -> Any:
     return copy.deepcopy(_parsed(source))  # callers may change what they get
 
 
+YAML_LIMITS = {"bytes": 2**20, "items": 100_000, "depth": 32}  # what a hyper-parameter file may hold, aliases expanded
+
+
 @functools.lru_cache(maxsize=64)
 def _parsed(source: str) -> Any:
     package, _, name = source.partition(":")
     try:
-        return yaml.safe_load(resources.files(package).joinpath(name).read_text()) or {}
+        text = resources.files(package).joinpath(name).read_text()
+        if len(text) > YAML_LIMITS["bytes"]:
+            raise BenchsuiteError(f"hyper-parameter file {source!r} is over {YAML_LIMITS['bytes']:,} bytes")
+        return _bounded(yaml.safe_load(text) or {}, source)
     except (ModuleNotFoundError, FileNotFoundError) as exc:
         raise BenchsuiteError(f"hyper-parameter file {source!r} not found ({exc}); check the package:path") from exc
     except yaml.YAMLError as exc:
         raise BenchsuiteError(f"hyper-parameter file {source!r} is not valid YAML: {exc}".splitlines()[0]) from exc
+
+
+def _bounded(value: Any, source: str) -> Any:
+    """``value`` if, with its YAML aliases expanded, it holds at most YAML_LIMITS' items and depth: nested
+    aliases (a "billion laughs") or a recursive one would otherwise exhaust whatever copies or hashes it."""
+    stack, items = [(value, 1)], 0
+    while stack:
+        node, depth = stack.pop()
+        items += 1
+        if items > YAML_LIMITS["items"] or depth > YAML_LIMITS["depth"]:
+            raise BenchsuiteError(f"hyper-parameter file {source!r} expands to more than {YAML_LIMITS['items']:,} "
+                                  f"values or {YAML_LIMITS['depth']} levels (nested or recursive YAML aliases?)")
+        children = node.values() if isinstance(node, dict) else node if isinstance(node, list) else ()
+        stack.extend((child, depth + 1) for child in children)
+    return value
 
 
 def _table(source: Mapping[str, Any] | str) -> Mapping[str, Any]:

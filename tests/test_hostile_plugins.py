@@ -5,6 +5,8 @@ is still to come)."""
 import gc
 from multiprocessing.connection import Connection
 
+import pytest
+
 from benchsuite import runner
 from benchsuite.store import Store
 from helpers import ConstantPolicy, add_algorithm
@@ -61,3 +63,24 @@ def test_a_message_the_suite_does_not_know_stops_only_its_cell(store_path):
     add_algorithm("babbler", train, trains=False)
     record = _sweep(store_path, "babbler")["babbler"]
     assert record["status"] == "failed" and "a message the suite does not know" in record["error"]
+
+
+LAUGHS = "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n" + "".join(
+    f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join(['*' + chr(97 + i)] * 9)}]\n" for i in range(8)) + "default: {x: *i}\n"
+
+
+@pytest.mark.parametrize("text, what", [(LAUGHS, "nested aliases"), ("default: &r {x: [*r]}\n", "a recursive alias"),
+                                        ("default: " + "[" * 300 + "]" * 300 + "\n", "nesting 300 deep")])
+def test_a_hyper_parameter_file_that_would_exhaust_the_parent_is_refused(tmp_path, monkeypatch, text, what):
+    from benchsuite import AlgorithmSpec
+    from benchsuite.errors import BenchsuiteError
+    from benchsuite.hyperparams import hyperparameters
+
+    package = f"laughs_{abs(hash(what))}"  # a package of its own per case: imported packages are cached
+    (tmp_path / package).mkdir()
+    (tmp_path / package / "__init__.py").write_text("")
+    (tmp_path / package / "table.yml").write_text(text)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    spec = AlgorithmSpec(id="laughs", train=lambda ctx: None, hyperparameters=f"{package}:table.yml")
+    with pytest.raises(BenchsuiteError, match="expands to more than"):
+        hyperparameters(spec, "noisy-cartpole-v0")
