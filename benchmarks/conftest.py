@@ -8,7 +8,11 @@ saved reference run of the task (``benchmarks/reference/<task>/``) is printed be
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
+
+for _variable in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")  # one core, as every cell of the suite trains on (runner._worker)
 
 REFERENCE = Path(__file__).parent / "reference"
 

@@ -82,6 +82,9 @@ def bench_training(benchmark, task_id: str, algorithm: str, variant: str, bare: 
     """``steps`` of training: the plugin's own ``train`` through the suite, or its SB3 class (``accepts``,
     else ``sb3_class``) on the base env (``bare_venv`` builds the vector env from the bare envs where the
     plugin does it its own way)."""
+    import torch
+
+    torch.set_num_threads(1)  # one core, as every cell trains on (runner._worker)
     spec, smoke = plugins.get_algorithm(algorithm), benchmark.disabled
     steps = min(steps, 64) if smoke else steps
 
