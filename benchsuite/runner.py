@@ -25,8 +25,8 @@ import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
 from datetime import datetime, timezone
+from functools import cached_property
 from multiprocessing.connection import wait
 from pathlib import Path
 
@@ -37,7 +37,7 @@ from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved
 from .contexts import ContextSets, context_sets
 from .errors import BenchsuiteError, UnknownIdError
 from .evaluation import Evaluator
-from .hyperparams import plain, hyperparameters
+from .hyperparams import hyperparameters, plain
 from .policies import Policy
 from .results import fingerprint
 from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec, load_object

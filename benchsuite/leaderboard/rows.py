@@ -78,23 +78,25 @@ def table_name(record: dict) -> str:
         return record["table"]
     from ..hyperparams import table_of
 
-    algorithm = plugins.suite().algorithms.get(record["algorithm"]) if record["algorithm"] in plugins.suite().algorithms \
-        else None
-    found = table_of(algorithm, record["task"], record["hyperparameters"]) if algorithm else ""
-    return found or ""
+    algorithms = plugins.suite().algorithms
+    if record["algorithm"] not in algorithms:
+        return ""
+    return table_of(algorithms.get(record["algorithm"]), record["task"], record["hyperparameters"]) or ""
 
 
 def names(records: Sequence[dict]) -> dict[str, str]:
     """Each record's row name by `identity`: its algorithm, with its table's name where that is not the
     default table (``ppo (zoo)``), with its fingerprint where rows of one cell would share a name."""
     named = {identity(r): r["algorithm"] + (f" ({t})" if (t := table_name(r)) else "") for r in records}
+
+    def place(r: dict) -> tuple:  # where two rows would meet: the same cell but for the algorithm, the same name
+        return (*(r[f] for f in ROW_FIELDS if f != "algorithm"), named[identity(r)])
+
     fingerprints = defaultdict(set)
     for r in records:
-        fingerprints[(*(r[f] for f in ROW_FIELDS if f != "algorithm"), named[identity(r)])].add(record_fingerprint(r))
-    for r in records:
-        if len(fingerprints[(*(r[f] for f in ROW_FIELDS if f != "algorithm"), named[identity(r)])]) > 1:
-            named[identity(r)] += f" [{record_fingerprint(r)}]"
-    return named
+        fingerprints[place(r)].add(record_fingerprint(r))
+    return {identity(r): named[identity(r)] + (f" [{record_fingerprint(r)}]" if len(fingerprints[place(r)]) > 1 else "")
+            for r in records}
 
 
 def build_rows(records: Sequence[dict]) -> list[Row]:
