@@ -8,22 +8,28 @@ each result as it arrives, so an interrupted sweep resumes with exactly the miss
 worker that raises, dies, outlives the cell timeout, exceeds the cell memory limit (``RLIMIT_AS``)
 or writes more than a cap to stdout/stderr fails only its own cell. A worker's file descriptors 1
 and 2 go to a pipe the parent reads: nothing reaches the sweep's terminal, and a failed cell's
-record keeps the tail of its output in its error.
+record keeps the tail of its output in its error. Each worker leads a process group of its own,
+killed whole when its cell ends, and (on Linux) dies with the parent: no process a plugin starts
+outlives its cell or the sweep, unless it leaves the group itself.
 """
 
 from __future__ import annotations
 
 import copy
+import dataclasses
 import multiprocessing
 import os
 import random
 import re
+import shutil
 import signal
 import sys
+import tempfile
 import time
 import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from functools import cached_property
@@ -331,6 +337,8 @@ def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, 
 # -- many cells, one process each ------------------------------------------------------------
 def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None,
             checkpoints: CheckpointSettings | None = None) -> None:
+    os.setsid()  # a process group of the cell's own: whatever the plugin starts is killed with the cell (_kill)
+    _die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ[var] = "1"  # one core per cell; --workers sets the parallelism
@@ -344,13 +352,35 @@ def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: 
     _limit_memory(memory_mb)
     started_at, t0 = datetime.now(timezone.utc).isoformat(timespec="seconds"), time.monotonic()
     try:
-        result = run_cell(cell, conn.send, media_dir, checkpoints)
+        with _scratch_folder(cell):
+            result = run_cell(cell, conn.send, media_dir, checkpoints)
     except MemoryError:  # out of memory again while recording the first failure
         result = _failure(cell, "failed", "MemoryError", started_at, time.monotonic() - t0)
     if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(_last_line(result["error"])):
         result["error"] += "\n" + _memory_reason(memory_mb)
     conn.send(("done", result))
     conn.close()
+
+
+@contextmanager
+def _scratch_folder(cell: Cell):
+    """The cell runs in an empty folder of its own, removed after: a plugin's relative paths (its files, a
+    careless delete) never touch the user's folder. Import paths relative to the old folder stay valid."""
+    scratch = tempfile.mkdtemp(prefix="benchsuite-cell-")
+    sys.path[:] = [os.path.abspath(p) for p in sys.path]  # "" and relative entries meant the old folder
+    os.chdir(scratch)
+    try:
+        yield
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _die_with_parent() -> None:
+    """Linux: the kernel kills this process when the sweep's process dies (kill -9 included)."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
 
 
 def _limit_memory(memory_mb: float | None) -> None:
@@ -456,12 +486,16 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     if output_limit_mb <= 0:
         raise BenchsuiteError(f"the output limit must be positive MB (got {output_limit_mb:g})")
     provenance.environment()  # gather once here, so forked workers inherit it
+    media_dir = Path(media_dir).resolve() if media_dir is not None else None  # cells run in scratch folders
+    if checkpoints is not None:
+        checkpoints = dataclasses.replace(checkpoints, root=Path(checkpoints.root).resolve())
     mp = multiprocessing.get_context(start_method())
     pending, running, summary = deque(cells), {}, Summary()
     reporter = reporter or NullReporter()
 
     def finish(run: _Running, result: dict) -> None:
         run.process.join(timeout=5)
+        _kill(run)  # the cell is over: no process it started outlives it
         run.read_output()
         run.output.close()
         if result["status"] != "ok":
@@ -484,7 +518,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
             reporter.refresh()
     except KeyboardInterrupt:
         for run in running.values():
-            run.process.kill()
+            _kill(run)
         reporter.interrupted(summary.ok, len(running) + len(pending))
         raise
     return summary
@@ -509,7 +543,7 @@ def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory
 def _poll(run: _Running, finish, reporter) -> None:
     run.read_output()
     if run.written > run.output_limit:
-        run.process.kill()
+        _kill(run)
         limit = run.output_limit / 2**20
         return finish(run, _failure(run.cell, "failed", f"cell wrote more than {limit:g} MB to stdout/stderr and was "
                                     "killed", run.started_at, time.monotonic() - run.t0))
@@ -525,7 +559,7 @@ def _poll(run: _Running, finish, reporter) -> None:
                 run.steps = payload
                 reporter.progress(run)
             else:
-                run.process.kill()
+                _kill(run)
                 return finish(run, _failure(run.cell, "failed", f"the worker sent a message the suite does not know "
                                             f"({type(message).__name__}); its cell was stopped", run.started_at,
                                             time.monotonic() - run.t0))
@@ -535,9 +569,18 @@ def _poll(run: _Running, finish, reporter) -> None:
     if not run.process.is_alive():
         finish(run, _failure(run.cell, "failed", _death_reason(run), run.started_at, elapsed))
     elif elapsed > run.timeout:
-        run.process.kill()
+        _kill(run)
         finish(run, _failure(run.cell, "timeout", f"cell exceeded its timeout of {run.timeout:g} s and was killed",
                              run.started_at, elapsed))
+
+
+def _kill(run: _Running) -> None:
+    """Kill the cell's worker and every process in its group (a plugin's children, unless they left it)."""
+    try:
+        os.killpg(run.process.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):  # the group is gone already
+        pass
+    run.process.kill()
 
 
 def _death_reason(run: _Running) -> str:

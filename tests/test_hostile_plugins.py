@@ -3,7 +3,10 @@ answers for that worker's own cell (issue 20's trust boundary; evaluation out of
 is still to come)."""
 
 import gc
+import subprocess
+import time
 from multiprocessing.connection import Connection
+from pathlib import Path
 
 import pytest
 
@@ -84,3 +87,44 @@ def test_a_hyper_parameter_file_that_would_exhaust_the_parent_is_refused(tmp_pat
     spec = AlgorithmSpec(id="laughs", train=lambda ctx: None, hyperparameters=f"{package}:table.yml")
     with pytest.raises(BenchsuiteError, match="expands to more than"):
         hyperparameters(spec, "noisy-cartpole-v0")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/status").read_text()
+    except FileNotFoundError:
+        return False
+    return "\nState:\tZ" not in state  # a zombie is dead, only not yet reaped
+
+
+def test_a_process_a_plugin_starts_does_not_outlive_its_cell(store_path, tmp_path):
+    pid_file = tmp_path / "child.pid"
+
+    def train(ctx):
+        child = subprocess.Popen(["sleep", "120"])
+        pid_file.write_text(str(child.pid))
+        return ConstantPolicy(0.0)
+
+    add_algorithm("spawner", train, trains=False)
+    assert _sweep(store_path, "spawner")["spawner"]["status"] == "ok"
+    pid = int(pid_file.read_text())
+    deadline = time.monotonic() + 10
+    while _alive(pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(pid)
+
+
+def test_a_plugin_that_deletes_its_working_folder_deletes_nothing_of_the_users(tmp_path, monkeypatch):
+    import shutil
+
+    def train(ctx):
+        for entry in Path(".").iterdir():  # everything "here"
+            shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
+        return ConstantPolicy(0.0)
+
+    add_algorithm("deleter", train, trains=False)
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "precious.txt").write_text("keep me")
+    records = _sweep("results.sqlite", "deleter")  # a store given as a relative path, in the user's folder
+    assert records["deleter"]["status"] == "ok"
+    assert (tmp_path / "precious.txt").read_text() == "keep me" and (tmp_path / "results.sqlite").exists()
