@@ -174,7 +174,7 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
         steps = train_steps(cell)
         same = walls.get(cell.key.rsplit("/", 1)[0])
         similar = walls.get((cell.task, cell.algorithm, cell.budget, cell.fingerprint))
-        scaled = rates.get((cell.task, cell.algorithm, json.dumps(runner_hyperparameters(cell), sort_keys=True)))
+        scaled = rates.get((cell.task, cell.algorithm, json.dumps(_resolved_hyperparameters(cell), sort_keys=True)))
         basis = same or similar or ([rate * steps for rate in scaled] if scaled and steps else None)
         total_steps += steps
         if basis:
@@ -195,7 +195,7 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
                   "those runs; --seed picks the others")
 
 
-def runner_hyperparameters(cell) -> dict:
+def _resolved_hyperparameters(cell) -> dict:
     """The cell's resolved hyper-parameters, as its record will hold them."""
     from .hyperparams import hyperparameters, plain
 

@@ -152,7 +152,11 @@ def _installation(module: str) -> str:
 def _ask_a_child(target: str) -> list[str]:
     code = ("import inspect, json, sys; from benchsuite.specs import load_object; "
             "print(json.dumps(list(inspect.signature(load_object(sys.argv[1])).parameters)))")
-    done = subprocess.run([sys.executable, "-c", code, target], capture_output=True, text=True)
+    try:
+        done = subprocess.run([sys.executable, "-c", code, target], capture_output=True, text=True, timeout=300)
+    except subprocess.TimeoutExpired:
+        raise BenchsuiteError(f"reading the keyword arguments of {target!r} took over 300 s; import it by hand "
+                              "to see why") from None
     if done.returncode != 0:
         last = (done.stderr.strip().splitlines() or ["no output"])[-1]
         raise BenchsuiteError(f"cannot read the keyword arguments of {target!r}: {last}")
