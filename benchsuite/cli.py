@@ -174,7 +174,7 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
         steps = train_steps(cell)
         same = walls.get(cell.key.rsplit("/", 1)[0])
         similar = walls.get((cell.task, cell.algorithm, cell.budget, cell.fingerprint))
-        scaled = rates.get((cell.task, cell.algorithm, json.dumps(_resolved_hyperparameters(cell), sort_keys=True)))
+        scaled = rates.get((cell.task, cell.algorithm, json.dumps(cell.hyperparameters(), sort_keys=True)))
         basis = same or similar or ([rate * steps for rate in scaled] if scaled and steps else None)
         total_steps += steps
         if basis:
@@ -193,13 +193,6 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     if committed:
         out.print(f"{len(committed)} of these are in {RESULTS_DIR} already (committed): running them reproduces "
                   "those runs; --seed picks the others")
-
-
-def _resolved_hyperparameters(cell) -> dict:
-    """The cell's resolved hyper-parameters, as its record will hold them."""
-    from .hyperparams import hyperparameters, plain
-
-    return plain(hyperparameters(plugins.get_algorithm(cell.algorithm), cell.task, cell.table))
 
 
 def cmd_runs(args) -> int:

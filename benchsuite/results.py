@@ -18,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints, Validation
 from .errors import RecordError
 
 SCHEMA_VERSION = 1
-FINGERPRINT = re.compile(r"^[0-9a-f]{8}$")
+FINGERPRINT = re.compile(r"^[0-9a-f]{8}$")  # `fingerprint`'s digits
 # A plain file name: a record can come from anyone's results file, and its media names are joined to folders.
 MediaName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9@+_-][A-Za-z0-9@+._-]*$", max_length=255)]
 # The names of tasks, protocols, budgets, algorithms, interfaces, regimes and metrics: output paths are made of
@@ -83,7 +83,7 @@ class RunResult(_Strict):
     hyperparameters: dict[str, Any] = {}
     table: Name | Literal[""] | None = None  # the hyper-parameter table's name ("" its default one; None: made
     # before tables had names)
-    fingerprint: str | None = Field(None, pattern=r"^[0-9a-f]{8}$")  # of the hyper-parameters, training steps and
+    fingerprint: str | None = Field(None, pattern=FINGERPRINT.pattern)  # of the hyper-parameters, training steps and
     # algorithm plugin's major version (`fingerprint`); None in records made before keys carried it
     media: dict[str, MediaName] = {}  # e.g. {"rollout": file name of a GIF in the media folder beside the results}
     error: str | None = None

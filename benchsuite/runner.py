@@ -68,11 +68,14 @@ class Cell:
     regime: str = ""  # "": the algorithm's own; else one of the task's observation regimes
     table: str = ""  # "": the algorithm's default hyper-parameter table on the task; else a named one
 
+    def hyperparameters(self) -> dict:
+        """The cell's resolved hyper-parameters, as its record holds them (a fresh copy)."""
+        return plain(hyperparameters(plugins.get_algorithm(self.algorithm), self.task, self.table))
+
     @cached_property
     def fingerprint(self) -> str:
         """Of the cell's resolved hyper-parameters, training steps and algorithm plugin major version."""
-        resolved = _resolve(self)
-        return fingerprint(plain(hyperparameters(resolved.algorithm, self.task, self.table)), _train_steps(resolved),
+        return fingerprint(self.hyperparameters(), _train_steps(_resolve(self)),
                            "==".join(plugins.plugin_version("algorithms", self.algorithm)))
 
     @property
@@ -137,15 +140,19 @@ class _Resolved:
     algorithm: AlgorithmSpec
     protocol: Protocol
     budget: Budget
-    sets: ContextSets
     interface: str
     regime: str
+
+    @cached_property
+    def sets(self) -> ContextSets:
+        """Drawn when first asked for (~0.1 s for thousands of contexts): a key or a step count needs none."""
+        return context_sets(self.task, self.protocol)
 
 
 def _resolve(cell: Cell) -> _Resolved:
     task = plugins.get_task(cell.task)
     protocol, algorithm = task.protocol(cell.protocol), plugins.get_algorithm(cell.algorithm)
-    return _Resolved(task, algorithm, protocol, task.budget(cell.budget), context_sets(task, protocol),
+    return _Resolved(task, algorithm, protocol, task.budget(cell.budget),
                      cell.interface or algorithm.default_interface(task), cell.regime or algorithm.regime)
 
 
@@ -170,7 +177,7 @@ def _base_record(cell: Cell, resolved: _Resolved) -> dict:
         "train_steps": _train_steps(resolved),
         "eval_episodes": budget.eval_episodes, "n_train_contexts": len(sets.train),
         "n_eval_contexts": len(sets.eval), "train_contexts_hash": sets.train_hash,
-        "eval_contexts_hash": sets.eval_hash, "hyperparameters": plain(hyperparameters(algorithm, task.id, cell.table)),
+        "eval_contexts_hash": sets.eval_hash, "hyperparameters": cell.hyperparameters(),
         "table": cell.table, "fingerprint": cell.fingerprint, "media": {},
     }
 

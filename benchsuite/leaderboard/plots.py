@@ -65,7 +65,7 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
         for ax, against in zip((axes[0][column], axes[1][column]), ("steps", "wall")):
             for name in sorted({named[identity(r)] for r in runs if r["curve"]}):
                 _draw_curve(ax, name, [r for r in runs if named[identity(r)] == name and r["curve"]], against)
-            _references(ax, task, [r for r in runs if r["status"] == "ok"], named)
+            _references(ax, task, runs, named)
             ax.set(title=f"{task_id} · {protocol} · budget {budget}", ylabel=task.primary_metric if task else "score",
                    xlabel="environment steps" if against == "steps" else "wall time (minutes)")
             ax.legend(fontsize="x-small", loc="best")
