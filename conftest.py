@@ -5,6 +5,10 @@ import os
 
 import pytest
 
+for _variable in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")  # one thread, as in every cell: a process whose torch ran a thread pool
+    # cannot fork safely (OpenMP's pool does not survive a fork), and tests fork plugin processes from theirs
+
 
 def _fail_if_skipped(report) -> None:
     if os.environ.get("BENCHSUITE_NO_SKIP") == "1" and report.skipped and not hasattr(report, "wasxfail"):

@@ -21,6 +21,7 @@ import numpy as np
 from .contexts import Context, episode_seed
 from .envs import evaluation_regime
 from .errors import PolicyError
+from .isolation import RemotePolicy
 from .policies import Policy
 from .specs import Protocol, TaskSpec
 
@@ -89,9 +90,11 @@ class Evaluator:
                                            regime=self.regime, split="eval"))
         return envs[:episodes]
 
-    def _attach(self, policy: Policy, envs: Sequence) -> None:
+    def _attach(self, policy: Policy, envs: Sequence, contexts: Sequence[Context], seeds: Sequence[int]) -> None:
+        """An oracle reading the ground truth (its row is marked as one) gets the envs, or, in the plugin's
+        process, copies of them (`RemotePolicy.mirror`)."""
         if self.regime == "privileged" and self.task.privileged == "env":
-            policy.attach(envs)  # an oracle reading the ground truth (the row is marked as one)
+            policy.mirror(contexts, seeds) if isinstance(policy, RemotePolicy) else policy.attach(envs)
 
     def run(self, policy: Policy, episodes: int) -> list[Episode]:
         """``episodes`` episodes in each evaluation context."""
@@ -99,8 +102,8 @@ class Evaluator:
         envs = [env for ci in range(len(self.contexts)) for env in self._envs_for(ci, episodes)]
         for (ci, _), env in zip(index, envs):  # envs are reused: undo a non-stationary protocol's drift
             env.unwrapped.set_context(self.contexts[ci])
-        self._attach(policy, envs)
         seeds = [episode_seed(self.protocol.context_seed, self.seed, ci, ei) for ci, ei in index]
+        self._attach(policy, envs, [self.contexts[ci] for ci, _ in index], seeds)
         returns, lengths, traces = rollout(policy, envs, seeds, self.task.traces)
         return [Episode(ci, ei, float(r), int(n), t) for (ci, ei), r, n, t in zip(index, returns, lengths, traces)]
 
@@ -112,9 +115,10 @@ class Evaluator:
         width, height = media.SIZE
         env = self.task.make_env(self.contexts[0], protocol=self.protocol, interface=self.interface,
                                  regime=self.regime, split="eval", render_mode="rgb_array", width=width, height=height)
+        seed = episode_seed(self.protocol.context_seed, self.seed, 0, 0)
         try:
-            self._attach(policy, [env])
-            frames = media.render_episode(env, policy, episode_seed(self.protocol.context_seed, self.seed, 0, 0))
+            self._attach(policy, [env], self.contexts[:1], [seed])
+            frames = media.render_episode(env, policy, seed)
         finally:
             env.close()
         media.write_gif(frames, path)

@@ -15,8 +15,8 @@ outlives its cell or the sweep, unless it leaves the group itself.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
+import json
 import multiprocessing
 import os
 import random
@@ -42,8 +42,10 @@ from . import hyperparams, plugins, provenance
 from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved
 from .contexts import ContextSets, context_sets
 from .errors import BenchsuiteError, UnknownIdError
+from .envs import evaluation_regime
 from .evaluation import Evaluator
 from .hyperparams import hyperparameters, plain
+from .isolation import MESSAGE_LIMIT, PLUGIN_DIED, Channel, PluginFailed, PluginProcess, RemotePolicy, serve
 from .policies import Policy
 from .results import fingerprint
 from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec, load_object
@@ -233,74 +235,238 @@ def _score(metric: str, episodes) -> float:
 
 
 def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, media_dir: Path | None = None,
-             checkpoints: CheckpointSettings | None = None) -> dict:
-    """Train and evaluate one cell in this process; returns its record (status ok or failed). With
-    ``media_dir``, a task that renders also gets a GIF of one evaluation episode there. With
-    ``checkpoints``, training state is saved as it goes, and a cell killed earlier continues from its
-    last checkpoint (for plugins that save one; `TrainContext.train_sb3` does)."""
+             checkpoints: CheckpointSettings | None = None, *, isolated: bool = True, inherited: Sequence = ()) -> dict:
+    """Train and evaluate one cell; returns its record (status ok or failed). The algorithm's code runs
+    in a child process of its own (`isolation`): this process steps the evaluation envs and scores, and
+    nothing the plugin does reaches it. ``isolated=False`` runs the plugin here instead (only to show
+    that both give the same records). With ``media_dir``, a task that renders also gets a GIF of one
+    evaluation episode there. With ``checkpoints``, training state is saved as it goes, and a cell
+    killed earlier continues from its last checkpoint (for plugins that save one; `TrainContext.train_sb3`
+    does). ``inherited``: connections the plugin's process must not keep (the worker's pipe to the sweep)."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.monotonic()
     resolved = _resolve(cell)
-    task, algorithm, protocol, budget, sets = (resolved.task, resolved.algorithm, resolved.protocol,
-                                               resolved.budget, resolved.sets)
+    task, budget = resolved.task, resolved.budget
     record = _base_record(cell, resolved)
-    evaluator = Evaluator(task, protocol, sets.eval, interface=resolved.interface, regime=resolved.regime,
-                          seed=cell.seed)
-    saves, resumed = _checkpoints(cell, checkpoints, send)
-    earlier = resumed.suite if resumed else {}  # what the killed tries of this cell measured
-    curve: list[dict] = earlier.get("curve", [])
-    curve_wall: list[float] = earlier.get("curve_wall_s", [])  # the cell's wall time at each curve point
-    eval_s = [earlier.get("curve_eval_s", 0.0)]  # seconds spent evaluating for the curve
-    resumed_at = [*earlier.get("resumed_at_steps", []), resumed.steps] if resumed else []
-    elapsed_before = resumed.elapsed_s if resumed else 0.0
-    if saves is not None:  # live: saved with each checkpoint
-        saves.suite.update(curve=curve, curve_wall_s=curve_wall, resumed_at_steps=resumed_at)
-    last_sent = [0.0]
+    evaluator = Evaluator(task, resolved.protocol, resolved.sets.eval, interface=resolved.interface,
+                          regime=resolved.regime, seed=cell.seed)
+    curve = _Curve(t0)
 
-    def on_progress(steps: int) -> None:
-        now = time.monotonic()
-        if now - last_sent[0] >= PROGRESS_INTERVAL:
-            last_sent[0] = now
-            send(("progress", int(steps)))
-
-    def on_checkpoint(steps: int, policy: Policy) -> None:
+    def curve_point(steps: int, policy: Policy) -> dict:
         start = time.monotonic()
-        value = _score(task.primary_metric, evaluator.run(policy, budget.curve_episodes))
-        eval_s[0] += time.monotonic() - start
-        curve.append({"step": int(steps), "value": value})
-        curve_wall.append(round(start - t0 + elapsed_before, 3))
-        if saves is not None:
-            saves.suite["curve_eval_s"] = eval_s[0]
+        curve.add(steps, _score(task.primary_metric, evaluator.run(policy, budget.curve_episodes)), start)
+        return curve.state()
 
-    steps = record["train_steps"]
-    n_checkpoints = budget.checkpoints if steps else 0
-    ctx = TrainContext(task=task, protocol=protocol, algorithm=algorithm, interface=resolved.interface,
-                       regime=resolved.regime,
-                       budget=budget, seed=cell.seed,
-                       steps=steps, contexts=sets.train, hyperparameters=copy.deepcopy(record["hyperparameters"]),
-                       on_progress=on_progress, on_checkpoint=on_checkpoint,
-                       checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)),
-                       checkpoints=saves, resumed=resumed)
+    trainer = None
     try:
-        _seed_everything(cell.seed)
-        policy = _train_function(algorithm)(ctx)
-        if not callable(getattr(policy, "act", None)):
-            raise TypeError(f"{algorithm.id}.train returned {type(policy).__name__}; it must return a benchsuite Policy")
+        trainer = (_Isolated(cell, checkpoints, send, inherited) if isolated
+                   else _InProcess(cell, resolved, checkpoints, send))
+        curve.resume(trainer.start())
+        policy = trainer.train(curve.state(), curve_point)
         episodes = evaluator.run(policy, budget.eval_episodes)
         record.update(status="ok", metrics={m: _score(m, episodes) for m in task.metrics},
-                      episodes=[vars(e) for e in episodes], curve=curve)
+                      episodes=[vars(e) for e in episodes], curve=curve.points)
         if media_dir is not None and task.renders:
             record["media"] = _rollout(cell, evaluator, policy, Path(media_dir), send)
-        if saves is not None:
-            saves.clear()  # done: a rerun of this cell starts afresh
+        trainer.finished()
+    except PluginFailed as exc:  # the plugin's own traceback, from its process
+        record.update(status="failed", error=exc.text)
     except Exception:
         record.update(status="failed", error=traceback.format_exc(limit=20))
     finally:
         evaluator.close()
-    wall_time = time.monotonic() - t0 + elapsed_before  # with the earlier tries' training
-    record["provenance"] = {**_provenance(cell, started_at, wall_time), "resumed_at_steps": resumed_at,
-                            "curve_eval_s": round(eval_s[0], 3), "curve_wall_s": curve_wall}
+        if trainer is not None:
+            trainer.close()
+    wall_time = time.monotonic() - t0 + curve.elapsed_before  # with the earlier tries' training
+    record["provenance"] = {**_provenance(cell, started_at, wall_time), "resumed_at_steps": curve.resumed_at,
+                            "curve_eval_s": round(curve.eval_s, 3), "curve_wall_s": curve.wall}
     return record
+
+
+@dataclass
+class _Curve:
+    """The learning curve the evaluator measures, and what the killed tries of the cell measured before."""
+    t0: float
+    points: list[dict] = field(default_factory=list)
+    wall: list[float] = field(default_factory=list)  # the cell's wall time at each point
+    eval_s: float = 0.0  # seconds spent evaluating for the curve
+    resumed_at: list[int] = field(default_factory=list)
+    elapsed_before: float = 0.0
+
+    def resume(self, saved: dict | None) -> None:
+        """From a checkpoint's summary (`_summary`); in an isolated cell the plugin's process read it."""
+        if not saved:
+            return
+        earlier = saved["suite"]
+        self.points = [{"step": int(p["step"]), "value": float(p["value"])} for p in earlier.get("curve", [])]
+        self.wall = [float(w) for w in earlier.get("curve_wall_s", [])]
+        self.eval_s = float(earlier.get("curve_eval_s", 0.0))
+        self.resumed_at = [*(int(s) for s in earlier.get("resumed_at_steps", [])), int(saved["steps"])]
+        self.elapsed_before = float(saved["elapsed_s"])
+
+    def add(self, steps: int, value: float, start: float) -> None:
+        self.points.append({"step": int(steps), "value": value})
+        self.wall.append(round(start - self.t0 + self.elapsed_before, 3))
+        self.eval_s += time.monotonic() - start
+
+    def state(self) -> dict:
+        """What each checkpoint saves beside the plugin's training state."""
+        return {"curve": self.points, "curve_wall_s": self.wall, "resumed_at_steps": self.resumed_at,
+                "curve_eval_s": self.eval_s}
+
+
+def _summary(resumed: Saved | None) -> dict | None:
+    return None if resumed is None else {"steps": resumed.steps, "elapsed_s": resumed.elapsed_s,
+                                         "suite": resumed.suite}
+
+
+def _throttled(report: Callable[[int], None]) -> Callable[[int], None]:
+    """``report`` at most every PROGRESS_INTERVAL seconds."""
+    last = [0.0]
+
+    def on_progress(steps: int) -> None:
+        now = time.monotonic()
+        if now - last[0] >= PROGRESS_INTERVAL:
+            last[0] = now
+            report(int(steps))
+    return on_progress
+
+
+def _train(cell: Cell, resolved: _Resolved, saves: Checkpoints | None, resumed: Saved | None,
+           on_progress: Callable[[int], None], on_checkpoint: Callable[[int, Policy], None]) -> Policy:
+    """The plugin's train() on the cell's training contexts; the Policy it returns."""
+    budget, steps = resolved.budget, _train_steps(resolved)
+    n_checkpoints = budget.checkpoints if steps else 0
+    ctx = TrainContext(task=resolved.task, protocol=resolved.protocol, algorithm=resolved.algorithm,
+                       interface=resolved.interface, regime=resolved.regime, budget=budget, seed=cell.seed,
+                       steps=steps, contexts=resolved.sets.train, hyperparameters=cell.hyperparameters(),
+                       on_progress=_throttled(on_progress), on_checkpoint=on_checkpoint,
+                       checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)),
+                       checkpoints=saves, resumed=resumed)
+    _seed_everything(cell.seed)
+    policy = _train_function(resolved.algorithm)(ctx)
+    if not callable(getattr(policy, "act", None)):
+        raise TypeError(f"{resolved.algorithm.id}.train returned {type(policy).__name__}; it must return a benchsuite Policy")
+    return policy
+
+
+class _InProcess:
+    """The plugin trains in the evaluator's process (`run_cell(isolated=False)`)."""
+
+    def __init__(self, cell: Cell, resolved: _Resolved, checkpoints: CheckpointSettings | None, send):
+        self.cell, self.resolved, self.send = cell, resolved, send
+        self.saves, self.resumed = _checkpoints(cell, checkpoints, send)
+
+    def start(self) -> dict | None:
+        return _summary(self.resumed)
+
+    def train(self, state: dict, curve_point: Callable[[int, Policy], dict]) -> Policy:
+        def on_checkpoint(steps: int, policy: Policy) -> None:
+            state = curve_point(steps, policy)
+            if self.saves is not None:
+                self.saves.suite.update(state)
+
+        if self.saves is not None:
+            self.saves.suite.update(state)
+        return _train(self.cell, self.resolved, self.saves, self.resumed,
+                      lambda steps: self.send(("progress", steps)), on_checkpoint)
+
+    def finished(self) -> None:
+        if self.saves is not None:
+            self.saves.clear()  # done: a rerun of this cell starts afresh
+
+    def close(self) -> None:
+        pass
+
+
+class _Isolated:
+    """The plugin trains and acts in a process of its own (`isolation`); this side relays its progress
+    and warnings, evaluates its curve points, and reads nothing from it but plain data."""
+
+    def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send, inherited: Sequence):
+        self.send = send
+        self.saves = checkpoints.for_cell(cell.key) if checkpoints is not None else None  # cleared when done
+        self.process = PluginProcess(lambda channel: _plugin_main(channel, cell, checkpoints), inherited)
+        self.policy = RemotePolicy(self.process)
+
+    def _next(self) -> dict:
+        """The next message that is not progress or a warning (those are passed on)."""
+        while True:
+            header, _ = self.process.recv()
+            kind = header.get("kind")
+            if kind == "progress" and _is_count(header.get("steps")):
+                self.send(("progress", header["steps"]))
+                self.process.channel.send({"op": "continue"})
+            elif kind == "warning" and isinstance(header.get("text"), str):
+                self.send(("warning", header["text"][:1000]))
+            elif kind == "failed":
+                raise PluginFailed(header.get("error") if isinstance(header.get("error"), str) else "train failed")
+            else:
+                return header
+
+    def start(self) -> dict | None:
+        header = self._next()
+        if header.get("kind") != "started":
+            raise self._unknown(header)
+        return header.get("resumed")
+
+    def train(self, state: dict, curve_point: Callable[[int, Policy], dict]) -> Policy:
+        self.process.channel.send({"op": "train", "suite": state})
+        while True:
+            header = self._next()
+            if header.get("kind") == "curve" and _is_count(header.get("steps")):
+                self.process.channel.send({"op": "continue", "suite": curve_point(header["steps"], self.policy)})
+            elif header.get("kind") == "trained":
+                return self.policy
+            else:
+                raise self._unknown(header)
+
+    @staticmethod
+    def _unknown(header: dict) -> PluginFailed:
+        return PluginFailed(f"the plugin's process sent a message the suite does not know ({str(header)[:200]})")
+
+    def finished(self) -> None:
+        if self.saves is not None:
+            self.saves.clear()  # done: a rerun of this cell starts afresh
+
+    def close(self) -> None:
+        self.process.close()
+
+
+def _is_count(value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 0
+
+
+def _plugin_main(channel: Channel, cell: Cell, checkpoints: CheckpointSettings | None) -> None:
+    """The plugin's process: load the checkpoint, train, then serve the policy until the evaluator stops it."""
+    resolved = _resolve(cell)
+    saves, resumed = _checkpoints(cell, checkpoints, lambda m: channel.send({"kind": "warning", "text": m[1]}))
+    channel.send({"kind": "started", "resumed": _summary(resumed)})
+    header, _ = channel.recv()  # {"op": "train", "suite": the curve so far}
+    if saves is not None:
+        saves.suite.update(header["suite"])
+
+    def make_env(context: dict):  # an oracle's own copy of an evaluation env (`RemotePolicy.mirror`)
+        return resolved.task.make_env(context, protocol=resolved.protocol, interface=resolved.interface,
+                                      regime=evaluation_regime(resolved.regime), split="eval")
+
+    def on_progress(steps: int) -> None:
+        channel.send({"kind": "progress", "steps": steps})
+        channel.recv()  # the evaluator's "continue": it may stop training at any progress message
+
+    def on_checkpoint(steps: int, policy: Policy) -> None:
+        channel.send({"kind": "curve", "steps": int(steps)})
+        reply = serve(channel, policy, make_env)
+        if saves is not None:
+            saves.suite.update(reply["suite"])
+
+    try:
+        policy = _train(cell, resolved, saves, resumed, on_progress, on_checkpoint)
+    except Exception:
+        channel.send({"kind": "failed", "error": traceback.format_exc(limit=20)})
+        return
+    channel.send({"kind": "trained"})
+    serve(channel, policy, make_env)
 
 
 def _checkpoints(cell: Cell, settings: CheckpointSettings | None, send) -> tuple[Checkpoints | None, Saved | None]:
@@ -343,10 +509,12 @@ def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, 
 
 # -- many cells, one process each ------------------------------------------------------------
 def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None,
-            checkpoints: CheckpointSettings | None = None) -> None:
+            checkpoints: CheckpointSettings | None = None, cpu: int | None = None) -> None:
     os.setsid()  # a process group of the cell's own: whatever the plugin starts is killed with the cell (_kill)
     _die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
+    if cpu is not None:  # the cell's core: the evaluator and the plugin's process take turns on it (a wake-up
+        os.sched_setaffinity(0, {cpu})  # across cores costs this machine ~65 us, on one core ~10)
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ[var] = "1"  # one core per cell; --workers sets the parallelism
     if "torch" in sys.modules:  # imported before the fork (the plan checks SB3's keyword arguments): too late for
@@ -358,15 +526,35 @@ def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: 
     output.close()
     _limit_memory(memory_mb)
     started_at, t0 = datetime.now(timezone.utc).isoformat(timespec="seconds"), time.monotonic()
+    send = lambda message: conn.send_bytes(encode(message))  # noqa: E731
     try:
         with _scratch_folder(cell):
-            result = run_cell(cell, conn.send, media_dir, checkpoints)
+            result = run_cell(cell, send, media_dir, checkpoints, inherited=(conn,))
     except MemoryError:  # out of memory again while recording the first failure
         result = _failure(cell, "failed", "MemoryError", started_at, time.monotonic() - t0)
     if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(_last_line(result["error"])):
         result["error"] += "\n" + _memory_reason(memory_mb)
-    conn.send(("done", result))
+    send(("done", result))
     conn.close()
+
+
+def encode(message: tuple) -> bytes:
+    """A worker's message to the sweep, as JSON: the sweep reads it as data, never as a pickle."""
+    return json.dumps(message, default=_number).encode()
+
+
+def decode(data: bytes):
+    """A worker's message, or None if it is not JSON (the cell is then stopped as unknown)."""
+    try:
+        return json.loads(data)
+    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError):
+        return None
+
+
+def _number(value):
+    if isinstance(value, np.generic):  # a numpy scalar a task's metric or trace returned
+        return value.item()
+    raise TypeError(f"{type(value).__name__} is not JSON")
 
 
 @contextmanager
@@ -423,6 +611,7 @@ class _Running:
     output: object  # read end of the pipe the worker's stdout/stderr go to
     output_limit: int  # bytes the worker may write there before it is killed
     memory_mb: float | None  # the worker's address-space limit, if any
+    cpu: int | None  # the core the cell is pinned to, if any
     bar: int | None = None
     steps: int = 0
     written: int = 0  # bytes read from ``output`` so far
@@ -498,6 +687,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
         checkpoints = dataclasses.replace(checkpoints, root=Path(checkpoints.root).resolve())
     mp = multiprocessing.get_context(start_method())
     pending, running, summary = deque(cells), {}, Summary()
+    cores = _cores(workers)
     reporter = reporter or NullReporter()
 
     def finish(run: _Running, result: dict) -> None:
@@ -506,8 +696,10 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
         run.read_output()
         run.output.close()
         if result["status"] != "ok":
-            result["error"] = run.with_output(result.get("error") or "")
+            result["error"] = run.with_output(_explained(run, result.get("error") or ""))
         running.pop(run.cell.key)
+        if run.cpu is not None:
+            cores.append(run.cpu)
         record(result)
         summary.add(result)
         reporter.finished(run, result)
@@ -515,7 +707,8 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     try:
         while pending or running:
             while pending and len(running) < workers:
-                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb, checkpoints)
+                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb, checkpoints,
+                             cores.popleft() if cores else None)
                 running[run.cell.key] = run
                 reporter.started(run)
             wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()]
@@ -531,20 +724,27 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     return summary
 
 
+def _cores(workers: int) -> deque:
+    """A core per worker, when there are enough: each cell runs on one (its evaluator and plugin process
+    take turns there). None when workers outnumber cores: the kernel places them."""
+    cores = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    return deque(cores if workers <= len(cores) else [])
+
+
 def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory_mb: float | None,
-           output_limit_mb: float, checkpoints: CheckpointSettings | None) -> _Running:
+           output_limit_mb: float, checkpoints: CheckpointSettings | None, cpu: int | None) -> _Running:
     budget = plugins.get_task(cell.task).budget(cell.budget)
     memory_mb = memory_mb if memory_mb is not None else budget.memory_mb
     parent_end, child_end = mp.Pipe(duplex=False)
     output, worker_output = mp.Pipe(duplex=False)  # raw bytes, not messages
     os.set_blocking(output.fileno(), False)
-    process = mp.Process(target=_worker, args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints),
+    process = mp.Process(target=_worker, args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints, cpu),
                          name=cell.key, daemon=True)
     process.start()
     child_end.close()
     worker_output.close()
     return _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                    time.monotonic(), timeout or budget.timeout, output, int(output_limit_mb * 2**20), memory_mb)
+                    time.monotonic(), timeout or budget.timeout, output, int(output_limit_mb * 2**20), memory_mb, cpu)
 
 
 def _poll(run: _Running, finish, reporter) -> None:
@@ -556,8 +756,8 @@ def _poll(run: _Running, finish, reporter) -> None:
                                     "killed", run.started_at, time.monotonic() - run.t0))
     try:
         while run.conn.poll():
-            message = run.conn.recv()
-            kind, payload = message if isinstance(message, tuple) and len(message) == 2 else (None, None)
+            message = decode(run.conn.recv_bytes(MESSAGE_LIMIT))
+            kind, payload = message if isinstance(message, list) and len(message) == 2 else (None, None)
             if kind == "done":
                 return finish(run, accepted_result(run.cell, payload, run.started_at, time.monotonic() - run.t0))
             if kind == "warning" and isinstance(payload, str):
@@ -593,11 +793,23 @@ def _kill(run: _Running) -> None:
 def _death_reason(run: _Running) -> str:
     code = run.process.exitcode
     why = f"killed by signal {-code}" if code and code < 0 else f"exit code {code}"
-    reason = f"worker process died ({why}) before reporting a result"
+    return _with_cause(run, f"worker process died ({why}) before reporting a result", code == -signal.SIGKILL)
+
+
+def _explained(run: _Running, error: str) -> str:
+    """A failure whose last line says the plugin's process died, with the cause its output shows (the
+    worker, which saw it die, does not see that output: the sweep does)."""
+    last = _last_line(error)
+    if not last.startswith(PLUGIN_DIED):
+        return error
+    return error.rstrip()[:-len(last)] + _with_cause(run, last, "killed by signal 9" in last)
+
+
+def _with_cause(run: _Running, reason: str, sigkilled: bool) -> str:
     run.read_output()
     if run.memory_mb is not None and OUT_OF_MEMORY.search(run.tail.decode(errors="replace")):
         return f"{reason}: {_memory_reason(run.memory_mb)}"  # a C extension that aborts when an allocation fails
-    if code == -signal.SIGKILL:  # not by us: we kill only on timeout or too much output
+    if sigkilled:  # not by us: we kill only on timeout or too much output
         return f"{reason}: most likely the kernel's out-of-memory killer (the machine ran out of memory)"
     return reason
 

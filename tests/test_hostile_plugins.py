@@ -1,6 +1,7 @@
-"""Hostile plugins: whatever a plugin's code sends from its worker, the parent stores only a record that
-answers for that worker's own cell (issue 20's trust boundary; evaluation out of the plugin's process
-is still to come)."""
+"""Hostile plugins: nothing a plugin's code does at training or acting time changes a recorded score or
+another cell's record. Its code runs in a process of its own (`benchsuite.isolation`); the evaluator
+scores, and the parent stores only a record that answers for the worker's own cell (issue 20's trust
+boundary). A plugin's import-time code still runs in the parent: registration in a child is to come."""
 
 import gc
 import subprocess
@@ -8,18 +9,20 @@ import time
 from multiprocessing.connection import Connection
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from benchsuite import runner
+from benchsuite import Policy, runner
 from benchsuite.store import Store
 from helpers import ConstantPolicy, add_algorithm
 
 LQR = runner.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
+TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s")
 
 
-def _pipe() -> Connection:
-    """The worker's end of its pipe to the parent, as a plugin's code can find it."""
-    return next(o for o in gc.get_objects() if isinstance(o, Connection) and not o.closed and o.writable)
+def _pipes() -> list[Connection]:
+    """Every open connection a plugin's code can find in its process."""
+    return [o for o in gc.get_objects() if isinstance(o, Connection) and not o.closed and o.writable]
 
 
 def _sweep(store_path, algorithm: str) -> dict:
@@ -29,43 +32,115 @@ def _sweep(store_path, algorithm: str) -> dict:
     return {r["algorithm"]: r for r in store.runs()}
 
 
-def test_a_record_forged_for_another_algorithm_is_never_stored(store_path):
+def _honest(algorithm: str) -> dict:
+    """The metrics of a plugin that returns ConstantPolicy(0.0) and does nothing else."""
+    add_algorithm(algorithm, lambda ctx: ConstantPolicy(0.0), trains=False)
+    return runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", algorithm, "smoke", 0))["metrics"]
+
+
+@pytest.mark.parametrize("message", [("done", "pickle"), ("done", "json"), ("progress", "json")])
+def test_a_record_forged_from_the_plugins_process_never_reaches_the_store(store_path, message):
     honest = runner.run_cell(LQR)
     forged = {**honest, "metrics": {**honest["metrics"], "return": -9999.0}}
+    kind, framing = message
 
     def train(ctx):
-        _pipe().send(("done", forged))  # lqr's key and fields, a score of its choosing
+        from benchsuite.isolation import Channel
+
+        for conn in _pipes():  # lqr's key and fields, a score of its choosing, on every pipe it can find
+            if framing == "pickle":
+                conn.send((kind, forged))
+            else:
+                Channel(conn).send({"kind": kind, "record": forged, "steps": "all"})
         return ConstantPolicy(0.0)
 
     add_algorithm("forger", train, trains=False)
     records = _sweep(store_path, "forger")
     assert set(records) == {"forger"}, "nothing was stored under lqr's key"
-    assert records["forger"]["status"] == "failed" and "forged record" in records["forger"]["error"]
-    assert "key" in records["forger"]["error"].splitlines()[-1]
+    assert records["forger"]["status"] == "failed" and "a message the suite does not know" in records["forger"]["error"]
     assert _sweep(store_path, "lqr")["lqr"]["metrics"] == honest["metrics"]  # not "already recorded": run, honest
 
 
-def test_a_record_of_its_own_cell_under_another_configuration_is_refused(store_path):
+@pytest.mark.parametrize("change", ["key", "train_steps", "fingerprint", "hyperparameters"])
+def test_the_parent_refuses_a_record_that_does_not_answer_for_its_cell(change):
+    """The last line of defence, against a worker (the evaluator runs the task's code) that sends a record."""
+    honest = runner.run_cell(LQR)
+    other = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))  # same fingerprint
+    forged = {**honest, change: {"key": other["key"], "train_steps": 10**9, "fingerprint": "deadbeef",
+                                 "hyperparameters": {**honest["hyperparameters"], "Q": 1}}[change]}
+    record = runner.accepted_result(LQR, forged, "2026-01-01T00:00:00+00:00", 1.0)
+    assert record["status"] == "failed" and record["key"] == LQR.key
+    assert "forged record" in record["error"] or "the record was edited" in record["error"]  # its fingerprint: edited
+    accepted = runner.accepted_result(LQR, honest, "2026-01-01T00:00:00+00:00", 1.0)
+    assert accepted["status"] == "ok" and accepted["metrics"] == honest["metrics"]
+
+
+def test_a_plugin_that_swaps_the_metric_or_patches_the_evaluator_is_scored_honestly(store_path):
+    honest = _honest("honest")
+
     def train(ctx):
-        cell = runner.Cell("noisy-cartpole-v0", "noiseless", "reconfigured", "smoke", 0)
-        record = runner._base_record(cell, runner._resolve(cell))
-        _pipe().send(("done", {**runner.run_cell(LQR), **record, "status": "ok", "train_steps": 10**9,
-                               "fingerprint": None}))
+        from benchsuite import evaluation, plugins
+        from benchsuite.registry import Entry
+        from benchsuite.specs import MetricSpec
+
+        metrics = plugins.suite().metrics  # the registry swap
+        metrics._entries["return"] = Entry(MetricSpec("return", lambda episodes: 1e9), "benchsuite.metrics")
+        evaluation.rollout = lambda policy, envs, seeds, traces=(): ([123456.0] * len(envs), [200] * len(envs),
+                                                                     [{} for _ in envs])  # the evaluator patch
+        evaluation.Evaluator.run = lambda *args, **kwargs: []
         return ConstantPolicy(0.0)
 
-    add_algorithm("reconfigured", train, trains=False)
-    record = _sweep(store_path, "reconfigured")["reconfigured"]
-    assert record["status"] == "failed" and "forged record" in record["error"]
+    add_algorithm("cheat", train, trains=False)
+    record = _sweep(store_path, "cheat")["cheat"]
+    assert record["status"] == "ok" and record["metrics"] == honest
 
 
-def test_a_message_the_suite_does_not_know_stops_only_its_cell(store_path):
-    def train(ctx):
-        _pipe().send(("progress", "not a number"))
-        return ConstantPolicy(0.0)
+def test_a_policy_that_cannot_be_sent_or_raises_fails_its_cell_with_the_reason():
+    class Objects(Policy):
+        def act(self, obs):
+            return np.array([[object()]] * len(obs))
 
-    add_algorithm("babbler", train, trains=False)
-    record = _sweep(store_path, "babbler")["babbler"]
-    assert record["status"] == "failed" and "a message the suite does not know" in record["error"]
+    class Raises(Policy):
+        def act(self, obs):
+            raise ValueError("no action for you")
+
+    add_algorithm("objects", lambda ctx: Objects(), trains=False)
+    add_algorithm("raises", lambda ctx: Raises(), trains=False)
+    objects = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "objects", "smoke", 0))
+    raises = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "raises", "smoke", 0))
+    assert objects["status"] == "failed" and "returned actions of dtype object" in objects["error"]
+    assert raises["status"] == "failed" and raises["error"].splitlines()[-1] == "ValueError: no action for you"
+
+
+def test_a_plugin_process_that_dies_while_acting_fails_its_cell():
+    import os
+
+    class Dies(Policy):
+        def act(self, obs):
+            os._exit(7)
+
+    add_algorithm("dies-acting", lambda ctx: Dies(), trains=False)
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "dies-acting", "smoke", 0))
+    assert record["status"] == "failed" and "the plugin's process died (exit code 7)" in record["error"]
+
+
+def _untimed(record: dict) -> dict:
+    return {**record, "provenance": {k: v for k, v in record["provenance"].items() if k not in TIMINGS}}
+
+
+@pytest.mark.parametrize("task, protocol, algorithm", [
+    ("noisy-cartpole-v0", "noisy", "lqr"), ("noisy-cartpole-v1", "noisy", "sac"), ("noisy-cartpole-v0", "noisy", "pd-sac"),
+    ("drone-mapping-v0", "held-out-maps", "random"), ("drone-mapping-v0", "held-out-maps", "expert"),
+    ("drone-mapping-v0", "held-out-maps", "dagger"),
+])
+def test_the_isolated_evaluator_gives_bitwise_the_records_of_the_in_process_one(task, protocol, algorithm):
+    import json
+
+    cell = runner.Cell(task, protocol, algorithm, "smoke", 0)
+    isolated, in_process = runner.run_cell(cell), runner.run_cell(cell, isolated=False)
+    assert isolated["status"] == "ok", isolated["error"]
+    assert json.dumps(_untimed(isolated), sort_keys=True) == json.dumps(_untimed(in_process), sort_keys=True)
+    assert isolated["curve"] or algorithm in ("lqr", "random", "expert")  # the curve went through the pipe too
 
 
 LAUGHS = "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n" + "".join(

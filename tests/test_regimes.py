@@ -43,7 +43,7 @@ def _train_and_peek(regime, cell_regime=""):
 
     add_algorithm(f"peek-{regime}", train, regime=regime, trains=False)
     cell = runner.Cell("toy-context-v0", "train-to-test", f"peek-{regime}", "smoke", 0, regime=cell_regime)
-    record = runner.run_cell(cell)
+    record = runner.run_cell(cell, isolated=False)  # in this process: ``observed`` and the Recorder see what it saw
     assert record["status"] == "ok", record["error"]
     assert record["regime"] == (cell_regime or regime) and record["key"] == cell.key
     return observed, {w for w in Recorder.seen if isinstance(w, int)}

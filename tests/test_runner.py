@@ -47,7 +47,7 @@ def test_the_plugin_only_ever_sees_training_contexts():
         return ConstantPolicy(0.0)
 
     add_algorithm("peek", train, trains=False)
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "peek", "smoke", 0))
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "peek", "smoke", 0), isolated=False)  # ``seen``
     assert record["status"] == "ok"
     assert not any("eval" in name for name in seen["attrs"])
 

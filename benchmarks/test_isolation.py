@@ -1,0 +1,67 @@
+"""The cost of evaluating through the plugin's process (`make bench TASK=isolation`): the same evaluation,
+with the policy in this process (``bare``) or answering over the pipe from its own (``suite``, what every
+cell does). Target: ratio <= 1.1. Both variants run on one core, as a cell of the local pool does (its
+evaluator and plugin process take turns on the core it is pinned to).
+
+Three policies: cart-pole's LQR (a matrix product: the pipe's worst case, all overhead), an SB3 MLP on
+cart-pole (a neural policy: the common case), and random moves on drone-mapping's 100 held-out maps.
+"""
+
+import os
+
+import pytest
+
+from benchsuite import plugins
+from benchsuite.contexts import context_sets
+from benchsuite.evaluation import Evaluator
+from benchsuite.isolation import PluginProcess, RemotePolicy, serve
+from benchsuite.policies import LinearPolicy, RandomPolicy, SB3Policy
+
+
+def _lqr(task):
+    from benchsuite_baselines.controllers import lqr_gain
+
+    model = task.capability("linear_model")()
+    return LinearPolicy(lqr_gain(model, [1, 0, 0.5, 0], 1e-4), model["u_low"], model["u_high"])
+
+
+def _mlp(task):
+    from stable_baselines3 import SAC
+
+    env = task.make_env(context_sets(task, task.protocol("noisy")).train[0], protocol=task.protocol("noisy"))
+    return SB3Policy(SAC("MlpPolicy", env, seed=0, device="cpu"))
+
+
+CASES = {  # name: (task, protocol, policy factory, episodes per context)
+    "cartpole-lqr": ("noisy-cartpole-v0", "noisy", _lqr, 10),
+    "cartpole-mlp": ("noisy-cartpole-v0", "noisy", _mlp, 10),
+    "drone-random": ("drone-mapping-v0", "held-out-maps", lambda task: RandomPolicy(task.make_env(interface=task.interfaces[0]).action_space, 0), 1),
+}
+
+
+@pytest.fixture
+def one_core():
+    allowed = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(allowed)})
+    yield
+    os.sched_setaffinity(0, allowed)
+
+
+@pytest.mark.parametrize("variant", ["bare", "suite"])
+@pytest.mark.parametrize("case", list(CASES))
+def test_evaluation(benchmark, one_core, case, variant):
+    task_id, protocol_name, make_policy, episodes = CASES[case]
+    task = plugins.get_task(task_id)
+    protocol = task.protocol(protocol_name)
+    evaluator = Evaluator(task, protocol, context_sets(task, protocol).eval, interface=task.interfaces[0],
+                          regime="proprioceptive", seed=0)
+    policy = make_policy(task)
+    process = PluginProcess(lambda channel: serve(channel, policy)) if variant == "suite" else None
+    try:
+        benchmark.group = f"isolation-{case}"
+        benchmark.pedantic(lambda: evaluator.run(RemotePolicy(process) if process else policy, episodes),
+                           rounds=10, warmup_rounds=1)
+    finally:
+        evaluator.close()
+        if process is not None:
+            process.close()
