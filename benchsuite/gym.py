@@ -3,8 +3,12 @@
     import benchsuite.gym, gymnasium
     env = gymnasium.make("benchsuite/noisy-cartpole-v0", protocol="noisy", interface="pd")
 
-``protocol`` applies that protocol's env options (e.g. observation noise); ``context`` picks a
-context (default: the nominal one). Episode length is the task's own.
+``protocol`` applies that protocol's env options (e.g. observation noise) and, with no ``context``,
+samples a context per episode from the protocol's TRAINING contexts (``split="train"``, the default;
+a non-stationary protocol's drift draws from the training range too). The held-out evaluation
+contexts come only with an explicit ``split="eval"``, for those who score a policy themselves.
+``context`` fixes one context instead (without a protocol: the nominal one). ``interface`` defaults
+to the task's first (its own: ``discrete`` for drone mapping). Episode length is the task's own.
 """
 
 from __future__ import annotations
@@ -12,15 +16,29 @@ from __future__ import annotations
 import gymnasium
 
 from . import plugins
+from .errors import BenchsuiteError
 
 NAMESPACE = "benchsuite"
+SPLITS = ("train", "eval")
 
 
 def _maker(task_id: str):
-    def make(protocol: str | None = None, context: dict | None = None, interface: str = "direct", **kwargs):
+    def make(protocol: str | None = None, context: dict | None = None, interface: str | None = None,
+             split: str = "train", seed: int = 0, **kwargs):
+        from .contexts import context_sets
+        from .training import ContextSampler
+
+        if split not in SPLITS:
+            raise BenchsuiteError(f"split must be one of {list(SPLITS)}, not {split!r}")
         task = plugins.get_task(task_id)
         chosen = task.protocol(protocol) if protocol else None
-        return task.make_env(context, protocol=chosen, interface=interface, **kwargs)
+        interface = interface or task.interfaces[0]
+        if chosen is None or context is not None:
+            return task.make_env(context, protocol=chosen, interface=interface, split=split, **kwargs)
+        sets = context_sets(task, chosen)
+        contexts = sets.train if split == "train" else sets.eval
+        env = task.make_env(contexts[0], protocol=chosen, interface=interface, split=split, **kwargs)
+        return ContextSampler(env, contexts, seed=seed)
 
     return make
 

@@ -218,10 +218,11 @@ class TaskSpec:
         return load_object(self.capabilities[name])
 
     def make_env(self, context: Mapping[str, float] | None = None, *, protocol: Protocol | None = None,
-                 interface: str = "direct", regime: str = "proprioceptive", split: Literal["train", "eval"] = "eval",
+                 interface: str = "direct", regime: str = "proprioceptive", split: Literal["train", "eval"] = "train",
                  **kwargs):
         """One environment in ``context`` with the protocol's options, observation regime and, for a
-        non-stationary protocol, the context re-drawn from the ``split``'s distribution every K steps."""
+        non-stationary protocol, the context re-drawn from the ``split``'s distribution every K steps
+        (the training one unless the evaluator asks for ``split="eval"``)."""
         from . import envs
 
         options = {**(protocol.env_kwargs if protocol else {}), **self.observations.get(regime, {}), **kwargs}

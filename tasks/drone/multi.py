@@ -127,6 +127,10 @@ class TeamEnv(gym.Env):
         self.action_space = (gym.spaces.MultiDiscrete([single.n] * k) if self.parallel.interface.kind == "discrete"
                              else gym.spaces.Box(-1.0, 1.0, (k, 2), dtype=np.float32))
 
+    @property
+    def context(self) -> dict:
+        return self.parallel.context
+
     def set_context(self, context: dict) -> None:
         self.parallel.set_context(context)
 
