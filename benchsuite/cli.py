@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import math
 import shutil
@@ -481,7 +482,11 @@ def main(argv: list[str] | None = None) -> int:
     except BenchsuiteError as exc:
         err.print(f"[red]error:[/] {escape(str(exc))}", soft_wrap=True)  # one line, however long
         return 2
-    except OSError as exc:  # a folder we were told to write into that cannot be written
+    except OSError as exc:  # a folder we were told to write into that cannot be written, a full disk
+        if exc.errno == errno.ENOSPC:
+            err.print("[red]error:[/] no space left on device; the file being written keeps its previous content: "
+                      "free some space and run the command again", soft_wrap=True)
+            return 2
         if exc.filename is None:
             raise
         err.print(f"[red]error:[/] cannot write {escape(str(exc.filename))}: {escape(exc.strerror or str(exc))}; "

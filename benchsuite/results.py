@@ -193,8 +193,11 @@ def write_jsonl(path: Path, records: Iterable[dict]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     text = "".join(dumps(r) + "\n" for r in sorted(records, key=lambda r: r["key"]))
     tmp = path.with_suffix(".tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
+    try:
+        tmp.write_text(text)
+        tmp.replace(path)
+    finally:  # a full disk: the old file stays, and no half-written temp file beside it
+        tmp.unlink(missing_ok=True)
 
 
 def schema() -> dict:

@@ -16,6 +16,8 @@ its published numbers from the registry, never a task by name. Same records in, 
 from __future__ import annotations
 
 import json
+import os
+import shutil
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -47,10 +49,50 @@ def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> d
     return files
 
 
+STAGING, JOURNAL = ".leaderboard-staging", ".leaderboard-swap.json"
+
+
 def write(files: dict[str, str], out: Path) -> None:
-    for name, text in files.items():
-        (out / name).parent.mkdir(parents=True, exist_ok=True)
-        (out / name).write_text(text)
+    """All of ``files`` under ``out``, or none: each is written in full to a staging folder first; then a
+    journal names them, and they are moved into place. A kill or a full disk while staging leaves the old
+    output as it was; a kill while moving is finished by the next `write` (or `recover`), so the output
+    is the old one or the new one, never a mix of truncated files."""
+    out = Path(out)
+    recover(out)
+    staging = out / STAGING
+    shutil.rmtree(staging, ignore_errors=True)
+    try:
+        for name, text in files.items():
+            (staging / name).parent.mkdir(parents=True, exist_ok=True)
+            (staging / name).write_text(text)
+        _durable(out / JOURNAL, json.dumps(sorted(files)))
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    recover(out)
+
+
+def recover(out: Path) -> None:
+    """Finish a swap that a kill interrupted (the journal says what moves); drop an unfinished staging."""
+    journal, staging = out / JOURNAL, out / STAGING
+    if journal.exists():
+        for name in json.loads(journal.read_text()):
+            if (staging / name).exists():
+                (out / name).parent.mkdir(parents=True, exist_ok=True)
+                os.replace(staging / name, out / name)
+        journal.unlink()
+    shutil.rmtree(staging, ignore_errors=True)
+    journal.with_name(journal.name + ".tmp").unlink(missing_ok=True)  # killed before the journal was whole
+
+
+def _durable(path: Path, text: str) -> None:
+    """``path`` holds ``text`` whole, on disk, or does not exist."""
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
 
 
 def diff_summary(files: dict[str, str], out: Path, names: Sequence[str], lines: int = 12) -> list[str]:
