@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from rich.console import Console
-from rich.markup import escape
+from .reporting import escape
 from rich.table import Table
 
 from . import plugins
@@ -104,7 +104,7 @@ def cmd_evaluate(args) -> int:
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
-        err.print(f"{len(plan.recorded)} cell(s) already recorded in {store.location}: skipped")
+        err.print(f"{len(plan.recorded)} cell(s) already recorded in {escape(str(store.location))}: skipped")
     if not plan.cells and not plan.recorded:
         raise BenchsuiteError("nothing to run: no compatible algorithm x task pair (see the reasons above)")
     if not plan.cells:
@@ -116,7 +116,7 @@ def cmd_evaluate(args) -> int:
         return 0
     on = " on Ray" if args.executor == "ray" else ""
     err.print(f"running {len(plan.cells)} cell(s) with {workers or 'as many'} worker(s){on}; "
-              f"results -> {store.location}")
+              f"results -> {escape(str(store.location))}")
     reporter = RichReporter(len(plan.cells), err)
     options = dict(workers=workers, timeout=args.timeout, memory_mb=args.memory_limit, reporter=reporter,
                    media_dir=store.media_dir if args.render else None,
@@ -135,7 +135,7 @@ def cmd_evaluate(args) -> int:
     finally:
         reporter.close()
     err.print(f"{summary.ok} ok, {len(summary.failed)} failed" +
-              (f": {', '.join(summary.failed)} (see `benchsuite runs show KEY`)" if summary.failed else ""))
+              (f": {escape(', '.join(summary.failed))} (see `benchsuite runs show KEY`)" if summary.failed else ""))
     return 0 if summary.all_ok else 1
 
 
@@ -232,7 +232,7 @@ def cmd_export(args) -> int:
         merged = {identity(r): r for r in (read_jsonl(path) if path.exists() else [])}
         merged.update((identity(r), r) for r in new)
         write_jsonl(path, merged.values())
-        err.print(f"{len(new)} run(s) of {task} -> {path} ({len(merged)} in the file)")
+        err.print(f"{len(new)} run(s) of {escape(task)} -> {escape(str(path))} ({len(merged)} in the file)")
     if not records:
         err.print("no successful runs in the store to export")
     return 0
@@ -257,7 +257,7 @@ def cmd_import(args) -> int:
     for path, records in batches:
         written = sum(store.put(r) for r in records)
         skipped = f" ({len(records) - written} already recorded ok: kept)" if written < len(records) else ""
-        err.print(f"{written} run(s) from {path} -> {store.location}{skipped}")
+        err.print(f"{written} run(s) from {escape(str(path))} -> {escape(str(store.location))}{skipped}")
     return 0
 
 
@@ -266,8 +266,8 @@ def cmd_store(args) -> int:
 
     store = Store(args.store, check_schema=False)
     old, new = store.upgrade()
-    err.print(f"{store.location}: schema revision {old or 'none'} -> {new}" if old != new
-              else f"{store.location} is already at schema revision {new}")
+    err.print(f"{escape(str(store.location))}: schema revision {old or 'none'} -> {new}" if old != new
+              else f"{escape(str(store.location))} is already at schema revision {new}")
     return 0
 
 
@@ -290,13 +290,13 @@ def cmd_leaderboard(args) -> int:
         if differing:
             for line in leaderboard.diff_summary(files, out_dir, differing):
                 err.print(escape(line), soft_wrap=True, highlight=False)
-            err.print(f"stale leaderboard: {', '.join(differing)} in {out_dir} differ from what the "
+            err.print(f"stale leaderboard: {escape(', '.join(differing))} in {escape(str(out_dir))} differ from what the "
                       f"{len(records)} recorded runs produce; run `benchsuite leaderboard` and commit")
             return 1
-        err.print(f"leaderboard in {out_dir} is up to date ({len(records)} runs)")
+        err.print(f"leaderboard in {escape(str(out_dir))} is up to date ({len(records)} runs)")
         return 0
     leaderboard.write(files, out_dir)
-    err.print(f"leaderboard from {len(records)} run(s) -> {', '.join(str(out_dir / name) for name in files)}")
+    err.print(f"leaderboard from {len(records)} run(s) -> {escape(', '.join(str(out_dir / name) for name in files))}")
     return 0
 
 
@@ -339,7 +339,7 @@ def cmd_compare(args) -> int:
     for name, values in scores.items():
         mean, iqm = stats.interval([values], stats.mean), stats.interval([values], stats.iqm)
         table.add_row(escape(name), str(len(values)), _fmt_interval(mean), _fmt_interval(iqm))
-    out.print(f"{task.id} · {protocol} · budget {budget}")
+    out.print(f"{escape(task.id)} · {escape(protocol)} · budget {escape(str(budget))}")
     out.print(table)
     better = stats.probability_of_improvement([[sign * x for x in a]], [[sign * x for x in b]])
     out.print(f"difference of means {escape(args.a)} − {escape(args.b)}: {_fmt_interval(stats.difference(a, b))}")
@@ -356,7 +356,7 @@ def cmd_new_plugin(args) -> int:
     from .scaffold import new_plugin
 
     path = new_plugin(args.name, Path(args.dir))
-    err.print(f"created {path}: `pip install -e {path}` then `pytest {path}`")
+    err.print(escape(f"created {path}: `pip install -e {path}` then `pytest {path}`"))
     return 0
 
 

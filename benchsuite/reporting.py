@@ -4,11 +4,25 @@ line each time it passes another tenth of its training steps."""
 
 from __future__ import annotations
 
+import re
 import time
 
 from rich.console import Console
-from rich.markup import escape
+from rich.markup import escape as _markup_escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+
+CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")  # C0 but tab and newline, DEL, C1: ESC[2J, OSC titles, ...
+
+
+def printable(text: str) -> str:
+    """``text`` with its terminal control characters shown as ``\\xNN`` instead of acted on."""
+    return CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}", str(text))
+
+
+def escape(text: str) -> str:
+    """Text from a plugin, a record or the user, for a rich console: no markup, no control characters."""
+    return _markup_escape(printable(text))
 
 
 LOG_PARTS = 10  # without a terminal, a progress line each time a cell passes another 1/LOG_PARTS of its steps

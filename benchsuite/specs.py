@@ -17,6 +17,15 @@ from .errors import BenchsuiteError, UnknownIdError
 ID_PATTERN = re.compile(r"^[a-z0-9][a-z0-9-]*-v(\d+)$")
 Distribution = Literal["train", "test", "default"]
 REGIMES = ("proprioceptive", "privileged", "privileged-training")
+NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$")  # every name that ends up in a record, a path or a page
+
+
+def check_names(owner: str, kind: str, names) -> None:
+    """Names must be plain: letters, digits, '_', '.', '-', no leading dot or dash, at most 100 characters."""
+    for name in names:
+        if not (isinstance(name, str) and NAME.match(name)):
+            raise BenchsuiteError(f"{owner}: {kind} name {name!r} is not a plain name (letters, digits, '_', '.', '-'; "
+                                  "no leading dot or dash; at most 100 characters): rename it")
 
 
 def load_object(target: str | Callable) -> Any:
@@ -180,6 +189,10 @@ class TaskSpec:
     def __post_init__(self):
         if not ID_PATTERN.match(self.id):
             raise BenchsuiteError(f"task id {self.id!r} must look like 'name-v0' (lower case, a version)")
+        for kind, names in (("protocol", [p.name for p in self.protocols]), ("budget", [b.name for b in self.budgets]),
+                            ("interface", self.interfaces), ("regime", [*self.regimes, *self.observations]),
+                            ("metric", self.metrics)):
+            check_names(f"task {self.id!r}", kind, names)
         for kind, items in (("protocol", self.protocols), ("budget", self.budgets)):
             names = [i.name for i in items]
             if len(set(names)) != len(names):
@@ -320,3 +333,6 @@ class MetricSpec:
     fn: Callable[[Sequence[Any]], float]
     higher_is_better: bool = True
     summary: str = ""
+
+    def __post_init__(self):
+        check_names("a metric plugin", "metric", [self.id])

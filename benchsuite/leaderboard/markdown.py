@@ -78,10 +78,10 @@ def _gap_table(task, rows: Sequence[Row]) -> list[str]:
                  for (protocol, algorithm, budget, regime, interface), r in sorted(by.items())
                  if protocol == inside and (r_out := by.get((outside, algorithm, budget, regime, interface)))]
         if lines:
-            out += [f"### generalization gap: `{inside}` − `{outside}`", "",
+            out += [f"### generalization gap: `{cell(inside)}` − `{cell(outside)}`", "",
                     "The in-distribution score minus the out-of-distribution one, same training contexts (means over "
                     "seeds), with a bootstrap 95% interval (each protocol's seeds resampled on their own).",
-                    "", f"| algorithm | budget | regime | `{inside}` | `{outside}` | gap [95% CI] |",
+                    "", f"| algorithm | budget | regime | `{cell(inside)}` | `{cell(outside)}` | gap [95% CI] |",
                     "|---|---|---|---:|---:|---:|",
                     *lines, ""]
     return out

@@ -34,7 +34,8 @@ def _figure(rows: int, cols: int, width: float, height: float, title: str | None
     import matplotlib
     from matplotlib.figure import Figure
 
-    matplotlib.rcParams.update({"svg.hashsalt": "benchsuite", "svg.fonttype": "none"})
+    matplotlib.rcParams.update({"svg.hashsalt": "benchsuite", "svg.fonttype": "none",
+                                "text.parse_math": False})  # names from records are text, never mathtext
     figure = Figure(figsize=(width * cols, height * rows), layout="constrained")
     if title:
         figure.suptitle(title)

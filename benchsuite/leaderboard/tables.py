@@ -13,12 +13,14 @@ from pydantic import TypeAdapter
 
 from .rows import Row, number
 
-FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+FORMULA_START = ("=", "+", "-", "@", "\uff1d", "\uff0b", "\uff0d", "\uff20")  # and their full-width forms
 
 
 def csv_text(text: str) -> str:
-    """A text cell a spreadsheet will not run: a leading =, +, -, @, tab or CR gets a quote (OWASP's advice)."""
-    return "'" + text if str(text).startswith(FORMULA_START) else str(text)
+    """A text cell a spreadsheet will not run (OWASP's advice): one that starts with =, +, -, @ (or a full-width
+    one), after any leading whitespace, or with a tab, CR or newline, gets a leading quote."""
+    text = str(text)
+    return "'" + text if text.lstrip().startswith(FORMULA_START) or text[:1] in ("\t", "\r", "\n") else text
 
 
 def render_csv(rows: Sequence[Row]) -> str:

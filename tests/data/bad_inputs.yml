@@ -124,7 +124,7 @@
 - args: [evaluate, --plugin, signature-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   env: {PYTHONPATH: "{bad_plugins}"}
   warning: "hook with a wrong signature: Argument(s) {'colour'} are declared in the hookimpl"
-  error: "disabled plugin(s), see the warnings above: bad_budget, bad_duplicate, bad_import, bad_signature"
+  error: "disabled plugin(s), see the warnings above: bad_budget, bad_duplicate, bad_import, bad_names, bad_signature"
   why: a plugin hook with a wrong signature
 - args: [evaluate, --plugin, crash-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   env: {PYTHONPATH: "{bad_plugins}"}
@@ -224,3 +224,14 @@
   env: {BENCHSUITE_START_METHOD: bogus}
   error: "unknown start method ($BENCHSUITE_START_METHOD) 'bogus'"
   why: an unknown process start method
+- args: [evaluate, --plugin, lqr, --task, escape-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "protocol name '../../escape' is not a plain name"
+  error: "unknown task 'escape-v0'"
+  why: a task plugin whose protocol name is a path (checked at registration; the plugin is disabled)
+- args: [evaluate, --plugin, "lqr\x1b[2J", --task, noisy-cartpole-v0, --store, "{store}"]
+  error: "unknown algorithm 'lqr\\x1b[2J'"
+  why: a terminal escape sequence in an id (shown, not acted on)
+- args: [leaderboard, --results, "{tmp}/[/x]", --out, "{tmp}/[/y]"]
+  error: "[/x] does not exist; pass --results DIR"
+  why: rich markup in a path (printed as text, never parsed)
