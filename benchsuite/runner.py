@@ -509,12 +509,11 @@ def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, 
 
 # -- many cells, one process each ------------------------------------------------------------
 def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None,
-            checkpoints: CheckpointSettings | None = None, cpu: int | None = None) -> None:
+            checkpoints: CheckpointSettings | None = None) -> None:
     os.setsid()  # a process group of the cell's own: whatever the plugin starts is killed with the cell (_kill)
     _die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
-    if cpu is not None:  # the cell's core: the evaluator and the plugin's process take turns on it (a wake-up
-        os.sched_setaffinity(0, {cpu})  # across cores costs this machine ~65 us, on one core ~10)
+    _stay_on_this_core()
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ[var] = "1"  # one core per cell; --workers sets the parallelism
     if "torch" in sys.modules:  # imported before the fork (the plan checks SB3's keyword arguments): too late for
@@ -570,6 +569,19 @@ def _scratch_folder(cell: Cell):
         shutil.rmtree(scratch, ignore_errors=True)
 
 
+def _stay_on_this_core() -> None:
+    """Linux: keep the cell on the core the kernel placed its new process on (the idlest, at fork). Its
+    evaluator and plugin process take turns there: a wake-up across cores costs this VM ~65 us a message,
+    on one core ~10 (`benchmarks/test_isolation.py`). Each sweep's cells, and two sweeps side by side,
+    land where the kernel put them, not all on one fixed core."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        cpu = ctypes.CDLL(None).sched_getcpu()
+        if cpu >= 0 and cpu in os.sched_getaffinity(0):
+            os.sched_setaffinity(0, {cpu})
+
+
 def _die_with_parent() -> None:
     """Linux: the kernel kills this process when the sweep's process dies (kill -9 included)."""
     if sys.platform.startswith("linux"):
@@ -611,7 +623,6 @@ class _Running:
     output: object  # read end of the pipe the worker's stdout/stderr go to
     output_limit: int  # bytes the worker may write there before it is killed
     memory_mb: float | None  # the worker's address-space limit, if any
-    cpu: int | None  # the core the cell is pinned to, if any
     bar: int | None = None
     steps: int = 0
     written: int = 0  # bytes read from ``output`` so far
@@ -687,7 +698,6 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
         checkpoints = dataclasses.replace(checkpoints, root=Path(checkpoints.root).resolve())
     mp = multiprocessing.get_context(start_method())
     pending, running, summary = deque(cells), {}, Summary()
-    cores = _cores(workers)
     reporter = reporter or NullReporter()
 
     def finish(run: _Running, result: dict) -> None:
@@ -698,8 +708,6 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
         if result["status"] != "ok":
             result["error"] = run.with_output(_explained(run, result.get("error") or ""))
         running.pop(run.cell.key)
-        if run.cpu is not None:
-            cores.append(run.cpu)
         record(result)
         summary.add(result)
         reporter.finished(run, result)
@@ -707,8 +715,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     try:
         while pending or running:
             while pending and len(running) < workers:
-                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb, checkpoints,
-                             cores.popleft() if cores else None)
+                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb, checkpoints)
                 running[run.cell.key] = run
                 reporter.started(run)
             wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()]
@@ -724,27 +731,20 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     return summary
 
 
-def _cores(workers: int) -> deque:
-    """A core per worker, when there are enough: each cell runs on one (its evaluator and plugin process
-    take turns there). None when workers outnumber cores: the kernel places them."""
-    cores = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
-    return deque(cores if workers <= len(cores) else [])
-
-
 def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory_mb: float | None,
-           output_limit_mb: float, checkpoints: CheckpointSettings | None, cpu: int | None) -> _Running:
+           output_limit_mb: float, checkpoints: CheckpointSettings | None) -> _Running:
     budget = plugins.get_task(cell.task).budget(cell.budget)
     memory_mb = memory_mb if memory_mb is not None else budget.memory_mb
     parent_end, child_end = mp.Pipe(duplex=False)
     output, worker_output = mp.Pipe(duplex=False)  # raw bytes, not messages
     os.set_blocking(output.fileno(), False)
-    process = mp.Process(target=_worker, args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints, cpu),
+    process = mp.Process(target=_worker, args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints),
                          name=cell.key, daemon=True)
     process.start()
     child_end.close()
     worker_output.close()
     return _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                    time.monotonic(), timeout or budget.timeout, output, int(output_limit_mb * 2**20), memory_mb, cpu)
+                    time.monotonic(), timeout or budget.timeout, output, int(output_limit_mb * 2**20), memory_mb)
 
 
 def _poll(run: _Running, finish, reporter) -> None:
