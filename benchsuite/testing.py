@@ -10,8 +10,11 @@ from . import plugins, runner
 def run_smoke(algorithm: str, task: str = "noisy-cartpole-v0", protocols: Sequence[str] | None = None,
               interface: str | None = None, regime: str = "") -> list[dict]:
     """Train and evaluate ``algorithm`` on every protocol of ``task`` (through ``interface``, default
-    the algorithm's own, in the observation ``regime``, default its own) at the smoke budget, in this
-    process; assert each cell succeeded and was scored by the suite, and return the records."""
+    the algorithm's own, in the observation ``regime``, default its own) at the smoke budget, from this
+    process; assert each cell succeeded and was scored by the suite, and return the records. As in every
+    sweep, the plugin's code runs in a child process of its own: what it changes (a closure's dict, a
+    class attribute) stays there. A test that inspects such state calls
+    ``runner.run_cell(cell, isolated=False)`` instead."""
     spec = plugins.get_task(task)
     explicit = "" if interface in (None, plugins.get_algorithm(algorithm).default_interface(spec)) else interface
     records = []
