@@ -19,6 +19,7 @@ import math
 import os
 import signal
 import sys
+import time
 import traceback
 from collections.abc import Callable, Sequence
 from functools import lru_cache
@@ -53,15 +54,15 @@ def pack(header: dict, array: np.ndarray | None = None) -> bytes:
             raise WireError(f"arrays of dtype {array.dtype} cannot be sent (numbers only)")
         header = {**header, "dtype": array.dtype.str, "shape": list(array.shape)}
     try:  # the hot path (act, reset: small headers of strings and numbers): encoded once
-        head = _encoded(tuple((k, tuple(v) if isinstance(v, list) else v) for k, v in header.items()))
+        head = _encoded(tuple((k, type(v), tuple(v) if isinstance(v, list) else v) for k, v in header.items()))
     except TypeError:  # unhashable values (the curve so far, contexts)
         head = json.dumps(header, allow_nan=False).encode()
     return len(head).to_bytes(4, "little") + head + (array.tobytes() if array is not None else b"")
 
 
 @lru_cache(maxsize=1024)
-def _encoded(items: tuple) -> bytes:
-    return json.dumps({k: list(v) if isinstance(v, tuple) else v for k, v in items}, allow_nan=False).encode()
+def _encoded(items: tuple) -> bytes:  # keyed with each value's type: 1, 1.0 and True hash alike
+    return json.dumps({k: list(v) if kind is list else v for k, kind, v in items}, allow_nan=False).encode()
 
 
 def unpack(data: bytes) -> tuple[dict, np.ndarray | None]:
@@ -168,11 +169,19 @@ class PluginProcess:
             raise PluginFailed(_text(reply.get("error")))
         return reply, data
 
-    def exit_status(self) -> str:
+    def exit_status(self, grace: float = 5.0) -> str:
+        """How the child ended; one that closed its end of the pipe but lives on is killed after ``grace`` s."""
         if self._status is None:
-            _, status = os.waitpid(self.pid, 0)
-            code = os.waitstatus_to_exitcode(status)
-            self._status = f"killed by signal {-code}" if code < 0 else f"exit code {code}"
+            deadline = time.monotonic() + grace
+            while (ended := os.waitpid(self.pid, os.WNOHANG))[0] == 0 and time.monotonic() < deadline:
+                time.sleep(0.01)
+            if ended[0] == 0:
+                os.kill(self.pid, signal.SIGKILL)
+                os.waitpid(self.pid, 0)
+                self._status = "it closed its pipe and was killed"
+            else:
+                code = os.waitstatus_to_exitcode(ended[1])
+                self._status = f"killed by signal {-code}" if code < 0 else f"exit code {code}"
         return self._status
 
     def close(self) -> None:
@@ -182,7 +191,7 @@ class PluginProcess:
                 os.kill(self.pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
-            self.exit_status()
+            self.exit_status(grace=60.0)
         self.channel.close()
 
 

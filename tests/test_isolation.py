@@ -50,3 +50,23 @@ def test_anything_that_is_not_plain_data_is_refused(data, reason):
 def test_object_arrays_are_never_sent():
     with pytest.raises(WireError, match="numbers only"):
         pack({"kind": "actions"}, np.array([object()]))
+
+
+def test_headers_that_hash_alike_are_encoded_apart():
+    assert unpack(pack({"n": 1}))[0] == {"n": 1} and unpack(pack({"n": True}))[0] == {"n": True}
+    assert unpack(pack({"n": 1.0}))[0] == {"n": 1.0}
+
+
+def test_a_plugin_process_that_closes_its_pipe_and_lives_on_is_killed():
+    import time
+
+    from benchsuite.isolation import PluginFailed, PluginProcess, RemotePolicy
+
+    def main(channel):
+        channel.close()
+        time.sleep(600)
+
+    process = PluginProcess(main)
+    with pytest.raises(PluginFailed, match="closed its pipe and was killed"):
+        RemotePolicy(process).reset(1)
+    process.close()
