@@ -11,11 +11,11 @@ import sys
 from pathlib import Path
 
 from rich.console import Console
-from .reporting import escape
 from rich.table import Table
 
 from . import plugins
 from .errors import BenchsuiteError, UnknownIdError
+from .reporting import escape
 
 def _console(stderr: bool = False) -> Console:
     console = Console(stderr=stderr, highlight=False)

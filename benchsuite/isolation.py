@@ -43,7 +43,7 @@ class PluginFailed(Exception):
     """The plugin's code raised, in its own process; ``text`` is its traceback (the record's error)."""
 
     def __init__(self, text: str):
-        super().__init__(_last_line(text))
+        super().__init__(last_line(text))
         self.text = text
 
 
@@ -139,7 +139,7 @@ class PluginProcess:
                 ours.close()
                 for conn in inherited:
                     conn.close()
-                _die_with(signal.SIGKILL)
+                die_with_parent()
                 main(Channel(theirs))
                 code = 0
             except BaseException:
@@ -267,17 +267,17 @@ def _step(mirrors: list[list], actions: np.ndarray) -> None:
             mirror[1] = not (terminated or truncated)
 
 
-def _die_with(sig: int) -> None:
-    """Linux: the kernel sends ``sig`` to this process when its parent dies."""
+def die_with_parent() -> None:
+    """Linux: the kernel kills this process when its parent dies (kill -9 included)."""
     if sys.platform.startswith("linux"):
         import ctypes
 
-        ctypes.CDLL(None, use_errno=True).prctl(1, sig)  # PR_SET_PDEATHSIG
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
 
 
 def _text(value) -> str:
     return value if isinstance(value, str) else "the plugin's process reported an error without a text"
 
 
-def _last_line(text: str) -> str:
+def last_line(text: str) -> str:
     return (text.strip().splitlines() or [""])[-1]

@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
 
 from .errors import RecordError
+from .specs import NAME_PATTERN
 
 SCHEMA_VERSION = 1
 FINGERPRINT = re.compile(r"^[0-9a-f]{8}$")  # `fingerprint`'s digits
@@ -23,7 +24,7 @@ FINGERPRINT = re.compile(r"^[0-9a-f]{8}$")  # `fingerprint`'s digits
 MediaName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9@+_-][A-Za-z0-9@+._-]*$", max_length=255)]
 # The names of tasks, protocols, budgets, algorithms, interfaces, regimes and metrics: output paths are made of
 # them (results/<task>.jsonl, plots/<task>-<budget>-...), so no separator, no leading dot, nothing to escape.
-Name = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=100)]
+Name = Annotated[str, StringConstraints(pattern=NAME_PATTERN, max_length=100)]  # the rule registration checks too
 
 
 class _Strict(BaseModel):

@@ -45,7 +45,8 @@ from .errors import BenchsuiteError, UnknownIdError
 from .envs import evaluation_regime
 from .evaluation import Evaluator
 from .hyperparams import hyperparameters, plain
-from .isolation import MESSAGE_LIMIT, PLUGIN_DIED, Channel, PluginFailed, PluginProcess, RemotePolicy, serve
+from .isolation import (MESSAGE_LIMIT, PLUGIN_DIED, Channel, PluginFailed, PluginProcess, RemotePolicy,
+                        die_with_parent, last_line, serve)
 from .policies import Policy
 from .results import fingerprint
 from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec, load_object
@@ -350,7 +351,20 @@ def _train(cell: Cell, resolved: _Resolved, saves: Checkpoints | None, resumed: 
     return policy
 
 
-class _InProcess:
+class _Trainer:
+    """Where a cell's plugin trains: `start` (the checkpoint it resumes, summarized), `train` (the policy to
+    evaluate), `finished` (the cell is recorded: its checkpoints go), `close`."""
+    saves: Checkpoints | None = None
+
+    def finished(self) -> None:
+        if self.saves is not None:
+            self.saves.clear()  # done: a rerun of this cell starts afresh
+
+    def close(self) -> None:
+        pass
+
+
+class _InProcess(_Trainer):
     """The plugin trains in the evaluator's process (`run_cell(isolated=False)`)."""
 
     def __init__(self, cell: Cell, resolved: _Resolved, checkpoints: CheckpointSettings | None, send):
@@ -361,31 +375,23 @@ class _InProcess:
         return _summary(self.resumed)
 
     def train(self, state: dict, curve_point: Callable[[int, Policy], dict]) -> Policy:
-        def on_checkpoint(steps: int, policy: Policy) -> None:
-            state = curve_point(steps, policy)
-            if self.saves is not None:
-                self.saves.suite.update(state)
+        self._keep(state)
+        return _train(self.cell, self.resolved, self.saves, self.resumed, lambda steps: self.send(("progress", steps)),
+                      lambda steps, policy: self._keep(curve_point(steps, policy)))
 
+    def _keep(self, state: dict) -> None:
+        """The curve so far, saved with each checkpoint."""
         if self.saves is not None:
             self.saves.suite.update(state)
-        return _train(self.cell, self.resolved, self.saves, self.resumed,
-                      lambda steps: self.send(("progress", steps)), on_checkpoint)
-
-    def finished(self) -> None:
-        if self.saves is not None:
-            self.saves.clear()  # done: a rerun of this cell starts afresh
-
-    def close(self) -> None:
-        pass
 
 
-class _Isolated:
+class _Isolated(_Trainer):
     """The plugin trains and acts in a process of its own (`isolation`); this side relays its progress
     and warnings, evaluates its curve points, and reads nothing from it but plain data."""
 
     def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send, inherited: Sequence):
         self.send = send
-        self.saves = checkpoints.for_cell(cell.key) if checkpoints is not None else None  # cleared when done
+        self.saves = checkpoints.for_cell(cell.key) if checkpoints is not None else None
         self.process = PluginProcess(lambda channel: _plugin_main(channel, cell, checkpoints), inherited)
         self.policy = RemotePolicy(self.process)
 
@@ -424,10 +430,6 @@ class _Isolated:
     @staticmethod
     def _unknown(header: dict) -> PluginFailed:
         return PluginFailed(f"the plugin's process sent a message the suite does not know ({str(header)[:200]})")
-
-    def finished(self) -> None:
-        if self.saves is not None:
-            self.saves.clear()  # done: a rerun of this cell starts afresh
 
     def close(self) -> None:
         self.process.close()
@@ -511,7 +513,7 @@ def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, 
 def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None,
             checkpoints: CheckpointSettings | None = None) -> None:
     os.setsid()  # a process group of the cell's own: whatever the plugin starts is killed with the cell (_kill)
-    _die_with_parent()
+    die_with_parent()  # the sweep's process
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
     _stay_on_this_core()
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
@@ -531,7 +533,7 @@ def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: 
             result = run_cell(cell, send, media_dir, checkpoints, inherited=(conn,))
     except MemoryError:  # out of memory again while recording the first failure
         result = _failure(cell, "failed", "MemoryError", started_at, time.monotonic() - t0)
-    if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(_last_line(result["error"])):
+    if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(last_line(result["error"])):
         result["error"] += "\n" + _memory_reason(memory_mb)
     send(("done", result))
     conn.close()
@@ -582,14 +584,6 @@ def _stay_on_this_core() -> None:
             os.sched_setaffinity(0, {cpu})
 
 
-def _die_with_parent() -> None:
-    """Linux: the kernel kills this process when the sweep's process dies (kill -9 included)."""
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-
-
 def _limit_memory(memory_mb: float | None) -> None:
     """Cap this process's address space: an allocation beyond it fails (MemoryError) instead of
     starving the machine. Virtual, not resident, memory: torch and MuJoCo reserve more than they use."""
@@ -606,10 +600,6 @@ def _limit_memory(memory_mb: float | None) -> None:
 
 def _memory_reason(memory_mb: float) -> str:
     return f"cell exceeded its memory limit of {memory_mb:g} MB"
-
-
-def _last_line(text: str) -> str:
-    return (text.strip().splitlines() or [""])[-1]
 
 
 @dataclass
@@ -799,7 +789,7 @@ def _death_reason(run: _Running) -> str:
 def _explained(run: _Running, error: str) -> str:
     """A failure whose last line says the plugin's process died, with the cause its output shows (the
     worker, which saw it die, does not see that output: the sweep does)."""
-    last = _last_line(error)
+    last = last_line(error)
     if not last.startswith(PLUGIN_DIED):
         return error
     return error.rstrip()[:-len(last)] + _with_cause(run, last, "killed by signal 9" in last)

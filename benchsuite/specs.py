@@ -17,13 +17,14 @@ from .errors import BenchsuiteError, UnknownIdError
 ID_PATTERN = re.compile(r"^[a-z0-9][a-z0-9-]*-v(\d+)$")
 Distribution = Literal["train", "test", "default"]
 REGIMES = ("proprioceptive", "privileged", "privileged-training")
-NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$")  # every name that ends up in a record, a path or a page
+NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"  # every name that ends up in a record, a path or a page (<= 100)
+NAME = re.compile(NAME_PATTERN)
 
 
 def check_names(owner: str, kind: str, names) -> None:
     """Names must be plain: letters, digits, '_', '.', '-', no leading dot or dash, at most 100 characters."""
     for name in names:
-        if not (isinstance(name, str) and NAME.match(name)):
+        if not (isinstance(name, str) and len(name) <= 100 and NAME.fullmatch(name)):
             raise BenchsuiteError(f"{owner}: {kind} name {name!r} is not a plain name (letters, digits, '_', '.', '-'; "
                                   "no leading dot or dash; at most 100 characters): rename it")
 
@@ -187,7 +188,7 @@ class TaskSpec:
     default_budget: str = "default"
 
     def __post_init__(self):
-        if not ID_PATTERN.match(self.id):
+        if not ID_PATTERN.fullmatch(self.id):
             raise BenchsuiteError(f"task id {self.id!r} must look like 'name-v0' (lower case, a version)")
         for kind, names in (("protocol", [p.name for p in self.protocols]), ("budget", [b.name for b in self.budgets]),
                             ("interface", self.interfaces), ("regime", [*self.regimes, *self.observations]),
@@ -284,7 +285,7 @@ class AlgorithmSpec:
     gpus: float = 0.0
 
     def __post_init__(self):
-        if not re.match(r"^[a-z0-9][a-z0-9_-]*$", self.id):
+        if not re.fullmatch(r"[a-z0-9][a-z0-9_-]*", self.id):
             raise BenchsuiteError(f"algorithm id {self.id!r}: use lower-case letters, digits, '-' or '_'")
         object.__setattr__(self, "actions", frozenset(self.actions))
         object.__setattr__(self, "requires", frozenset(self.requires))

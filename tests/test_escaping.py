@@ -33,7 +33,7 @@ def test_mathtext_in_a_name_is_drawn_as_text():
     assert r"$\macro$ protocol" in _svg(figure)
 
 
-@pytest.mark.parametrize("name", ["../x", ".hidden", "-flag", "a/b", "a b", "<script>", "x" * 101, ""])
+@pytest.mark.parametrize("name", ["../x", ".hidden", "-flag", "a/b", "a b", "<script>", "x" * 101, "", "name\n"])
 def test_names_that_are_not_plain_are_refused_at_registration(name):
     with pytest.raises(Exception, match="is not a plain name"):
         check_names("task 'toy-v0'", "protocol", [name])
