@@ -33,6 +33,16 @@ def _csv(value: str) -> list[str]:
     return [v.strip() for v in value.split(",") if v.strip()]
 
 
+def _names(flag: str, value: str | None) -> list[str] | None:
+    """A comma-separated option's names (None: the option was not given); given, it must name one."""
+    if value is None:
+        return None
+    names = _csv(value)
+    if not names:
+        raise BenchsuiteError(f"{flag} {value!r} names nothing: pass one or more names, comma-separated")
+    return names
+
+
 def _table(*columns: str) -> Table:
     return Table(*columns, box=None, header_style="bold", pad_edge=False)
 
@@ -94,13 +104,16 @@ def cmd_evaluate(args) -> int:
         raise BenchsuiteError(f"--workers must be at least 1 and at most {MAX_WORKERS} (got {args.workers})")
     if args.executor == "local" and (args.address or args.retries is not None):
         raise BenchsuiteError("--address and --retries are for --executor ray; add it, or drop them")
+    if args.executor == "local":
+        runner.start_method()  # $BENCHSUITE_START_METHOD, checked before anything is planned (--dry-run too)
+    algorithms = _names("--plugin", args.plugin)
+    tasks = _names("--task", args.task) or plugins.suite().tasks.ids()
+    if args.budget is not None and not args.budget.strip():
+        raise BenchsuiteError("--budget '' names no budget: pass one, or leave --budget out for the task's default")
     store = Store(args.store)
-    tasks = _csv(args.task) if args.task else plugins.suite().tasks.ids()
-    algorithms = _csv(args.plugin)
-    plan = runner.plan(algorithms, tasks, protocols=_csv(args.protocol) if args.protocol else None,
-                       budget=args.budget, seeds=seeds, interfaces=_csv(args.interface) if args.interface else None,
-                       regimes=_csv(args.regime) if args.regime else None, table=args.table or "",
-                       done=store.done_keys())
+    plan = runner.plan(algorithms, tasks, protocols=_names("--protocol", args.protocol), budget=args.budget,
+                       seeds=seeds, interfaces=_names("--interface", args.interface),
+                       regimes=_names("--regime", args.regime), table=args.table or "", done=store.done_keys())
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
@@ -207,8 +220,16 @@ def cmd_runs(args) -> int:
         out.print_json(json.dumps(record))
         return 0
     table = _table("key", "status", "metrics", "wall s", "started")
-    runs = store.runs(**{f: getattr(args, f) for f in ("task", "algorithm", "status", "protocol", "budget", "regime",
-                                                        "interface")})
+    filters = {f: getattr(args, f) for f in ("task", "algorithm", "status", "protocol", "budget", "regime", "interface")}
+    runs = store.runs(**filters)
+    if not runs:  # no run matches: say so if a filter names what neither the store nor any plugin has
+        recorded = store.runs()
+        for field, value in filters.items():
+            if value is None or field == "status":  # a status is one of the option's choices
+                continue
+            known = {r[field] for r in recorded} | _registered(field)
+            if value not in known:
+                raise UnknownIdError(field, value, known)
     for r in runs:
         metrics = "  ".join(f"{k}={v:.2f}" for k, v in r["metrics"].items())
         table.add_row(escape(r["key"]), r["status"], escape(metrics), f"{r['provenance']['wall_time_s']:.1f}",
@@ -217,12 +238,29 @@ def cmd_runs(args) -> int:
     return 0
 
 
+def _registered(field: str) -> set[str]:
+    """The names the installed plugins give a record's ``field`` (task, algorithm, protocol, ...)."""
+    from .specs import REGIMES
+
+    suite = plugins.suite()
+    if field == "algorithm":
+        return set(suite.algorithms.ids())
+    of_task = {"task": lambda t: [t.id], "protocol": lambda t: [p.name for p in t.protocols],
+               "budget": lambda t: [b.name for b in t.budgets], "regime": lambda t: t.regimes,
+               "interface": lambda t: t.interfaces}[field]
+    return {name for t in suite.tasks for name in of_task(t)} | (set(REGIMES) if field == "regime" else set())
+
+
 def cmd_export(args) -> int:
     from .results import identity, read_jsonl, write_jsonl
     from .store import Store
 
     store = Store(args.store)
     records = store.runs(task=args.task, status="ok")
+    if args.task is not None and not records:
+        known = {r["task"] for r in store.runs()} | _registered("task")
+        if args.task not in known:
+            raise UnknownIdError("task", args.task, known)
     by_task: dict[str, list[dict]] = {}
     for r in records:
         by_task.setdefault(r["task"], []).append(r)
@@ -277,8 +315,8 @@ def cmd_leaderboard(args) -> int:
 
     extra = Store(args.store).runs(status="ok") if args.store else []
     records = leaderboard.load_records(Path(args.results), extra)
-    if args.task:
-        wanted = _csv(args.task)
+    if args.task is not None:
+        wanted = _names("--task", args.task)
         for task in wanted:
             plugins.get_task(task)  # an unknown id fails with did-you-mean
         records = [r for r in records if r["task"] in wanted]
@@ -307,6 +345,13 @@ def cmd_compare(args) -> int:
 
     task = plugins.get_task(args.task)
     protocol = task.protocol(args.protocol or task.main_protocol or task.protocols[0].name).name
+    if args.a == args.b:
+        raise BenchsuiteError(f"compare needs two different algorithms (got {args.a!r} twice)")
+    if args.budget:
+        task.budget(args.budget)  # an unknown name fails with did-you-mean
+    for kind, value, names in (("interface", args.interface, task.interfaces), ("regime", args.regime, task.regimes)):
+        if value and value not in names:
+            raise UnknownIdError(kind, value, names, task.id)
     extra = Store(args.store).runs(status="ok") if args.store else []
     records = [r for r in leaderboard.load_records(Path(args.results), extra)
                if r["task"] == task.id and r["protocol"] == protocol and (not args.budget or r["budget"] == args.budget)]
@@ -355,6 +400,10 @@ def _fmt_interval(interval) -> str:
 def cmd_new_plugin(args) -> int:
     from .scaffold import new_plugin
 
+    algorithms = plugins.suite().algorithms
+    if args.name in algorithms:  # installed, the new plugin would be disabled as a duplicate
+        raise BenchsuiteError(f"algorithm id {args.name!r} is taken by plugin {algorithms.plugin_of(args.name)!r}; "
+                              "choose another name")
     path = new_plugin(args.name, Path(args.dir))
     err.print(escape(f"created {path}: `pip install -e {path}` then `pytest {path}`"))
     return 0
@@ -478,7 +527,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command not in ("plugins", "new-plugin"):
             _warn_problems()
-        return args.func(args)
+        with plugins.sealed_while():  # no plugin's code runs in the process that writes the store
+            return args.func(args)
     except BenchsuiteError as exc:
         err.print(f"[red]error:[/] {escape(str(exc))}", soft_wrap=True)  # one line, however long
         return 2
@@ -489,8 +539,9 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         if exc.filename is None:
             raise
+        flag = "--dir" if args.command == "new-plugin" else "--out"
         err.print(f"[red]error:[/] cannot write {escape(str(exc.filename))}: {escape(exc.strerror or str(exc))}; "
-                  "choose a writable --out", soft_wrap=True)
+                  f"choose a writable {flag}", soft_wrap=True)
         return 2
 
 

@@ -30,7 +30,7 @@ def _maker(task_id: str):
 
         if split not in SPLITS:
             raise BenchsuiteError(f"split must be one of {list(SPLITS)}, not {split!r}")
-        task = plugins.get_task(task_id)
+        task = plugins.live("tasks", task_id)  # its env is made here
         chosen = task.protocol(protocol) if protocol else None
         interface = interface or task.interfaces[0]
         if chosen is None or context is not None:

@@ -6,8 +6,11 @@ A plugin is a module (or object) registered under the entry-point group ``benchs
     myalgo = "benchsuite_myalgo"
 
 and implements any of these hooks with ``@benchsuite.hookimpl``. Hooks are called once, when the
-suite first needs its registry; keep heavy imports (torch, mujoco) inside the functions you
-register, not at module top, so that ``benchsuite list`` stays instant.
+suite first needs its registry, in a process of their own (`benchsuite.registration`): what you
+register must be plain data (the spec classes, numbers, strings, tuples, mappings) besides callables,
+which the sweep sees only by name; prefer ``"module:attr"`` strings for code. Keep heavy imports
+(torch, mujoco) inside the functions you register, not at module top, so that ``benchsuite list``
+stays instant.
 """
 
 from __future__ import annotations

@@ -13,11 +13,12 @@ import copy
 import functools
 import inspect
 import json
+import math
 import os
 import subprocess
 import sys
 from collections.abc import Mapping
-from importlib import resources
+from importlib.util import find_spec
 from pathlib import Path
 from typing import Any
 
@@ -46,7 +47,7 @@ YAML_LIMITS = {"bytes": 2**20, "items": 100_000, "depth": 32}  # what a hyper-pa
 def _parsed(source: str) -> Any:
     package, _, name = source.partition(":")
     try:
-        text = resources.files(package).joinpath(name).read_text()
+        text = _package_file(package, name).read_text()
         if len(text) > YAML_LIMITS["bytes"]:
             raise BenchsuiteError(f"hyper-parameter file {source!r} is over {YAML_LIMITS['bytes']:,} bytes")
         return _bounded(yaml.safe_load(text) or {}, source)
@@ -54,6 +55,18 @@ def _parsed(source: str) -> Any:
         raise BenchsuiteError(f"hyper-parameter file {source!r} not found ({exc}); check the package:path") from exc
     except yaml.YAMLError as exc:
         raise BenchsuiteError(f"hyper-parameter file {source!r} is not valid YAML: {exc}".splitlines()[0]) from exc
+
+
+def _package_file(package: str, name: str) -> Path:
+    """The file ``name`` in ``package``, found without importing it (a plugin's package: its code must not
+    run in the sweep's process)."""
+    top, *inner = package.split(".")
+    spec = find_spec(top)
+    for folder in (spec.submodule_search_locations or []) if spec is not None else []:
+        path = Path(folder, *inner, name)
+        if path.is_file():
+            return path
+    raise FileNotFoundError(f"no file {name!r} in package {package!r}")
 
 
 def _bounded(value: Any, source: str) -> Any:
@@ -141,8 +154,6 @@ def keyword_arguments(target: str) -> list[str]:
 
 def _installation(module: str) -> str:
     """Where ``module``'s top-level package is installed, and when: a reinstall or an upgrade changes it."""
-    from importlib.util import find_spec
-
     spec = find_spec(module.split(".")[0])
     if spec is None or not spec.origin:
         raise BenchsuiteError(f"cannot find the module {module!r}; install the package that provides it")
@@ -186,11 +197,28 @@ def check(algorithm: AlgorithmSpec, task_id: str, table: str = "") -> None:
     """Raise on a broken hyper-parameter file, an unknown table, a name the algorithm does not take (a
     typo), or, for an algorithm that names its SB3 class, a value the suite would fail to turn into an object."""
     given, names, where = hyperparameters(algorithm, task_id, table), accepted(algorithm), f"{algorithm.id} on {task_id}"
+    for key, value in given.items():
+        if not isinstance(key, str):
+            raise BenchsuiteError(f"hyper-parameter name {key!r} for {where} is not a string: quote it in the YAML")
+        if not _finite(value):
+            raise BenchsuiteError(f"hyper-parameter {key} for {where} holds a NaN or infinite number; hyper-parameters "
+                                  "must be finite (records hold finite numbers only)")
     for key in given if names is not None else ():
         if key not in names:
             raise UnknownIdError("hyper-parameter", key, names, where)
     if isinstance(algorithm.accepts, str):
         _check_named_values(given, where)
+
+
+def _finite(value: Any) -> bool:
+    """No NaN or infinity anywhere in ``value`` (which `_bounded` keeps shallow)."""
+    stack = [value]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, float) and not math.isfinite(node):
+            return False
+        stack.extend(node.values() if isinstance(node, Mapping) else node if isinstance(node, (list, tuple)) else ())
+    return True
 
 
 def _check_named_values(given: Mapping[str, Any], where: str) -> None:

@@ -1,4 +1,6 @@
-"""Plugin loading: entry points of group ``benchsuite``, lazily and once.
+"""Plugin loading: entry points of group ``benchsuite``, lazily and once, in a process of their own
+(`registration`): this process gets what they registered as plain data, and `live` imports a plugin where
+a cell runs its code.
 
 Every plugin, built-in or third-party, goes through `Suite.add_plugin`: pluggy registers its
 module, then each of its hook implementations is called with a ``register`` callback bound to the
@@ -12,6 +14,7 @@ entry-point or distribution names (empty: none). The core metrics always load.
 
 from __future__ import annotations
 
+import contextlib
 import difflib
 import os
 from dataclasses import dataclass, field
@@ -78,6 +81,33 @@ class Suite:
     def add_failed(self, name: str, distribution: str, version: str, error: str) -> None:
         self.plugins[name] = PluginInfo(name, distribution, version, error=error)
 
+    def add_described(self, entry: Any) -> None:
+        """A plugin as the registration process describes it (`registration.describe`); one whose
+        description does not hold together is disabled, with the reason."""
+        from . import registration
+
+        if not (isinstance(entry, dict) and all(isinstance(entry.get(k), str) for k in ("name", "distribution", "version"))
+                and isinstance(entry.get("items"), dict) and entry["name"] not in self.plugins):
+            raise BenchsuiteError(f"the process that loads the plugins described one in an unknown shape ({str(entry)[:100]})")
+        name = entry["name"]
+        info = self.plugins[name] = PluginInfo(name, entry["distribution"], entry["version"])
+        if entry.get("error") is not None:
+            info.error = str(entry["error"])
+            return
+        try:
+            for hook_name, (attr, kind) in HOOKS.items():
+                for encoded in entry["items"].get(attr, []):
+                    item = registration.decode(encoded, name)
+                    if not isinstance(item, kind):
+                        raise ValueError(f"{hook_name} registered a {type(item).__name__}; it takes a {kind.__name__}")
+                    getattr(self, attr).add(item, name)
+                    for stand_in in registration.deferred(item):
+                        stand_in.owner = (attr, item.id)
+                    info.registered.setdefault(getattr(self, attr).kind, []).append(item.id)
+        except Exception as exc:  # what a plugin registered decides nothing beyond itself
+            self.remove_plugin(name)
+            self.plugins[name] = PluginInfo(name, entry["distribution"], entry["version"], error=_describe(exc))
+
     def remove_plugin(self, name: str) -> None:
         for attr, _ in HOOKS.values():
             getattr(self, attr).remove_plugin(name)
@@ -120,7 +150,20 @@ def _pinned() -> set[str] | None:
 
 
 def load() -> Suite:
-    """Build a fresh suite from the core metrics and every (pinned) entry-point plugin."""
+    """A fresh suite: the core metrics, and every (pinned) entry-point plugin as the registration
+    process describes it. No plugin's code is imported here."""
+    from . import metrics, registration
+
+    suite = Suite()
+    suite.add_plugin(metrics, "benchsuite.metrics", "benchsuite", _version("benchsuite"))
+    for entry in registration.registered()["plugins"]:
+        suite.add_described(entry)
+    return suite
+
+
+def load_here() -> Suite:
+    """A fresh suite from the core metrics and every (pinned) entry-point plugin, imported in this process
+    (the registration process's work)."""
     from . import metrics
 
     suite = Suite()
@@ -141,7 +184,40 @@ def load() -> Suite:
             suite.add_failed(ep.name, dist, version, f"failed to import {ep.value!r}: {type(exc).__name__}: {exc}")
             continue
         suite.add_plugin(module, ep.name, dist, version)
+    for name in sorted((pinned or set()) - {ep.name for ep in entry_points(group=GROUP)}
+                       - {ep.dist.name for ep in entry_points(group=GROUP) if ep.dist}):
+        suite.add_failed(name, name, "", f"${PIN_VARIABLE} names it, but no installed plugin or distribution "
+                                         "has that name; `benchsuite plugins` lists them")
     return suite
+
+
+def _entry_point(name: str):
+    found = [ep for ep in entry_points(group=GROUP) if ep.name == name]
+    if not found:
+        raise BenchsuiteError(f"plugin {name!r} is no longer installed; reinstall it or rerun without it")
+    return found[0]
+
+
+def live(kind: str, item_id: str):
+    """The ``kind`` ("tasks", "algorithms", "metrics") spec ``item_id`` with its code: its plugin is imported
+    in this process if it registered callables (`registration.Deferred`) rather than "module:attr" names.
+    A cell's processes call this where they run a plugin's code, never the sweep's."""
+    from . import registration
+
+    registry = getattr(suite(), kind)
+    spec = registry.get(item_id)
+    if not registration.has_deferred(spec):
+        return spec
+    name = registry.plugin_of(item_id)
+    ep = _entry_point(name)
+    here = Suite()
+    info = here.add_plugin(ep.load(), name, ep.dist.name if ep.dist else name, ep.dist.version if ep.dist else "")
+    if info.error or item_id not in getattr(here, kind):
+        raise BenchsuiteError(f"plugin {name!r} registers {item_id!r} differently when imported in a cell's "
+                              f"process: {info.error or 'it is missing'}")
+    spec = getattr(here, kind).get(item_id)
+    registry.replace(item_id, spec)
+    return spec
 
 
 def _version(dist: str) -> str:
@@ -154,6 +230,24 @@ def _version(dist: str) -> str:
 
 
 _suite: Suite | None = None
+_sealed = False
+
+
+@contextlib.contextmanager
+def sealed_while(sealed: bool = True):
+    """While this runs, a plugin's callables (`registration.Deferred`) do not run in this process: a command
+    (`cli.main`) and the workers it forks. `live`, which a cell's processes call where they mean to run a
+    plugin's code, still imports it."""
+    global _sealed
+    before, _sealed = _sealed, sealed
+    try:
+        yield
+    finally:
+        _sealed = before
+
+
+def sealed() -> bool:
+    return _sealed
 
 
 def suite() -> Suite:

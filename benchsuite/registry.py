@@ -29,6 +29,10 @@ class Registry(Generic[T]):
             raise DuplicateIdError(f"{self.kind} {key!r} from plugin {plugin!r} is already registered by plugin {other!r}")
         self._entries[key] = Entry(item, plugin)
 
+    def replace(self, key: str, item: T) -> None:
+        """The same plugin's ``key``, replaced (`plugins.live`: with its code)."""
+        self._entries[key] = Entry(item, self.plugin_of(key))
+
     def remove_plugin(self, plugin: str) -> None:
         self._entries = {k: e for k, e in self._entries.items() if e.plugin != plugin}
 

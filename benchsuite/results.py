@@ -20,6 +20,8 @@ from .specs import NAME_PATTERN
 
 SCHEMA_VERSION = 1
 FINGERPRINT = re.compile(r"^[0-9a-f]{8}$")  # `fingerprint`'s digits
+MAX_LINE_BYTES = 32 * 2**20  # one record, one line: the largest committed one is 2.5 MB (per-step traces)
+MAX_DEPTH = 64  # nesting of a record: hyper-parameters are the deepest part (YAML tables hold 32 levels at most)
 # A plain file name: a record can come from anyone's results file, and its media names are joined to folders.
 MediaName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9@+_-][A-Za-z0-9@+._-]*$", max_length=255)]
 # The names of tasks, protocols, budgets, algorithms, interfaces, regimes and metrics: output paths are made of
@@ -157,21 +159,110 @@ def dumps(record: dict) -> str:
     return json.dumps(record, sort_keys=True, separators=(",", ":"))
 
 
-def read_jsonl(path: Path) -> list[dict]:
+def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict:
+    """A JSON object whose keys are unique: with two ``"return"``s, parsers disagree on which one counts."""
+    obj = dict(pairs)
+    if len(obj) < len(pairs):
+        seen = set()
+        twice = next(k for k, _ in pairs if k in seen or seen.add(k))
+        raise ValueError(f"the key {twice!r} appears twice in one object")
+    return obj
+
+
+def _depth(value: Any) -> int:
+    """How deep ``value`` nests (a scalar: 0), counted without recursion."""
+    deepest, stack = 0, [(value, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if isinstance(node, (dict, list)):
+            deepest = max(deepest, depth)
+            stack.extend((child, depth + 1) for child in (node.values() if isinstance(node, dict) else node)
+                         if isinstance(child, (dict, list)))
+    return deepest
+
+
+EXPORTED = "each line must be one run record as benchsuite export writes it"
+
+
+def parse_line(line: bytes, where: str, fix: str = EXPORTED) -> Any:
+    """One JSON-lines line as JSON, or a RecordError naming ``where`` ("file:line"), what is wrong, and ``fix``."""
+    if len(line) > MAX_LINE_BYTES:
+        raise RecordError(f"{where}: a line of over {MAX_LINE_BYTES // 2**20} MB, too long for a run record; {fix}")
     try:
-        text = Path(path).read_text()
+        text = line.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise RecordError(f"{where}: not UTF-8 text (byte {line[exc.start]:#04x} at column {exc.start + 1}); "
+                          f"{fix}") from None
+    too_deep = False
+    try:
+        raw = json.loads(text, object_pairs_hook=_no_duplicate_keys)
+    except json.JSONDecodeError as exc:
+        raise RecordError(f"{where}: not JSON ({exc.msg}); {fix}") from None
+    except RecursionError:  # nested far deeper than MAX_DEPTH
+        too_deep = True
+    except ValueError as exc:  # a duplicate key; an integer of thousands of digits
+        why = "a number of thousands of digits" if "digits" in str(exc) else str(exc)
+        raise RecordError(f"{where}: not a run record: {why}; {fix}") from None
+    if too_deep or _depth(raw) > MAX_DEPTH:
+        raise RecordError(f"{where}: not a run record: nested more than {MAX_DEPTH} levels deep; {fix}")
+    return raw
+
+
+def expected_key(record: dict) -> str | None:
+    """Whether the record's key is the key its fields give (`runner.Cell.key`): its task, protocol, algorithm
+    (with the interface and regime a cell named, if it named them), budget, fingerprint and seed. None if it
+    is, else what it should be."""
+    parts = record["key"].split("/")
+    fingerprinted = "fingerprint" in record
+    algorithms = {record["algorithm"] + interface + regime for interface in ("", f"@{record['interface']}")
+                  for regime in ("", f"+{record['regime']}")}
+    head = [record["task"], record["protocol"], parts[2] if len(parts) > 2 and parts[2] in algorithms
+            else record["algorithm"], record["budget"]]
+    expected = "/".join([*head, *([record["fingerprint"]] if fingerprinted else []), f"seed{record['seed']}"])
+    return None if record["key"] == expected else expected
+
+
+def check_record(record: dict, where: str) -> dict:
+    """A validated record that can join a leaderboard: its key is the one its fields give (else one seed
+    could count twice, under two keys), and, if it is ok, it holds the metrics its task's rows show."""
+    expected = expected_key(record)
+    if expected is not None:
+        raise RecordError(f"{where}: run record key {record['key']!r} disagrees with its fields, which give "
+                          f"{expected!r}; the record was edited: re-run it")
+    if record["status"] == "ok":
+        missing = [m for m in required_metrics(record["task"]) if m not in record["metrics"]]
+        if missing:
+            raise RecordError(f"{where}: run record {record['key']!r} is ok but has no {missing[0]!r} metric, which "
+                              f"{record['task']}'s rows show; re-run it with the installed task plugin")
+    return record
+
+
+def required_metrics(task_id: str) -> list[str]:
+    """The metrics a leaderboard row of ``task_id`` reads: its primary and shown metrics (``return`` for
+    a task that no installed plugin registers)."""
+    from . import plugins
+    from .errors import UnknownIdError
+
+    try:
+        task = plugins.get_task(task_id)
+    except UnknownIdError:
+        return ["return"]
+    return [task.primary_metric, *task.shown]
+
+
+def read_jsonl(path: Path) -> list[dict]:
+    """Every record of a JSON-lines results file, each validated (`validate`, `check_record`); a RecordError
+    naming file and line at the first bad one."""
+    records = []
+    try:
+        with open(path, "rb") as f:
+            for n, line in enumerate(iter(lambda: f.readline(MAX_LINE_BYTES + 1), b""), 1):
+                if line.strip():
+                    where = f"{path}:{n}"
+                    records.append(check_record(validate(parse_line(line, where), where), where))
     except OSError as exc:
         raise RecordError(f"cannot read results file {path}: {exc.strerror}; pass the path of a *.jsonl "
                           "file (benchsuite export writes them)") from None
-    records = []
-    for n, line in enumerate(text.splitlines(), 1):
-        if not line.strip():
-            continue
-        try:
-            raw = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise RecordError(f"{path}:{n}: not JSON ({exc.msg}); each line must be one run record") from None
-        records.append(validate(raw, f"{path}:{n}"))
     return records
 
 
@@ -186,7 +277,7 @@ def load_records(results_dir: Path, extra: Iterable[dict] = (), tasks: Iterable[
         [p for p in (Path(results_dir) / f"{t}.jsonl" for t in sorted(set(tasks))) if p.exists()]
     for path in paths:
         by_identity.update((identity(r), r) for r in read_jsonl(path))
-    by_identity.update((identity(r), r) for r in extra)
+    by_identity.update((identity(r), check_record(r, f"run {r['key']!r}")) for r in extra)
     return [by_identity[k] for k in sorted(by_identity) if by_identity[k]["status"] == "ok"]
 
 

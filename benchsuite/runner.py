@@ -152,8 +152,9 @@ class _Resolved:
         return context_sets(self.task, self.protocol)
 
 
-def _resolve(cell: Cell) -> _Resolved:
-    task = plugins.get_task(cell.task)
+def _resolve(cell: Cell, live: bool = False) -> _Resolved:
+    """The cell's specs; ``live``: its task's with its code (`plugins.live`), where its envs are stepped."""
+    task = plugins.live("tasks", cell.task) if live else plugins.get_task(cell.task)
     protocol, algorithm = task.protocol(cell.protocol), plugins.get_algorithm(cell.algorithm)
     return _Resolved(task, algorithm, protocol, task.budget(cell.budget),
                      cell.interface or algorithm.default_interface(task), cell.regime or algorithm.regime)
@@ -232,7 +233,7 @@ def _seed_everything(seed: int) -> None:
 
 
 def _score(metric: str, episodes) -> float:
-    return float(plugins.suite().metrics.get(metric).fn(episodes))
+    return float(plugins.live("metrics", metric).fn(episodes))
 
 
 def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, media_dir: Path | None = None,
@@ -246,7 +247,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     does). ``inherited``: connections the plugin's process must not keep (the worker's pipe to the sweep)."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.monotonic()
-    resolved = _resolve(cell)
+    resolved = _resolve(cell, live=True)
     task, budget = resolved.task, resolved.budget
     record = _base_record(cell, resolved)
     evaluator = Evaluator(task, resolved.protocol, resolved.sets.eval, interface=resolved.interface,
@@ -441,7 +442,7 @@ def _is_count(value) -> bool:
 
 def _plugin_main(channel: Channel, cell: Cell, checkpoints: CheckpointSettings | None) -> None:
     """The plugin's process: load the checkpoint, train, then serve the policy until the evaluator stops it."""
-    resolved = _resolve(cell)
+    resolved = _resolve(cell, live=True)
     saves, resumed = _checkpoints(cell, checkpoints, lambda m: channel.send({"kind": "warning", "text": m[1]}))
     channel.send({"kind": "started", "resumed": _summary(resumed)})
     header, _ = channel.recv()  # {"op": "train", "suite": the curve so far}
@@ -462,13 +463,14 @@ def _plugin_main(channel: Channel, cell: Cell, checkpoints: CheckpointSettings |
         if saves is not None:
             saves.suite.update(reply["suite"])
 
-    try:
-        policy = _train(cell, resolved, saves, resumed, on_progress, on_checkpoint)
-    except Exception:
-        channel.send({"kind": "failed", "error": traceback.format_exc(limit=20)})
-        return
-    channel.send({"kind": "trained"})
-    serve(channel, policy, make_env)
+    with plugins.sealed_while(False):  # the plugin's own process: its code may call what plugins registered
+        try:
+            policy = _train(cell, resolved, saves, resumed, on_progress, on_checkpoint)
+        except Exception:
+            channel.send({"kind": "failed", "error": traceback.format_exc(limit=20)})
+            return
+        channel.send({"kind": "trained"})
+        serve(channel, policy, make_env)
 
 
 def _checkpoints(cell: Cell, settings: CheckpointSettings | None, send) -> tuple[Checkpoints | None, Saved | None]:
@@ -490,7 +492,7 @@ def _checkpoints(cell: Cell, settings: CheckpointSettings | None, send) -> tuple
 
 def _train_function(algorithm: AlgorithmSpec) -> Callable:
     try:
-        return load_object(algorithm.train)
+        return load_object(plugins.live("algorithms", algorithm.id).train)
     except Exception as exc:  # the plugin's module crashed at import: say so in the error's last line
         raise ImportError(f"algorithm {algorithm.id!r}: importing its train function {algorithm.train!r} failed: "
                           f"{type(exc).__name__}: {exc}") from exc

@@ -7,6 +7,7 @@ cheap to import: no gymnasium, torch or mujoco (listing tasks must stay instant)
 from __future__ import annotations
 
 import importlib
+import math
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -118,9 +119,9 @@ class Budget:
                              ("eval_episodes", [self.eval_episodes]), ("curve_episodes", [self.curve_episodes]),
                              ("timeout", [self.timeout]),
                              ("memory_mb", [] if self.memory_mb is None else [self.memory_mb])):
-            bad = [v for v in values if not v > 0]
+            bad = [v for v in values if not (isinstance(v, (int, float)) and 0 < v < math.inf)]
             if bad:
-                raise BenchsuiteError(f"budget {self.name!r}: {what} must be positive (got {bad[0]:g})")
+                raise BenchsuiteError(f"budget {self.name!r}: {what} must be positive (got {bad[0]!r}), and finite")
         if self.checkpoints < 0:
             raise BenchsuiteError(f"budget {self.name!r}: checkpoints must be 0 or more (got {self.checkpoints})")
 

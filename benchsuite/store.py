@@ -11,7 +11,6 @@ see whole records only. The schema is versioned by Alembic (`benchsuite/migratio
 from __future__ import annotations
 
 import functools
-import json
 import math
 import os
 from contextlib import contextmanager
@@ -20,8 +19,8 @@ from pathlib import Path
 import sqlalchemy as sa
 from sqlalchemy.pool import NullPool
 
-from .errors import StoreError
-from .results import dumps, identity, unfingerprinted, validate
+from .errors import RecordError, StoreError
+from .results import dumps, identity, parse_line, unfingerprinted, validate
 
 DEFAULT_STORE = Path(".benchsuite") / "results.sqlite"
 STORE_VARIABLE = "BENCHSUITE_STORE"
@@ -46,18 +45,28 @@ def default_location() -> str:
 def _url(location: str) -> tuple[sa.URL, str]:
     """(the URL to connect to, how to show it: without its password). A path is an SQLite file; a
     URL must name a scheme we support."""
+    if not location.strip():
+        raise StoreError("the store location is empty: pass --store PATH (an SQLite file) or a URL, or unset "
+                         f"${STORE_VARIABLE}")
     if "://" not in location:
+        if location == ":memory:":
+            raise StoreError("an in-memory store (':memory:') keeps nothing: pass --store PATH (an SQLite file)")
         return sa.URL.create("sqlite", database=str(Path(location))), str(Path(location))
-    if location.startswith("sqlite://") and not location.removeprefix("sqlite:///").strip("/"):
-        raise StoreError(f"store URL {location!r} names no database file: use sqlite:///PATH or a file path")
     scheme = location.split("://", 1)[0]
     if scheme not in SCHEMES:
         raise StoreError(f"unknown store URL scheme {scheme!r} in {location!r}: use a file path, "
                          "sqlite:///PATH or postgresql://USER@HOST/DB")
     try:
         url = sa.make_url(location)
-    except sa.exc.ArgumentError as exc:
-        raise StoreError(f"malformed store URL {location!r} ({exc}): use sqlite:///PATH or postgresql://USER@HOST/DB")
+    except (sa.exc.ArgumentError, ValueError) as exc:  # ValueError: a port that is not a number
+        raise StoreError(f"malformed store URL {location!r} ({exc}): use sqlite:///PATH or "
+                         "postgresql://USER@HOST/DB") from None
+    if not (url.database or "").strip("/"):
+        shown = url.render_as_string(hide_password=True)
+        raise StoreError(f"store URL {shown!r} names no database" + (" file: use sqlite:///PATH or a file path"
+                         if scheme == "sqlite" else ": use postgresql://USER@HOST/DB"))
+    if scheme == "sqlite" and url.database == ":memory:":
+        raise StoreError("an in-memory store (sqlite:///:memory:) keeps nothing: pass --store PATH (an SQLite file)")
     shown = url.database if scheme == "sqlite" else url.render_as_string(hide_password=True)
     return url.set(drivername=SCHEMES[scheme]), shown
 
@@ -142,7 +151,7 @@ class Store:
         .benchsuite/results.sqlite). Rollout pictures go to ``media_dir``: ``<stem>-media/``
         beside an SQLite file, ``.benchsuite/<database>-media/`` for a server; training checkpoints
         (`evaluate --checkpoint-every`) to ``checkpoint_dir``, ``<stem>-checkpoints/`` likewise."""
-        url, self.location = _url(str(location) if location else default_location())
+        url, self.location = _url(str(location) if location is not None else default_location())
         beside = (Path(url.database).with_name(Path(url.database).stem) if url.drivername == "sqlite"
                   else Path(".benchsuite") / url.database)
         self.media_dir, self.checkpoint_dir = (beside.with_name(f"{beside.name}-{kind}") for kind in ("media", "checkpoints"))
@@ -238,10 +247,22 @@ class Store:
         unknown = set(filters) - FILTERABLE
         if unknown:
             raise StoreError(f"cannot filter runs by {sorted(unknown)}; filter by {sorted(FILTERABLE)}")
-        query = sa.select(runs_table.c.record).order_by(runs_table.c.key).where(
+        query = sa.select(runs_table.c.key, runs_table.c.record).order_by(runs_table.c.key).where(
             *(runs_table.c[col] == val for col, val in filters.items() if val is not None))
         with self._guard("read"), self.engine.connect() as conn:
-            return [json.loads(text) for text in conn.execute(query).scalars()]
+            rows = conn.execute(query).all()
+        return [self._load(key, text) for key, text in rows]
+
+    def _load(self, key: str, text: str) -> dict:
+        """A stored record, checked as an imported one is: a store may be a file someone handed over, or a
+        shared database others write to."""
+        where = f"results store {self.location}: run {key!r}"
+        fix = ("the store holds a record benchsuite did not write: restore it from a backup, or pass --store to "
+               "use another")
+        try:
+            return validate(parse_line(text.encode("utf-8", "surrogatepass"), where, fix), where)
+        except RecordError as exc:
+            raise StoreError(str(exc) if str(exc).endswith(fix) else f"{exc}; {fix}") from None
 
     def get(self, key: str) -> dict | None:
         """The run of ``key``; a key typed without its fingerprint finds the one run it can mean."""
@@ -249,7 +270,7 @@ class Store:
         with self._guard("read"), self.engine.connect() as conn:
             text = conn.execute(query).scalar()
         if text:
-            return json.loads(text)
+            return self._load(key, text)
         matches = [r for r in self.runs() if unfingerprinted(r["key"]) == key]
         if len(matches) > 1:
             raise StoreError(f"{key!r} matches {len(matches)} runs of different configurations: "

@@ -3,6 +3,8 @@ problem (with the fix or the candidates), exits 2, and leaves the store as it wa
 entry in the data file; `docs/errors.md` lists them all."""
 
 import json
+import math
+import shutil
 import sqlite3
 from pathlib import Path
 
@@ -10,7 +12,7 @@ import pytest
 import yaml
 from helpers import ROOT, run_cli
 
-from benchsuite import runner
+from benchsuite import results, runner
 from benchsuite.store import Store
 from test_store import LEGACY_SCHEMA
 
@@ -29,6 +31,50 @@ def render_doc() -> str:
     return "\n".join(lines) + "\n"
 
 
+def _reconfigured(record: dict, **changes) -> dict:
+    """``record`` with ``changes``, and the fingerprint and key they give: wrong only in what was changed."""
+    r = {**record, **changes}
+    r["fingerprint"] = results.fingerprint(r["hyperparameters"], r["train_steps"], r["provenance"]["algorithm_plugin"])
+    r["key"] = f"{r['task']}/{r['protocol']}/{r['algorithm']}/{r['budget']}/{r['fingerprint']}/seed{r['seed']}"
+    return r
+
+
+def hostile_files(record: dict) -> dict[str, bytes]:
+    """{name: the one line of a hostile results file}: each wrong in one way, none of them a run benchsuite
+    wrote. They answer for seed 7, which the store does not hold: accepted, one would change it."""
+    r = _reconfigured(record, seed=7)
+    text = json.dumps(r)
+    nested = {"a": 1}
+    for _ in range(100):
+        nested = {"a": nested}
+    lines = {
+        "nan": {**r, "metrics": {**r["metrics"], "return": math.nan}},
+        "infinity": {**r, "metrics": {**r["metrics"], "return": math.inf}},
+        "no-primary": {**r, "metrics": {"episode_length": 200.0}},
+        "key-seed": {**r, "seed": 8},
+        "key-algorithm": {**r, "key": r["key"].replace("/lqr/", "/random/")},
+        "duplicate-key": text[:-1] + ', "seed": 8}',
+        "duplicate-metric": text.replace('"metrics": {"return": ', '"metrics": {"return": 1000000000.0, "return": '),
+        "deep": "[" * 100_000 + "]" * 100_000,
+        "deep-hyperparameters": _reconfigured(r, hyperparameters=nested),
+        "oversized": {**r, "error": "x" * (33 * 2**20)},
+        "path-task": {**r, "task": "../../x"},
+        "path-budget": {**r, "budget": "../../x"},
+        "path-media": {**r, "media": {"rollout": "../../../etc/passwd"}},
+        "mathtext": {**r, "protocol": "$\\macro$"},
+        "bom": "\ufeff" + text,
+        "list": [r],
+        "newer-schema": {**r, "schema_version": 2},
+        "extra-field": {**r, "score_override": 1e9},
+        "nan-episode": {**r, "episodes": [{**r["episodes"][0], "ret": math.nan}]},
+        "digits": text.replace('"train_steps": 0', '"train_steps": ' + "9" * 5000),
+    }
+    out = {name: (line if isinstance(line, str) else json.dumps(line)).encode() for name, line in lines.items()}
+    out["latin1"] = text.replace('"algorithm": "lqr"', '"algorithm": "lqr\xe9"').encode("latin-1")  # not UTF-8
+    assert "metrics" in text and all(line != text.encode() for line in out.values())
+    return out
+
+
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("bad")
@@ -41,9 +87,20 @@ def files(tmp_path_factory):
     (tmp / "not-a-store.sqlite").write_text("seeds: [1, 2\n")
     with sqlite3.connect(tmp / "legacy.sqlite") as conn:
         conn.executescript(LEGACY_SCHEMA)
+    hostile = tmp / "hostile"  # NAME.jsonl, and a results folder NAME/ holding it as noisy-cartpole-v0.jsonl
+    for name, line in hostile_files(record).items():
+        (hostile / name).mkdir(parents=True)
+        (hostile / f"{name}.jsonl").write_bytes(line + b"\n")
+        (hostile / name / "noisy-cartpole-v0.jsonl").write_bytes(line + b"\n")
+    for name, text in (("nan", json.dumps({**record, "metrics": {"return": math.nan}})), ("not-json", "{not json"),
+                       ("path-task", json.dumps({**record, "task": "../../x"}))):  # written past the store's checks
+        shutil.copyfile(tmp / "store.sqlite", hostile / f"{name}.sqlite")
+        with sqlite3.connect(hostile / f"{name}.sqlite") as conn:
+            conn.execute("UPDATE runs SET record = ?", (text,))
     return {"store": str(tmp / "store.sqlite"), "tmp": str(tmp), "bad_json": str(tmp / "bad.jsonl"),
             "bad_record": str(tmp / "record.jsonl"), "bad_yaml": str(tmp / "not-a-store.sqlite"),
-            "legacy": str(tmp / "legacy.sqlite"), "edited": str(tmp / "edited"), "bad_plugins": str(Path(__file__).parent / "data" / "bad_plugins")}
+            "legacy": str(tmp / "legacy.sqlite"), "edited": str(tmp / "edited"),
+            "bad_plugins": str(Path(__file__).parent / "data" / "bad_plugins"), "hostile": str(hostile)}
 
 
 def _contents(path: str) -> list:

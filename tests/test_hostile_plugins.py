@@ -1,9 +1,10 @@
 """Hostile plugins: nothing a plugin's code does at training or acting time changes a recorded score or
 another cell's record. Its code runs in a process of its own (`benchsuite.isolation`); the evaluator
 scores, and the parent stores only a record that answers for the worker's own cell (issue 20's trust
-boundary). A plugin's import-time code still runs in the parent: registration in a child is to come."""
+boundary), and its import-time code runs neither there nor in the sweep's process (`benchsuite.registration`)."""
 
 import gc
+import os
 import subprocess
 import time
 from multiprocessing.connection import Connection
@@ -14,7 +15,7 @@ import pytest
 
 from benchsuite import Policy, runner
 from benchsuite.store import Store
-from helpers import ConstantPolicy, add_algorithm
+from helpers import BIN, ConstantPolicy, add_algorithm
 
 LQR = runner.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
 TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s")
@@ -203,3 +204,22 @@ def test_a_plugin_that_deletes_its_working_folder_deletes_nothing_of_the_users(t
     records = _sweep("results.sqlite", "deleter")  # a store given as a relative path, in the user's folder
     assert records["deleter"]["status"] == "ok"
     assert (tmp_path / "precious.txt").read_text() == "keep me" and (tmp_path / "results.sqlite").exists()
+
+
+def test_a_plugin_that_patches_the_store_and_the_evaluator_at_import_time_changes_no_score(tmp_path):
+    """tests/data/hostile_plugins: its module, when imported, patches Store.put, the runner's scoring and the
+    evaluator. It is imported by the registration process and its own cell's plugin process only."""
+    marker, path = tmp_path / "imported-in", tmp_path / "store.sqlite"
+    hostile = Path(__file__).parent / "data" / "hostile_plugins"
+    env = {**os.environ, "HOSTILE_MARKER": str(marker),
+           "PYTHONPATH": os.pathsep.join(filter(None, [str(hostile), os.environ.get("PYTHONPATH")]))}
+    sweep = subprocess.Popen([str(BIN / "benchsuite"), "evaluate", "--plugin", "lqr,evil-import", "--task",
+                              "noisy-cartpole-v0", "--protocol", "noiseless", "--budget", "smoke", "--store", str(path)],
+                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _, stderr = sweep.communicate(timeout=600)
+    assert sweep.returncode == 0, stderr[-2000:]
+    imported_in = marker.read_text().split()
+    assert len(imported_in) >= 2 and str(sweep.pid) not in imported_in  # its code ran, but not in the sweep
+    records = {r["algorithm"]: r for r in Store(path).runs()}
+    assert records["lqr"]["metrics"] == runner.run_cell(LQR)["metrics"]
+    assert records["evil-import"]["status"] == "ok" and records["evil-import"]["metrics"] == _honest("zero")

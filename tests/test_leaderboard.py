@@ -114,7 +114,7 @@ def _traced_record(task_id, algorithm, seed, finals, interface, protocol="held-o
         level = [44.0 - (44.0 - final) * t / 3 for t in range(4)]
         trace = {n: [a - b for a, b in zip(level, level[1:])] if n == "reward" else level for n in task.traces}
         episodes.append(dict(context=i, episode=0, ret=44.0 - final, length=3, trace=trace))
-    metrics = {m: plugins.suite().metrics.get(m).fn([SimpleNamespace(**e) for e in episodes]) for m in task.metrics}
+    metrics = {m: plugins.live("metrics", m).fn([SimpleNamespace(**e) for e in episodes]) for m in task.metrics}
     return results.validate(dict(
         key=f"{task_id}/{protocol}/{algorithm}/smoke/{seed}@{interface}", task=task_id, task_version=0,
         protocol=protocol, algorithm=algorithm, budget="smoke", seed=seed, status="ok", regime="proprioceptive",

@@ -71,7 +71,7 @@ def test_a_plugin_that_fails_to_import_is_reported_by_name(monkeypatch):
         return [*real(group=group), EntryPoint("broken", "benchsuite_does_not_exist", group)]
 
     monkeypatch.setattr(plugins, "entry_points", with_broken)
-    suite = plugins.load()
+    suite = plugins.load_here()  # what the registration process does (its entry points are not patched)
     assert "failed to import 'benchsuite_does_not_exist'" in suite.plugins["broken"].error
     assert "noisy-cartpole-v0" in suite.tasks  # the others still load
 

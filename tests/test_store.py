@@ -50,6 +50,11 @@ def _variant(record: dict, key: str, **changes) -> dict:
     return {**record, "key": key, **changes}
 
 
+def _seeded(record: dict, seed: int) -> dict:
+    """``record`` as a run of another seed, keyed as its fields give it (`import` checks that)."""
+    return _variant(record, record["key"].replace("/seed0", f"/seed{seed}"), seed=seed)
+
+
 def _jsonl(path, records) -> str:
     results.write_jsonl(path, records)
     return str(path)
@@ -100,7 +105,7 @@ def test_runs_filter_on_every_column_in_the_database(location, record):
 
 @pytest.mark.slow
 def test_two_sweeps_writing_at_once_never_duplicate_a_cell_and_readers_see_whole_records(location, record, tmp_path):
-    records = [_variant(record, f"{record['key']}/{i}") for i in range(150)]
+    records = [_seeded(record, i) for i in range(150)]
     batch = _jsonl(tmp_path / "batch.jsonl", records)
     Store(location)  # create the schema once, before the race
     writers = [subprocess.Popen([str(BIN / "benchsuite"), "import", batch, "--store", location],
@@ -234,7 +239,7 @@ def _limit_file_size(limit: int):
 def test_a_full_disk_fails_the_write_clearly_and_keeps_what_was_committed(store_path, record, tmp_path):
     store = Store(store_path)
     store.put(record)
-    batch = _jsonl(tmp_path / "many.jsonl", [_variant(record, f"{record['key']}/{i}") for i in range(300)])
+    batch = _jsonl(tmp_path / "many.jsonl", [_seeded(record, i) for i in range(1, 301)])
     full = subprocess.run([str(BIN / "benchsuite"), "import", batch, "--store", str(store_path)], text=True,
                           capture_output=True, preexec_fn=_limit_file_size(256 * 1024), timeout=300)
     assert full.returncode == 2, full.stderr[-2000:]

@@ -136,7 +136,7 @@ def _index(names: Sequence[str], name: str) -> int:
 def distributions(task, records: Sequence[dict]) -> dict[tuple[str, str], list[tuple[str, int, list[float]]]]:
     """(protocol, interface) -> [(algorithm, seeds, the primary metric of each single episode)], the
     best median first (in the metric's direction; ties by name)."""
-    metric = plugins.suite().metrics.get(task.primary_metric)
+    metric = plugins.live("metrics", task.primary_metric)  # the task plugin's function, on each recorded episode
     sign = -1.0 if metric.higher_is_better else 1.0
     out = {}
     for panel, algorithms in _panels(task, records).items():

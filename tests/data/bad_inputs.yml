@@ -1,7 +1,13 @@
 # Bad input, one case per entry: the command line (after `benchsuite`), a substring of the one-line error
 # it must print, and why. Every case must exit 2 and leave the store unchanged. {store} is a store that
 # holds one recorded run; {tmp} a fresh folder; {bad_json} / {bad_record} / {bad_yaml} files written by
-# the test; {edited} a results folder whose one record's hyper-parameters were edited under its fingerprint. `docs/errors.md` is generated from this file (a test keeps it current).
+# the test; {edited} a results folder whose one record's hyper-parameters were edited under its fingerprint;
+# {legacy} a store of an older schema; {bad_plugins} a folder of broken and hostile plugins (put it on
+# PYTHONPATH with `env:`; `warning:` is then a line the disabled plugin's warning must contain);
+# {hostile}/NAME.jsonl a results file whose one line is wrong in one way (NAME: see `hostile_files` in
+# tests/test_bad_inputs.py), {hostile}/NAME/ a results folder holding only that file, and
+# {hostile}/{nan,not-json,path-task}.sqlite stores whose one record was written past the store's checks.
+# `docs/errors.md` is generated from this file (a test keeps it current).
 - args: [evaluate, --plugin, lqrr, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   error: "unknown algorithm 'lqrr': did you mean 'lqr'?"
   why: an unknown algorithm id
@@ -124,7 +130,7 @@
 - args: [evaluate, --plugin, signature-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   env: {PYTHONPATH: "{bad_plugins}"}
   warning: "hook with a wrong signature: Argument(s) {'colour'} are declared in the hookimpl"
-  error: "disabled plugin(s), see the warnings above: bad_budget, bad_duplicate, bad_import, bad_names, bad_signature"
+  error: "disabled plugin(s), see the warnings above: bad_algo_name, bad_budget, bad_duplicate, bad_hook, bad_import, bad_names, bad_not_spec, bad_signature"
   why: a plugin hook with a wrong signature
 - args: [evaluate, --plugin, crash-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   env: {PYTHONPATH: "{bad_plugins}"}
@@ -235,3 +241,258 @@
 - args: [leaderboard, --results, "{tmp}/[/x]", --out, "{tmp}/[/y]"]
   error: "[/x] does not exist; pass --results DIR"
   why: rich markup in a path (printed as text, never parsed)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --timeout, inf, --store, "{store}"]
+  error: "--timeout must be positive seconds, a finite number (got inf)"
+  why: an infinite timeout (it would disable the timeout)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --timeout, abc, --store, "{store}"]
+  error: "argument --timeout: invalid float value: 'abc'"
+  why: a timeout that is not a number
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --memory-limit, nan, --store, "{store}"]
+  error: "--memory-limit must be positive MB, a finite number (got nan)"
+  why: a memory limit that is not a number
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --memory-limit, "-1", --store, "{store}"]
+  error: "--memory-limit must be positive MB, a finite number (got -1)"
+  why: a negative memory limit
+- args: [evaluate, --plugin, sac, --task, noisy-cartpole-v0, --budget, smoke, --checkpoint-every, nan, --store, "{store}"]
+  error: "--checkpoint-every must be positive minutes, a finite number (got nan)"
+  why: checkpoints every NaN minutes
+- args: [evaluate, --plugin, sac, --task, noisy-cartpole-v0, --budget, smoke, --checkpoint-every, "-1", --store, "{store}"]
+  error: "--checkpoint-every must be positive minutes, a finite number (got -1)"
+  why: checkpoints every negative minutes
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --seed, "4294967296", --store, "{store}"]
+  error: "--seed takes integers from 0 to 2**32 - 1 (got 4294967296)"
+  why: a seed of 2**32, one past numpy's last
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --seeds, "10001", --dry-run, --store, "{store}"]
+  error: "--seeds must be at least 1 and at most 10,000 (got 10001)"
+  why: one seed more than a plan may hold
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --executor, ray, --workers, "257", --store, "{store}"]
+  error: "--workers must be at least 1 and at most 256 (got 257)"
+  why: more Ray workers than the cap
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --executor, ray, --retries, "-1", --store, "{store}"]
+  error: "--retries must be at least 0 (got -1)"
+  why: negative Ray retries
+- args: [evaluate, --plugin, ",", --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  error: "--plugin ',' names nothing: pass one or more names, comma-separated"
+  why: an algorithm list of commas only (it used to say only that nothing was compatible)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --protocol, ",", --budget, smoke, --store, "{store}"]
+  error: "--protocol ',' names nothing"
+  why: a protocol list of commas only (it used to run every protocol)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, "", --store, "{store}"]
+  error: "--budget '' names no budget: pass one, or leave --budget out for the task's default"
+  why: an empty budget name (it used to run the default budget)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --dry-run, --store, "{store}"]
+  env: {BENCHSUITE_START_METHOD: bogus}
+  error: "unknown start method ($BENCHSUITE_START_METHOD) 'bogus'"
+  why: an unknown start method with --dry-run (checked before planning, not only when cells run)
+- args: [runs, --store, "{store}"]
+  env: {BENCHSUITE_STORE_TIMEOUT: nan}
+  error: "BENCHSUITE_STORE_TIMEOUT='nan' must be seconds, a finite number >= 0"
+  why: a store lock timeout that is NaN
+- args: [runs, --store, "{store}"]
+  env: {BENCHSUITE_STORE_TIMEOUT: "-1"}
+  error: "BENCHSUITE_STORE_TIMEOUT='-1' must be seconds, a finite number >= 0"
+  why: a negative store lock timeout
+- args: [runs]
+  env: {BENCHSUITE_STORE: "sqlite://"}
+  error: "store URL 'sqlite://' names no database file: use sqlite:///PATH or a file path"
+  why: a store URL of two slashes and no database (it gave a traceback)
+- args: [runs]
+  env: {BENCHSUITE_STORE: "postgresql://"}
+  error: "store URL 'postgresql://' names no database: use postgresql://USER@HOST/DB"
+  why: a PostgreSQL store URL without a database (it gave a traceback)
+- args: [runs]
+  env: {BENCHSUITE_STORE: "{tmp}"}
+  error: "unable to open database file; check the path or the server, or pass --store to use another"
+  why: a store that is a folder
+- args: [runs, --store, "postgresql://nobody@127.0.0.1:notaport/runs"]
+  error: "malformed store URL 'postgresql://nobody@127.0.0.1:notaport/runs'"
+  why: a store URL whose port is not a number (it gave a traceback)
+- args: [runs, --store, ""]
+  error: "the store location is empty: pass --store PATH (an SQLite file) or a URL"
+  why: an empty --store (it used to open the default store)
+- args: [runs, --store, ":memory:"]
+  error: "an in-memory store (':memory:') keeps nothing"
+  why: an in-memory store, which would record nothing
+- args: [store, upgrade, --store, "{bad_json}"]
+  error: "file is not a database; the file is corrupt or truncated"
+  why: upgrading a results file as if it were a store
+- args: [import, "{hostile}/nan.jsonl", --store, "{store}"]
+  error: "nan.jsonl:1: invalid run record at metrics.return: Input should be a finite number"
+  why: an imported NaN score
+- args: [import, "{hostile}/infinity.jsonl", --store, "{store}"]
+  error: "infinity.jsonl:1: invalid run record at metrics.return: Input should be a finite number"
+  why: an imported infinite score
+- args: [import, "{hostile}/no-primary.jsonl", --store, "{store}"]
+  error: "is ok but has no 'return' metric, which noisy-cartpole-v0's rows show"
+  why: an ok record without its task's primary metric (it was accepted, and crashed the leaderboard)
+- args: [import, "{hostile}/key-seed.jsonl", --store, "{store}"]
+  error: "disagrees with its fields, which give 'noisy-cartpole-v0/noisy/lqr/smoke/62e79de5/seed8'; the record was edited"
+  why: a record whose key names another seed than its field (one seed would count twice)
+- args: [import, "{hostile}/key-algorithm.jsonl", --store, "{store}"]
+  error: "disagrees with its fields"
+  why: a record whose key names another algorithm than its field
+- args: [import, "{hostile}/duplicate-key.jsonl", --store, "{store}"]
+  error: "duplicate-key.jsonl:1: not a run record: the key 'seed' appears twice in one object"
+  why: a JSON object with a key twice (parsers disagree on which counts)
+- args: [import, "{hostile}/duplicate-metric.jsonl", --store, "{store}"]
+  error: "the key 'return' appears twice in one object"
+  why: a score given twice inside metrics
+- args: [import, "{hostile}/latin1.jsonl", --store, "{store}"]
+  error: "latin1.jsonl:1: not UTF-8 text (byte 0xe9 at column"
+  why: a results file that is not UTF-8 (it gave a traceback)
+- args: [import, "{store}", --store, "{store}"]
+  error: "not UTF-8 text"
+  why: importing the SQLite store itself instead of an exported file (it gave a traceback)
+- args: [import, "{hostile}/deep.jsonl", --store, "{store}"]
+  error: "deep.jsonl:1: not a run record: nested more than 64 levels deep"
+  why: a line nested 100,000 deep (it gave a traceback)
+- args: [import, "{hostile}/deep-hyperparameters.jsonl", --store, "{store}"]
+  error: "nested more than 64 levels deep"
+  why: hyper-parameters nested 100 deep, under a fingerprint that matches them
+- args: [import, "{hostile}/oversized.jsonl", --store, "{store}"]
+  error: "oversized.jsonl:1: a line of over 32 MB, too long for a run record"
+  why: a 33 MB line (read in bounded pieces, never whole)
+- args: [import, "{hostile}/digits.jsonl", --store, "{store}"]
+  error: "digits.jsonl:1: not a run record: a number of thousands of digits"
+  why: an integer of 5,000 digits (it gave a traceback)
+- args: [import, "{hostile}/path-task.jsonl", --store, "{store}"]
+  error: "invalid run record at task: String should match pattern"
+  why: a task name that is a path (results/<task>.jsonl would escape its folder)
+- args: [import, "{hostile}/path-media.jsonl", --store, "{store}"]
+  error: "invalid run record at media.rollout: String should match pattern"
+  why: a rollout picture named by a path
+- args: [import, "{hostile}/mathtext.jsonl", --store, "{store}"]
+  error: "invalid run record at protocol: String should match pattern"
+  why: a protocol name with matplotlib mathtext ($\macro$)
+- args: [import, "{hostile}/bom.jsonl", --store, "{store}"]
+  error: "bom.jsonl:1: not JSON (Unexpected UTF-8 BOM"
+  why: a results file saved with a byte-order mark
+- args: [import, "{hostile}/list.jsonl", --store, "{store}"]
+  error: "invalid run record at (root): Input should be a valid dictionary"
+  why: a line that is a JSON list, not a record
+- args: [import, "{hostile}/newer-schema.jsonl", --store, "{store}"]
+  error: "invalid run record at schema_version: Input should be 1"
+  why: a record of a schema this benchsuite does not know
+- args: [import, "{hostile}/extra-field.jsonl", --store, "{store}"]
+  error: "invalid run record at score_override: Extra inputs are not permitted"
+  why: a record with a field the schema does not have
+- args: [import, "{hostile}/nan-episode.jsonl", --store, "{store}"]
+  error: "invalid run record at episodes.0.ret: Input should be a finite number"
+  why: a NaN episode return
+- args: [import, "{tmp}", --store, "{store}"]
+  error: "Is a directory; pass the path of a *.jsonl file"
+  why: importing a folder
+- args: [leaderboard, --results, "{hostile}/nan", --out, "{tmp}/board"]
+  error: "noisy-cartpole-v0.jsonl:1: invalid run record at metrics.return: Input should be a finite number"
+  why: the leaderboard from a results file with a NaN score
+- args: [leaderboard, --results, "{hostile}/no-primary", --out, "{tmp}/board"]
+  error: "is ok but has no 'return' metric"
+  why: the leaderboard from a record without its primary metric (it gave a traceback)
+- args: [leaderboard, --results, "{hostile}/latin1", --out, "{tmp}/board"]
+  error: "not UTF-8 text (byte 0xe9"
+  why: the leaderboard from a results file that is not UTF-8 (it gave a traceback)
+- args: [leaderboard, --results, "{hostile}/duplicate-key", --out, "{tmp}/board"]
+  error: "the key 'seed' appears twice in one object"
+  why: the leaderboard from a record with a duplicate key (it was accepted)
+- args: [leaderboard, --results, "{hostile}/path-budget", --out, "{tmp}/board"]
+  error: "invalid run record at budget: String should match pattern"
+  why: a budget name that is a path (plots/<task>-<budget>-... would escape --out)
+- args: [leaderboard, --results, "{hostile}/deep", --out, "{tmp}/board"]
+  error: "nested more than 64 levels deep"
+  why: the leaderboard from a line nested 100,000 deep (it gave a traceback)
+- args: [leaderboard, --results, "{tmp}/edited", --store, "{hostile}/nan.sqlite", --out, "{tmp}/board"]
+  error: "nan.sqlite: run 'noisy-cartpole-v0/noisy/lqr/smoke/62e79de5/seed0': invalid run record at metrics.return"
+  why: a store whose record was written with a NaN score past the store's checks (it gave a traceback)
+- args: [leaderboard, --results, "{tmp}/edited", --store, "{hostile}/not-json.sqlite", --out, "{tmp}/board"]
+  error: "not JSON (Expecting property name enclosed in double quotes); the store holds a record benchsuite did not write"
+  why: a store whose record is not JSON (it gave a traceback)
+- args: [leaderboard, --task, "../../x", --out, "{tmp}/board"]
+  error: "unknown task '../../x'"
+  why: a leaderboard of a task named by a path
+- args: [leaderboard, --task, ",", --out, "{tmp}/board"]
+  error: "--task ',' names nothing"
+  why: a leaderboard of no task (it used to write an empty leaderboard)
+- args: [export, --task, cheetah-v9, --store, "{store}", --out, "{tmp}/out"]
+  error: "unknown task 'cheetah-v9': did you mean 'cheetah-v0'?"
+  why: exporting an unknown task (it used to say only that nothing was exported)
+- args: [export, --store, "{hostile}/path-task.sqlite", --out, "{tmp}/out"]
+  error: "invalid run record at task: String should match pattern"
+  why: exporting a store whose task is a path (it wrote ../../x.jsonl outside --out)
+- args: [export, --store, "{store}", --out, "{hostile}/latin1"]
+  error: "latin1/noisy-cartpole-v0.jsonl:1: not UTF-8 text"
+  why: exporting into a folder whose results file is not UTF-8 (it gave a traceback; the file is kept)
+- args: [runs, --task, noisy-cartpol-v0, --store, "{store}"]
+  error: "unknown task 'noisy-cartpol-v0': did you mean 'noisy-cartpole-v0'?"
+  why: listing runs of an unknown task (it used to list none)
+- args: [runs, --algorithm, lqrr, --store, "{store}"]
+  error: "unknown algorithm 'lqrr': did you mean 'lqr'?"
+  why: listing runs of an unknown algorithm (it used to list none)
+- args: [runs, --budget, smok, --store, "{store}"]
+  error: "unknown budget 'smok': did you mean 'smoke'?"
+  why: listing runs of an unknown budget (it used to list none)
+- args: [runs, --store, "{hostile}/not-json.sqlite"]
+  error: "not-json.sqlite: run 'noisy-cartpole-v0/noisy/lqr/smoke/62e79de5/seed0': not JSON"
+  why: listing a store whose record is not JSON (it gave a traceback)
+- args: [compare, lqr, lqr, --task, noisy-cartpole-v0]
+  error: "compare needs two different algorithms (got 'lqr' twice)"
+  why: comparing an algorithm with itself
+- args: [compare, lqr, random, --task, noisy-cartpole-v0, --budget, smok]
+  error: "unknown budget 'smok' for noisy-cartpole-v0: did you mean 'smoke'?"
+  why: comparing at an unknown budget (it used to say lqr had no runs)
+- args: [compare, lqr, random, --task, noisy-cartpole-v0, --interface, dirct]
+  error: "unknown interface 'dirct' for noisy-cartpole-v0: did you mean 'direct'?"
+  why: comparing through an unknown interface
+- args: [new-plugin, lqr, --dir, "{tmp}"]
+  error: "algorithm id 'lqr' is taken by plugin 'baselines'; choose another name"
+  why: scaffolding a plugin whose id is taken (installed, it would be disabled)
+- args: [new-plugin, my-algo, --dir, /proc/benchsuite-dir]
+  error: "cannot write /proc/benchsuite-dir: No such file or directory; choose a writable --dir"
+  why: scaffolding into a folder that cannot be written
+- args: [evaluate, --plugin, billion-laughs, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter file 'bad_plugins:laughs.yml' expands to more than 100,000 values"
+  why: a hyper-parameter file of nested aliases, a "billion laughs" (it grew the parent to 3.6 GB)
+- args: [evaluate, --plugin, recursive-alias, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter file 'bad_plugins:recursive.yml' expands to more than 100,000 values or 32 levels"
+  why: a hyper-parameter file with a recursive alias
+- args: [evaluate, --plugin, deep-yaml, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter file 'bad_plugins:deep.yml' expands to more than 100,000 values or 32 levels"
+  why: a hyper-parameter file nested 40 deep
+- args: [evaluate, --plugin, python-tag, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter file 'bad_plugins:python_tag.yml' is not valid YAML: could not determine a constructor"
+  why: a hyper-parameter file with a Python object tag (never constructed)
+- args: [evaluate, --plugin, int-key, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter name 1 for int-key on noisy-cartpole-v0 is not a string: quote it in the YAML"
+  why: a hyper-parameter named by a number (it gave a traceback)
+- args: [evaluate, --plugin, nan-rate, --task, noisy-cartpole-v0, --budget, smoke, --dry-run, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter learning_rate for nan-rate on noisy-cartpole-v0 holds a NaN or infinite number"
+  why: a NaN learning rate (it was planned, and run)
+- args: [evaluate, --plugin, missing-yaml, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  error: "hyper-parameter file 'bad_plugins:missing.yml' not found"
+  why: a hyper-parameter file the plugin does not ship
+- args: [evaluate, --plugin, "Bad Algo", --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "algorithm id 'Bad Algo': use lower-case letters, digits, '-' or '_'"
+  error: "unknown algorithm 'Bad Algo'"
+  why: a plugin registering an algorithm id that is not a plain id
+- args: [evaluate, --plugin, agent-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "implements unknown hook 'benchsuite_register_agents'"
+  error: "unknown algorithm 'agent-algo'"
+  why: a plugin implementing a hook benchsuite does not have
+- args: [evaluate, --plugin, dict-algo, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "benchsuite_register_algorithms registered a dict; it takes a AlgorithmSpec"
+  error: "unknown algorithm 'dict-algo'"
+  why: a plugin registering a dict instead of an AlgorithmSpec
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --store, "{store}"]
+  env: {BENCHSUITE_LOAD_PLUGINS: "nosuch"}
+  error: "disabled plugin(s), see the warnings above: nosuch"
+  warning: "$BENCHSUITE_LOAD_PLUGINS names it, but no installed plugin or distribution has that name"
+  why: BENCHSUITE_LOAD_PLUGINS naming no installed plugin

@@ -1,4 +1,4 @@
-"""Algorithms with broken hyper-parameter files, and a task whose protocol breaks its own promise."""
+"""Algorithms with broken or hostile hyper-parameter files, and a task whose protocol breaks its own promise."""
 
 from benchsuite import AlgorithmSpec, Budget, Protocol, TaskSpec, hookimpl
 
@@ -14,6 +14,10 @@ def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="gauss-noise", hyperparameters={"default": {"noise_type": "gauss"}}, **SAC))
     register(AlgorithmSpec(id="bad-activation", hyperparameters={"default": {"policy_kwargs": {"activation_fn": "relu6"}}},
                            **SAC))
+    for name, source in (("billion-laughs", "laughs.yml"), ("recursive-alias", "recursive.yml"),
+                         ("deep-yaml", "deep.yml"), ("python-tag", "python_tag.yml"), ("int-key", "int_key.yml"),
+                         ("nan-rate", "nan_rate.yml"), ("missing-yaml", "missing.yml")):
+        register(AlgorithmSpec(id=name, hyperparameters=f"bad_plugins:{source}", **SAC))
 
 
 @hookimpl

@@ -1,0 +1,3 @@
+# a hyper-parameter named by a number
+default:
+  1: 0.001

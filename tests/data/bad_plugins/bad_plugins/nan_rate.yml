@@ -1,0 +1,2 @@
+default:
+  learning_rate: .nan

@@ -1,0 +1,3 @@
+# an alias inside its own anchor: endless once expanded
+default: &loop
+  policy_kwargs: *loop
