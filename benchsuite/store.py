@@ -271,7 +271,12 @@ class Store:
             text = conn.execute(query).scalar()
         if text:
             return self._load(key, text)
-        matches = [r for r in self.runs() if unfingerprinted(r["key"]) == key]
+        head, _, seed = key.rpartition("/")  # the same key with any fingerprint: head/<8 hex digits>/seed
+        pattern = f"{_literal(head)}/%/{_literal(seed)}"
+        query = sa.select(runs_table.c.key, runs_table.c.record).where(runs_table.c.key.like(pattern, escape="\\"))
+        with self._guard("read"), self.engine.connect() as conn:
+            rows = conn.execute(query).all()
+        matches = [self._load(k, text) for k, text in rows if unfingerprinted(k) == key]
         if len(matches) > 1:
             raise StoreError(f"{key!r} matches {len(matches)} runs of different configurations: "
                              f"{', '.join(r['key'] for r in matches)}; pass one of those keys")
@@ -279,3 +284,8 @@ class Store:
 
     def close(self) -> None:
         self.engine.dispose()
+
+
+def _literal(text: str) -> str:
+    """``text`` matched as itself in a LIKE pattern (names hold '_')."""
+    return "".join("\\" + c if c in "%_\\" else c for c in text)

@@ -10,10 +10,10 @@ import pytest
 from benchsuite import leaderboard, results, runner
 
 
-def _records():
+def _records(scores=(190.0, 196.0, 199.0)):
     base = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
     records = []
-    for seed, score in enumerate([190.0, 196.0, 199.0]):
+    for seed, score in enumerate(scores):
         r = copy.deepcopy(base)
         r.update(seed=seed, key=base["key"][:-1] + str(seed))
         r["metrics"]["return"] = score
@@ -48,7 +48,7 @@ def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
     first = leaderboard.render(records)
     assert first == leaderboard.render(list(reversed(records)))
-    assert "| 196.00 | 195.00 ± 4.58 |  |  |  | 3 | 1 | 2 | 0 |  |" in first["README.md"]  # median, mean ± SD, ...
+    assert "| 196.00 | 195.00 ± 4.58 |  |  |  | 3: 190.00, 196.00, 199.00 | 1 | 2 | 0 |  |" in first["README.md"]  # median, mean ± SD, ...
     assert "| lqr | **published** | — |  | 199.20 |  | 199.20 ± 0.05 |" in first["README.md"]
     assert first["leaderboard.csv"].splitlines()[0].startswith("task,protocol,regime,budget,algorithm")
 
@@ -233,13 +233,24 @@ def test_a_tasks_shown_metrics_sit_beside_the_primary_in_its_table():
 
 
 def test_rows_carry_iqm_and_mean_with_bootstrap_intervals_and_the_median():
+    rows = leaderboard.build_rows(_records((190.0, 196.0, 199.0, 193.0, 197.0)))
+    ours = next(r for r in rows if r.algorithm == "lqr" and r.budget == "smoke")
+    assert ours.interval == "95% CI" and ours.median == 196.0
+    assert ours.iqm.point == pytest.approx(statistics.fmean([193, 196, 197]))  # 5 seeds: one trimmed off each end
+    assert 190 <= ours.iqm.low < ours.iqm.point < ours.iqm.high <= 199
+    table = leaderboard.render_markdown(rows, 5)
+    assert f"| lqr | smoke | proprioceptive | 195.33 [{ours.iqm.low:.2f}, {ours.iqm.high:.2f}] |" in table
+
+
+def test_a_row_of_fewer_than_5_seeds_shows_their_range_and_scores_not_a_ci():
     rows = leaderboard.build_rows(_records())
     ours = next(r for r in rows if r.algorithm == "lqr" and r.budget == "smoke")
     # With 3 seeds the IQM trims nothing (a quarter of 3 rounds down to 0): it is the mean.
     assert ours.iqm.point == ours.mean_ci.point == pytest.approx(statistics.fmean([190, 196, 199]))
-    assert 190 <= ours.iqm.low < ours.iqm.point < ours.iqm.high <= 199 and ours.median == 196.0
+    assert ours.interval == "range" and (ours.iqm.low, ours.iqm.high) == (ours.mean_ci.low, ours.mean_ci.high) == (190, 199)
     table = leaderboard.render_markdown(rows, 3)
-    assert f"| lqr | smoke | proprioceptive | 195.00 [{ours.iqm.low:.2f}, {ours.iqm.high:.2f}] |" in table
+    assert "| lqr | smoke | proprioceptive | 195.00 range [190.00, 199.00] | 195.00 range [190.00, 199.00] |" in table
+    assert "| 3: 190.00, 196.00, 199.00 |" in table
     single = leaderboard.build_rows(_records()[:1])
     assert next(r for r in single if r.budget == "smoke").iqm is None  # one seed: no interval to show
 

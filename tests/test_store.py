@@ -71,6 +71,14 @@ def test_put_get_and_done_keys(location, record):
     assert [r["key"] for r in store.runs(status="failed")] == [failed["key"]]
 
 
+def test_a_key_typed_without_its_fingerprint_finds_its_run(location, record):
+    store = Store(location)
+    store.put(record)
+    short = results.unfingerprinted(record["key"])
+    assert short != record["key"] and store.get(short) == results.validate(record)
+    assert store.get(short.replace("/seed0", "/seed1")) is None and store.get(short.replace("lqr", "lq_")) is None
+
+
 def test_reopening_keeps_what_was_committed(location, record):
     Store(location).put(record)
     assert Store(location).done_keys() == {record["key"]}

@@ -210,8 +210,8 @@ PLOTS = {"curves": (_has_curves, render_curves), "distribution": (_has_traces, r
 
 # -- plots over rows: the statistics the tables show, as pictures ----------------------------------
 def interval_plots(rows: Sequence[Row]) -> dict[str, str]:
-    """Per (task, budget): each protocol's IQM and its 95% interval per algorithm (ours only; oracles
-    marked), the best on top in the metric's direction."""
+    """Per (task, budget): each protocol's IQM and its 95% interval per algorithm (the seeds' range under 5
+    seeds, marked; ours only; oracles marked), the best on top in the metric's direction."""
     groups: dict[tuple[str, str], list[Row]] = defaultdict(list)
     for r in rows:
         if not r.published and r.iqm is not None:
@@ -229,9 +229,10 @@ def interval_plots(rows: Sequence[Row]) -> dict[str, str]:
                         fmt="o", capsize=3)
             ax.set_yticks(ys, [r.name + (" (oracle)" if r.regime == "privileged" else "")
                                + (f" [{r.regime}]" if r.regime not in ("privileged", "proprioceptive") else "")
+                               + (f" ({r.seeds} seeds: range)" if r.interval == "range" else "")
                                for r in panel], fontsize="small")
             ax.set(title=f"{protocol} · {interface}",
-                   xlabel=f"{panel[0].metric} {arrow(panel[0].higher_is_better)}: IQM, 95% CI")
+                   xlabel=f"{panel[0].metric} {arrow(panel[0].higher_is_better)}: IQM, 95% CI (5+ seeds)")
         out[plot_path(task_id, budget, "intervals")] = _svg(figure)
     return out
 

@@ -39,7 +39,8 @@ class Row:
     source: str = ""  # of a published row: the document and its note
     shown: tuple[tuple[str, float, float | None], ...] = ()  # (metric, mean, sd) of the task's shown metrics
     rollout: str = ""  # the GIF of the lowest seed that has one, in the media folder beside the results
-    iqm: stats.Interval | None = None  # across seeds, with its stratified-bootstrap 95% interval (2+ seeds)
+    iqm: stats.Interval | None = None  # across seeds, with its stratified-bootstrap 95% interval (CI_SEEDS+
+    # seeds; from 2 seeds on, the seeds' range: `spread`, `interval`)
     mean_ci: stats.Interval | None = None
     median: float | None = None  # of the seeds' scores
     contexts: int | None = None  # evaluation contexts per seed
@@ -54,9 +55,13 @@ class Row:
     fingerprint: str = ""  # of every run in the row (`results.fingerprint`)
     name: str = ""  # what the tables call the row: the algorithm, its table's name, its fingerprint if needed
 
+    interval: str = ""  # what its intervals are: "95% CI", or "range" (the seeds' min and max) under CI_SEEDS seeds
+
     def __post_init__(self):
         if not self.name:
             object.__setattr__(self, "name", self.algorithm)
+        if not self.interval and len(self.scores) > 1:
+            object.__setattr__(self, "interval", "95% CI" if len(self.scores) >= CI_SEEDS else "range")
 
 
 def registered_task(task_id: str):
@@ -67,6 +72,7 @@ def registered_task(task_id: str):
         return None
 
 
+CI_SEEDS = 5  # fewer seeds: a row's intervals are its seeds' range, not a 95% CI
 ROW_FIELDS = ("task", "protocol", "regime", "budget", "algorithm", "interface")
 
 
@@ -142,7 +148,7 @@ def normalize(rows: Sequence[Row]) -> list[Row]:
         normalized = sorted(float(stats.normalize(x, low, high)) for x in r.scores)
         curve_steps, curve_values = zip(*r.curve) if r.curve else ((), ())
         out.append(dataclasses.replace(
-            r, references=(low, high), normalized=stats.interval([normalized], stats.iqm) if len(normalized) > 1
+            r, references=(low, high), normalized=spread(normalized, stats.iqm) if len(normalized) > 1
             else stats.Interval(normalized[0], normalized[0], normalized[0]),
             auc=stats.area_under_curve(curve_steps, stats.normalize(curve_values, low, high)) if r.curve else None))
     return out
@@ -210,11 +216,19 @@ def _resumed(runs: list[dict]) -> dict[str, str]:
 
 
 def _intervals(scores: Sequence[float]) -> tuple[stats.Interval | None, stats.Interval | None]:
-    """IQM and mean with their bootstrap intervals over seeds (scores sorted: order-free bytes)."""
+    """IQM and mean with their intervals over seeds (`spread`)."""
+    return spread(scores, stats.iqm), spread(scores, stats.mean)
+
+
+def spread(scores: Sequence[float], aggregate) -> stats.Interval | None:
+    """The seeds' ``aggregate`` with its stratified-bootstrap 95% interval (scores sorted: order-free bytes);
+    under CI_SEEDS seeds, with the seeds' range instead (a percentile bootstrap of 3 seeds gives [min, max]
+    anyway: it is no confidence interval). None for one seed."""
     if len(scores) < 2:
-        return None, None
-    ordered = [sorted(scores)]
-    return stats.interval(ordered, stats.iqm), stats.interval(ordered, stats.mean)
+        return None
+    ordered = sorted(scores)
+    interval = stats.interval([ordered], aggregate)
+    return interval if len(ordered) >= CI_SEEDS else dataclasses.replace(interval, low=ordered[0], high=ordered[-1])
 
 
 def _mean_sd(scores: Sequence[float]) -> tuple[float, float | None]:
