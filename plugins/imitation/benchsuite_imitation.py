@@ -6,8 +6,11 @@ Both need the task's ``expert`` capability, ``expert(env) -> action`` on one env
 maximum likelihood of the expert's actions (plus a small entropy bonus, as `imitation` does).
 
 * ``bc``: the expert acts for the budget's steps; then ``epochs`` passes over its (obs, action) pairs.
-* ``dagger``: rounds of ``round_steps`` steps in which the *learner* acts and the expert labels every
-  state it visits; after each round, ``updates_per_round`` minibatch updates on all labels so far.
+* ``dagger``: rounds of ``round_steps`` steps; the expert labels every state visited, and acts there with
+  probability beta (the DAgger mixture), else the learner acts. beta follows the `imitation` library's
+  default schedule, which 002 used: 1 in the first round (the expert collects the first rollouts), then
+  down linearly to 0 over ``beta_rampdown_rounds`` rounds (0: the learner acts from the first round).
+  After each round, ``updates_per_round`` minibatch updates on all labels so far.
 """
 
 from __future__ import annotations
@@ -106,12 +109,25 @@ def train_bc(ctx):
 
 def train_dagger(ctx):
     expert, learner, hp = ctx.capability("expert"), Learner(ctx), ctx.hyperparameters
-    done = 0
+    mixing, label, done, round_number = np.random.default_rng([ctx.seed, 1]), [None], 0, 0
+
+    def label_state(obs, env) -> None:
+        label[0] = expert(env)
+        learner.add(obs, label[0])
+
     while done < ctx.steps:
-        steps = min(hp["round_steps"], ctx.steps - done)
-        _run(ctx, steps, lambda env, obs: learner.act(obs, deterministic=False),
-             lambda obs, env: learner.add(obs, expert(env)))
-        done += steps
+        steps, expert_acts = min(hp["round_steps"], ctx.steps - done), beta(hp["beta_rampdown_rounds"], round_number)
+        _run(ctx, steps, lambda env, obs: label[0] if mixing.random() < expert_acts
+             else learner.act(obs, deterministic=False), label_state)
+        done, round_number = done + steps, round_number + 1
         learner.update(hp["updates_per_round"])
         ctx.report(done, learner.as_policy(ctx))
     return learner.as_policy(ctx)
+
+
+def beta(rampdown_rounds: int, round_number: int) -> float:
+    """The probability that the expert acts in round ``round_number`` (from 0): `imitation`'s
+    LinearBetaSchedule, 1 at first, then down to 0 over ``rampdown_rounds`` rounds; 0 rounds: 0 throughout."""
+    if rampdown_rounds <= 0:
+        return 0.0
+    return min(1.0, max(0.0, (rampdown_rounds - round_number) / rampdown_rounds))

@@ -36,6 +36,7 @@ Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planni
 | pseudo-reward | 002 eq. 5 for the model-based agent: the grid mean of mu - sigma^2 of a (predicted) observation, on the belief's scale ([0, 1]) | 002 Sec. IV-C |
 | expert | 002's Perfect agent: the candidate cell centre whose visit lowers L most (ground truth, noise-free look-ahead) | 002 Sec. IV-D |
 | budgets | 002's per agent: PPO 300k, DQN 100k, TD3 300k, model-based 400k (40 x 10k random steps), BC 50k expert steps, DAgger 10k | 002 Sec. V-A |
+| DAgger's mixture | 002: "rollouts of step size 2000 were collected by the expert", with the imitation library's DAgger. Ours: in round k (from 0) the expert acts with probability beta = max(0, 1 - k/15), the library's default LinearBetaSchedule(15), else the learner; the expert labels every state. So 002's 5 rounds of 2000 steps run at beta 1, 14/15, ..., 11/15. Rows recorded before this (the learner acting from round 0) keep their own fingerprint; `beta_rampdown_rounds: 0` runs that variant | 002 Sec. V-A; imitation's `DAggerTrainer` |
 
 002's scale: it reports final map errors of 36.7 (model-based, discrete) and 38.3 (continuous)
 without saying how dense X is; with our X the prior's error L_0 is about 44 and a random agent

@@ -4,7 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from benchsuite_imitation import train_bc, train_dagger
+from benchsuite_imitation import beta, train_bc, train_dagger
 from helpers import run_cli
 
 from benchsuite import plugins
@@ -40,14 +40,22 @@ def test_bc_lets_the_expert_act_and_fits_its_actions():
     assert policy.act(states[:5].astype(np.float32)).shape == (5, 1)
 
 
-def test_dagger_lets_the_learner_act_and_the_expert_label_every_visited_state():
+@pytest.mark.parametrize("rampdown, pole_dropped", [(15, False), (0, True)])
+def test_dagger_mixes_who_acts_by_its_beta_schedule_and_the_expert_labels_every_visited_state(rampdown, pole_dropped):
     ctx, calls = ctx_with_spy("dagger", 300)
+    ctx.hyperparameters["beta_rampdown_rounds"] = rampdown
     checkpoints = []
     ctx.on_checkpoint = lambda steps, policy: checkpoints.append(steps)
     ctx.checkpoint_steps, ctx._pending = (100, 200, 300), [100, 200, 300]
     train_dagger(ctx)
     assert len(calls) == 300 and checkpoints == [100, 200, 300]  # three rounds of 100
-    assert np.abs(np.stack(calls)[:100, 2]).max() > 0.3  # round one: an untrained learner drops the pole
+    # round one: the expert acts (beta = 1) and keeps the pole up, or an untrained learner drops it (beta = 0)
+    assert (np.abs(np.stack(calls)[:100, 2]).max() > 0.3) == pole_dropped
+
+
+def test_the_beta_schedule_is_imitations_linear_one():
+    assert [beta(3, n) for n in range(5)] == [1.0, 2 / 3, 1 / 3, 0.0, 0.0]
+    assert beta(0, 0) == 0.0
 
 
 @pytest.mark.parametrize("task", ["drone-mapping-v0", "noisy-cartpole-v0"])
