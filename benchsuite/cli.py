@@ -13,7 +13,7 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
-from . import plugins
+from . import plugins, splits
 from .errors import BenchsuiteError, UnknownIdError
 from .reporting import escape
 
@@ -106,6 +106,10 @@ def cmd_evaluate(args) -> int:
         raise BenchsuiteError("--address and --retries are for --executor ray; add it, or drop them")
     if args.executor == "local":
         runner.start_method()  # $BENCHSUITE_START_METHOD, checked before anything is planned (--dry-run too)
+    split = splits.chosen(args.eval_secret)
+    if split is not None and args.executor == "ray":
+        raise BenchsuiteError("a private evaluation split (--eval-secret) runs with --executor local only: Ray's "
+                              "workers would need its secret too")
     algorithms = _names("--plugin", args.plugin)
     tasks = _names("--task", args.task) or plugins.suite().tasks.ids()
     if args.budget is not None and not args.budget.strip():
@@ -113,7 +117,8 @@ def cmd_evaluate(args) -> int:
     store = Store(args.store)
     plan = runner.plan(algorithms, tasks, protocols=_names("--protocol", args.protocol), budget=args.budget,
                        seeds=seeds, interfaces=_names("--interface", args.interface),
-                       regimes=_names("--regime", args.regime), table=args.table or "", done=store.done_keys())
+                       regimes=_names("--regime", args.regime), table=args.table or "",
+                       split=split.name if split else "", done=store.done_keys())
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
@@ -128,7 +133,8 @@ def cmd_evaluate(args) -> int:
         _print_plan(plan.cells, _recorded(store, sorted({c.task for c in plan.cells})), workers)
         return 0
     on = " on Ray" if args.executor == "ray" else ""
-    err.print(f"running {len(plan.cells)} cell(s) with {workers or 'as many'} worker(s){on}; "
+    private = f" on the private evaluation split {split.name}" if split else ""
+    err.print(f"running {len(plan.cells)} cell(s) with {workers or 'as many'} worker(s){on}{private}; "
               f"results -> {escape(str(store.location))}")
     reporter = RichReporter(len(plan.cells), err)
     options = dict(workers=workers, timeout=args.timeout, memory_mb=args.memory_limit, reporter=reporter,
@@ -212,7 +218,7 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
 def cmd_runs(args) -> int:
     from .store import Store
 
-    store = Store(args.store)
+    store = Store(args.store, create=args.store is None)
     if args.key:
         record = store.get(args.key)
         if record is None:
@@ -252,10 +258,11 @@ def _registered(field: str) -> set[str]:
 
 
 def cmd_export(args) -> int:
+    from .leaderboard import snapshot
     from .results import identity, read_jsonl, write_jsonl
     from .store import Store
 
-    store = Store(args.store)
+    store = Store(args.store, create=args.store is None)
     records = store.runs(task=args.task, status="ok")
     if args.task is not None and not records:
         known = {r["task"] for r in store.runs()} | _registered("task")
@@ -273,6 +280,10 @@ def cmd_export(args) -> int:
         err.print(f"{len(new)} run(s) of {escape(task)} -> {escape(str(path))} ({len(merged)} in the file)")
     if not records:
         err.print("no successful runs in the store to export")
+    refreshed = snapshot.refresh(Path(args.out), [args.task] if args.task else None)
+    if refreshed:
+        err.print(f"task snapshot(s) of {escape(', '.join(refreshed))} -> {escape(str(args.out))} (what the leaderboard "
+                  "reads of each task)")
     return 0
 
 
@@ -311,19 +322,25 @@ def cmd_store(args) -> int:
 
 def cmd_leaderboard(args) -> int:
     from . import leaderboard
+    from .leaderboard import snapshot
     from .store import Store
 
-    extra = Store(args.store).runs(status="ok") if args.store else []
-    records = leaderboard.load_records(Path(args.results), extra)
+    folder = _results_folder(args)
+    records = leaderboard.load_records(folder, _stored_runs(args.store))
     if args.task is not None:
         wanted = _names("--task", args.task)
         for task in wanted:
             plugins.get_task(task)  # an unknown id fails with did-you-mean
         records = [r for r in records if r["task"] in wanted]
-    sources = f"`{args.results}`" + (f" and the store `{args.store}`" if args.store else "")
-    files = leaderboard.render(records, sources)
+    sources = " and ".join(([f"`{args.results}`"] if _results_folder(args) else [])
+                           + ([f"the store `{args.store}`"] if args.store else [])) or "nothing"
+    files = leaderboard.render(records, sources, snapshot.for_records(records, folder))
     out_dir = Path(args.out)
     if args.check:
+        if outdated := snapshot.stale(folder) if folder else []:
+            err.print(f"stale task snapshot(s) in {escape(str(folder))}: {escape(', '.join(outdated))} differ from the "
+                      "installed tasks; run `benchsuite export` (it refreshes them) and commit")
+            return 1
         differing = leaderboard.stale(files, out_dir)
         if differing:
             for line in leaderboard.diff_summary(files, out_dir, differing):
@@ -352,9 +369,9 @@ def cmd_compare(args) -> int:
     for kind, value, names in (("interface", args.interface, task.interfaces), ("regime", args.regime, task.regimes)):
         if value and value not in names:
             raise UnknownIdError(kind, value, names, task.id)
-    extra = Store(args.store).runs(status="ok") if args.store else []
-    records = [r for r in leaderboard.load_records(Path(args.results), extra)
-               if r["task"] == task.id and r["protocol"] == protocol and (not args.budget or r["budget"] == args.budget)]
+    records = [r for r in leaderboard.load_records(_results_folder(args), _stored_runs(args.store))
+               if r["task"] == task.id and r["protocol"] == protocol and (not args.budget or r["budget"] == args.budget)
+               and r.get("eval_split", "") == (args.split or "")]
     recorded = sorted({r["algorithm"] for r in records})
     for name in (args.a, args.b):
         if name not in recorded:
@@ -384,7 +401,8 @@ def cmd_compare(args) -> int:
     for name, values in scores.items():
         mean, iqm = stats.interval([values], stats.mean), stats.interval([values], stats.iqm)
         table.add_row(escape(name), str(len(values)), _fmt_interval(mean), _fmt_interval(iqm))
-    out.print(f"{escape(task.id)} · {escape(protocol)} · budget {escape(str(budget))}")
+    out.print(f"{escape(task.id)} · {escape(protocol)} · budget {escape(str(budget))}"
+              + (f" · evaluation split {escape(args.split)}" if args.split else ""))
     out.print(table)
     better = stats.probability_of_improvement([[sign * x for x in a]], [[sign * x for x in b]])
     out.print(f"difference of means {escape(args.a)} − {escape(args.b)}: {_fmt_interval(stats.difference(a, b))}")
@@ -393,18 +411,34 @@ def cmd_compare(args) -> int:
     return 0
 
 
+def _results_folder(args) -> Path | None:
+    """``--results``; None for the default folder where there is none (outside a checkout: no committed runs)."""
+    folder = Path(args.results)
+    return None if args.results == str(RESULTS_DIR) and not folder.is_dir() else folder
+
+
+def _stored_runs(location: str | None) -> list[dict]:
+    from .store import Store
+
+    return Store(location, create=False).runs(status="ok") if location else []
+
+
 def _fmt_interval(interval) -> str:
     return f"{interval.point:.3f} [{interval.low:.3f}, {interval.high:.3f}]"
 
 
 def cmd_new_plugin(args) -> int:
-    from .scaffold import new_plugin
+    from .scaffold import new_plugin, task_id
 
-    algorithms = plugins.suite().algorithms
-    if args.name in algorithms:  # installed, the new plugin would be disabled as a duplicate
-        raise BenchsuiteError(f"algorithm id {args.name!r} is taken by plugin {algorithms.plugin_of(args.name)!r}; "
+    if (args.name is None) == (args.task is None):
+        raise BenchsuiteError("new-plugin scaffolds an algorithm (`new-plugin NAME`) or a task (`new-plugin --task NAME`): "
+                              "give one of them")
+    kind, name = ("task", args.task) if args.task else ("algorithm", args.name)
+    registry, item_id = (plugins.suite().tasks, task_id(name)) if args.task else (plugins.suite().algorithms, name)
+    if item_id in registry:  # installed, the new plugin would be disabled as a duplicate
+        raise BenchsuiteError(f"{kind} id {item_id!r} is taken by plugin {registry.plugin_of(item_id)!r}; "
                               "choose another name")
-    path = new_plugin(args.name, Path(args.dir))
+    path = new_plugin(name, Path(args.dir), kind)
     err.print(escape(f"created {path}: `pip install -e {path}` then `pytest {path}`"))
     return 0
 
@@ -469,6 +503,9 @@ def parser() -> argparse.ArgumentParser:
                         "TrainContext: those built on train_sb3, and rma)")
     c.add_argument("--dry-run", action="store_true", help="print the cells that would run, their training steps "
                                                           "and a time estimate from recorded runs; run nothing")
+    c.add_argument("--eval-secret", metavar="FILE", help="score on a private evaluation split: the secret in FILE "
+                   f"(or ${splits.VARIABLE}) is mixed into every protocol's evaluation contexts and episode seeds; "
+                   "records name the split by a hash of it (see docs/security.md)")
     store_option(c)
 
     c = command("runs", cmd_runs, "list recorded runs, or show one in full")
@@ -510,16 +547,21 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--budget", "-b", help="default: the largest budget both have recorded")
     c.add_argument("--interface", help="default: each algorithm's own")
     c.add_argument("--regime", help="default: each algorithm's own (e.g. no-obstacle-obs for an ablation)")
+    c.add_argument("--split", help="a private evaluation split's runs (private-…, as their records name it) "
+                                   "instead of the public split's")
     c.add_argument("--results", default=str(RESULTS_DIR), help=f"recorded JSON lines (default {RESULTS_DIR})")
     c.add_argument("--store", help="also include this store's successful runs")
 
-    c = command("new-plugin", cmd_new_plugin, "scaffold a third-party algorithm plugin package")
-    c.add_argument("name", help="algorithm id, e.g. my-algo")
+    c = command("new-plugin", cmd_new_plugin, "scaffold a third-party algorithm (or --task) plugin package")
+    c.add_argument("name", nargs="?", help="algorithm id, e.g. my-algo")
+    c.add_argument("--task", metavar="NAME", help="scaffold a task plugin instead (a randomized Pendulum), its id "
+                                                  "NAME-v0, e.g. my-pendulum")
     c.add_argument("--dir", default=".", help="parent folder (default: here)")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
+    splits.take_from_environment()  # before any child process (the plugins' registration) could inherit it
     args = parser().parse_args(argv)
     if args.command == "runs" and args.action == "show" and not args.key:
         err.print("error: `benchsuite runs show` needs a KEY; `benchsuite runs` lists them")

@@ -1,4 +1,4 @@
-"""Context sets: sampled from a protocol's fixed seed, hashed, checked, and applied to envs."""
+"""Context sets: sampled from a protocol's fixed seed (and a private split's secret), hashed, checked."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import splits
 from .errors import ProtocolError
 from .specs import ContextSpace, Protocol, TaskSpec
 
@@ -36,22 +37,27 @@ def context_hash(contexts: Sequence[Mapping[str, float]], options: Mapping) -> s
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
-_drawn: dict[tuple[int, int], tuple[TaskSpec, Protocol, ContextSets]] = {}  # per spec object: drawn once
+_drawn: dict[tuple[int, int, str], tuple[TaskSpec, Protocol, ContextSets]] = {}  # per spec object: drawn once
 
 
-def context_sets(task: TaskSpec, protocol: Protocol) -> ContextSets:
+def context_sets(task: TaskSpec, protocol: Protocol, split: str = "") -> ContextSets:
     """The protocol's training and evaluation contexts, identical on every machine and run (drawn
-    once per process: a randomized course's 20k contexts take a quarter of a second)."""
-    hit = _drawn.get((id(task), id(protocol)))
+    once per process: a randomized course's 20k contexts take a quarter of a second). ``split``: a
+    private evaluation split's name (`splits`; its evaluation contexts are drawn from its secret,
+    its training contexts are the public ones)."""
+    hit = _drawn.get((id(task), id(protocol), split))
     if hit is None or hit[0] is not task or hit[1] is not protocol:
-        hit = _drawn[id(task), id(protocol)] = (task, protocol, _draw_sets(task, protocol))
+        hit = _drawn[id(task), id(protocol), split] = (task, protocol, _draw_sets(task, protocol, splits.words(split)))
     return hit[2]
 
 
-def _draw_sets(task: TaskSpec, protocol: Protocol) -> ContextSets:
+def _draw_sets(task: TaskSpec, protocol: Protocol, secret: tuple[int, ...]) -> ContextSets:
     rng = np.random.Generator(np.random.PCG64([task.version, protocol.context_seed]))
     train = draw(task.context_space, protocol.train, protocol.n_train, rng)
-    # Same distribution: the eval contexts are the *next* draws of one stream, i.e. additional ones.
+    # Same distribution: the eval contexts are the *next* draws of one stream, i.e. additional ones; a
+    # private split's come from a stream of its own.
+    if secret:
+        rng = np.random.Generator(np.random.PCG64([task.version, protocol.context_seed, *secret]))
     evaluation = draw(task.context_space, protocol.eval, protocol.n_eval, rng)
     if protocol.disjoint:
         overlap = [c for c in evaluation if c in train]

@@ -11,13 +11,19 @@ class BenchsuiteError(Exception):
     """Bad input or an impossible request; the message says what to do instead."""
 
 
+def nearest(wanted: str, available: Iterable[str], cutoff: float = 0.6) -> str | None:
+    """The name in ``available`` closest to ``wanted`` (at least ``cutoff`` alike), for a did-you-mean."""
+    close = difflib.get_close_matches(wanted, list(available), n=1, cutoff=cutoff)
+    return close[0] if close else None
+
+
 class UnknownIdError(BenchsuiteError, KeyError):
     """An id that no plugin registered."""
 
     def __init__(self, kind: str, wanted: str, available: Iterable[str], owner: str = ""):
         self.kind, self.wanted, self.available = kind, wanted, sorted(available)
-        close = difflib.get_close_matches(wanted, self.available, n=1, cutoff=0.0)  # always the nearest
-        hint = f"did you mean {close[0]!r}? " if close else ""
+        close = nearest(wanted, self.available, cutoff=0.0)  # always the nearest
+        hint = f"did you mean {close!r}? " if close else ""
         listing = ", ".join(self.available) or "none registered"
         where = f" for {owner}" if owner else ""
         super().__init__(f"unknown {kind} {wanted!r}{where}: {hint}available: {listing}")

@@ -6,8 +6,9 @@ whose ground truth is more than its context (``TaskSpec.privileged == "env"``), 
 attached to the evaluation envs.
 
 All episodes of an evaluation run in lock-step, so a neural policy answers one batched call per
-step. Episode seeds derive from (protocol seed, run seed, context, episode): every algorithm with
-the same run seed meets the same initial states and the same observation noise.
+step. Episode seeds derive from (protocol seed, run seed, context, episode, and a private split's
+secret): every algorithm with the same run seed meets the same initial states and the same
+observation noise.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import splits
 from .contexts import Context, episode_seed
 from .envs import evaluation_regime
 from .errors import PolicyError
@@ -78,9 +80,10 @@ class Evaluator:
     """Holds the evaluation envs of one run (built once, reused at every checkpoint)."""
 
     def __init__(self, task: TaskSpec, protocol: Protocol, contexts: Sequence[Context], *,
-                 interface: str, regime: str, seed: int):
+                 interface: str, regime: str, seed: int, split: str = ""):
         self.task, self.protocol, self.contexts = task, protocol, contexts
         self.interface, self.regime, self.seed = interface, evaluation_regime(regime), seed
+        self._secret = splits.words(split)  # () on the public split
         self._envs: list[list] = [[] for _ in contexts]
 
     def _envs_for(self, context: int, episodes: int) -> list:
@@ -102,7 +105,7 @@ class Evaluator:
         envs = [env for ci in range(len(self.contexts)) for env in self._envs_for(ci, episodes)]
         for (ci, _), env in zip(index, envs):  # envs are reused: undo a non-stationary protocol's drift
             env.unwrapped.set_context(self.contexts[ci])
-        seeds = [episode_seed(self.protocol.context_seed, self.seed, ci, ei) for ci, ei in index]
+        seeds = [self._episode_seed(ci, ei) for ci, ei in index]
         self._attach(policy, envs, [self.contexts[ci] for ci, _ in index], seeds)
         returns, lengths, traces = rollout(policy, envs, seeds, self.task.traces)
         return [Episode(ci, ei, float(r), int(n), t) for (ci, ei), r, n, t in zip(index, returns, lengths, traces)]
@@ -115,13 +118,16 @@ class Evaluator:
         width, height = media.SIZE
         env = self.task.make_env(self.contexts[0], protocol=self.protocol, interface=self.interface,
                                  regime=self.regime, split="eval", render_mode="rgb_array", width=width, height=height)
-        seed = episode_seed(self.protocol.context_seed, self.seed, 0, 0)
+        seed = self._episode_seed(0, 0)
         try:
             self._attach(policy, [env], self.contexts[:1], [seed])
             frames = media.render_episode(env, policy, seed)
         finally:
             env.close()
         media.write_gif(frames, path)
+
+    def _episode_seed(self, context: int, episode: int) -> int:
+        return episode_seed(self.protocol.context_seed, self.seed, context, episode, *self._secret)
 
     def close(self) -> None:
         for envs in self._envs:

@@ -39,7 +39,10 @@ def benchsuite_register_tasks(register: Callable[[TaskSpec], None]) -> None:
     """Register tasks: call ``register(TaskSpec(...))`` once per task id (``name-vN``).
 
     The spec's ``entry_point`` should be a lazy ``"module:attr"`` string, so that registering a
-    task imports none of its simulation code. Return nothing.
+    task imports none of its simulation code. A task with an unknown split name, a metric no plugin
+    registers, an entry point or capability that does not resolve, train and test ranges that overlap
+    in a protocol claiming ``disjoint``, or a ``default_budget`` none of its budgets disables its plugin,
+    with the reason (`benchsuite plugins`). Return nothing.
     """
 
 

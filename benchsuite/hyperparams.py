@@ -25,6 +25,7 @@ from typing import Any
 import yaml
 
 from .errors import BenchsuiteError, UnknownIdError
+from .nesting import walk
 from .specs import AlgorithmSpec, load_object
 
 SUITE_KEYS = {"n_envs", "normalize"}  # TrainContext.train_sb3's own; the rest are the algorithm's keyword arguments
@@ -72,15 +73,10 @@ def _package_file(package: str, name: str) -> Path:
 def _bounded(value: Any, source: str) -> Any:
     """``value`` if, with its YAML aliases expanded, it holds at most YAML_LIMITS' items and depth: nested
     aliases (a "billion laughs") or a recursive one would otherwise exhaust whatever copies or hashes it."""
-    stack, items = [(value, 1)], 0
-    while stack:
-        node, depth = stack.pop()
-        items += 1
+    for items, (_, depth) in enumerate(walk(value), start=1):
         if items > YAML_LIMITS["items"] or depth > YAML_LIMITS["depth"]:
             raise BenchsuiteError(f"hyper-parameter file {source!r} expands to more than {YAML_LIMITS['items']:,} "
                                   f"values or {YAML_LIMITS['depth']} levels (nested or recursive YAML aliases?)")
-        children = node.values() if isinstance(node, dict) else node if isinstance(node, list) else ()
-        stack.extend((child, depth + 1) for child in children)
     return value
 
 

@@ -73,10 +73,8 @@ class Suite:
             for hook_name, (attr, kind) in HOOKS.items():
                 self._call_hook(name, hook_name, getattr(self, attr), kind, info)
         except Exception as exc:  # a bad plugin disables only itself
-            self.remove_plugin(name)
-            info.registered, info.error = {}, _describe(exc)
-            self.plugins[name] = info
-        return info
+            self._disable(name, _describe(exc))
+        return self.plugins[name]
 
     def add_failed(self, name: str, distribution: str, version: str, error: str) -> None:
         self.plugins[name] = PluginInfo(name, distribution, version, error=error)
@@ -105,8 +103,30 @@ class Suite:
                         stand_in.owner = (attr, item.id)
                     info.registered.setdefault(getattr(self, attr).kind, []).append(item.id)
         except Exception as exc:  # what a plugin registered decides nothing beyond itself
-            self.remove_plugin(name)
-            self.plugins[name] = PluginInfo(name, entry["distribution"], entry["version"], error=_describe(exc))
+            self._disable(name, _describe(exc))
+
+    def disable_bad_tasks(self, resolve: bool = False) -> None:
+        """Disable each plugin with a task that names a metric no loaded plugin registers or (``resolve``: only in
+        the registration process) whose code does not resolve; again until none is left, as a disabled plugin's
+        metrics go with it."""
+        while True:
+            problems = ((task, self._task_problem(task, resolve)) for task in self.tasks)
+            task, reason = next(((t, r) for t, r in problems if r), (None, None))
+            if task is None:
+                return
+            self._disable(self.tasks.plugin_of(task.id), reason)
+
+    def _task_problem(self, task: TaskSpec, resolve: bool) -> str | None:
+        unknown = [m for m in task.metrics if m not in self.metrics]
+        if unknown:
+            return str(UnknownIdError("metric", unknown[0], self.metrics.ids(), f"task {task.id!r}"))
+        return task.unresolved_code() if resolve else None
+
+    def _disable(self, name: str, error: str) -> None:
+        """Plugin ``name`` disabled as a whole, its registrations rolled back, with the reason."""
+        info = self.plugins[name]
+        self.remove_plugin(name)
+        self.plugins[name] = PluginInfo(name, info.distribution, info.version, error=error)
 
     def remove_plugin(self, name: str) -> None:
         for attr, _ in HOOKS.values():
@@ -158,6 +178,7 @@ def load() -> Suite:
     suite.add_plugin(metrics, "benchsuite.metrics", "benchsuite", _version("benchsuite"))
     for entry in registration.registered()["plugins"]:
         suite.add_described(entry)
+    suite.disable_bad_tasks()
     return suite
 
 
@@ -188,6 +209,7 @@ def load_here() -> Suite:
                        - {ep.dist.name for ep in entry_points(group=GROUP) if ep.dist}):
         suite.add_failed(name, name, "", f"${PIN_VARIABLE} names it, but no installed plugin or distribution "
                                          "has that name; `benchsuite plugins` lists them")
+    suite.disable_bad_tasks(resolve=True)
     return suite
 
 

@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
 
 from .errors import RecordError
+from .nesting import depth
 from .specs import NAME_PATTERN
 
 SCHEMA_VERSION = 1
@@ -88,6 +89,8 @@ class RunResult(_Strict):
     # before tables had names)
     fingerprint: str | None = Field(None, pattern=FINGERPRINT.pattern)  # of the hyper-parameters, training steps and
     # algorithm plugin's major version (`fingerprint`); None in records made before keys carried it
+    eval_split: str | None = Field(None, pattern=r"^private-[0-9a-f]{12}$")  # the private evaluation split the
+    # run was scored on (`splits`: a hash of its secret); None: the public one
     media: dict[str, MediaName] = {}  # e.g. {"rollout": file name of a GIF in the media folder beside the results}
     error: str | None = None
     provenance: Provenance
@@ -127,7 +130,7 @@ def unfingerprinted(key: str) -> str:
 
 def _without_new_nones(record: dict) -> dict:
     """Older records as they were: the fields added later stay out of them while unset."""
-    for name in ("table", "fingerprint"):
+    for name in ("table", "fingerprint", "eval_split"):
         if record[name] is None:
             del record[name]
     for name in ("curve_eval_s", "curve_wall_s"):
@@ -169,18 +172,6 @@ def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict:
     return obj
 
 
-def _depth(value: Any) -> int:
-    """How deep ``value`` nests (a scalar: 0), counted without recursion."""
-    deepest, stack = 0, [(value, 1)]
-    while stack:
-        node, depth = stack.pop()
-        if isinstance(node, (dict, list)):
-            deepest = max(deepest, depth)
-            stack.extend((child, depth + 1) for child in (node.values() if isinstance(node, dict) else node)
-                         if isinstance(child, (dict, list)))
-    return deepest
-
-
 EXPORTED = "each line must be one run record as benchsuite export writes it"
 
 
@@ -203,22 +194,29 @@ def parse_line(line: bytes, where: str, fix: str = EXPORTED) -> Any:
     except ValueError as exc:  # a duplicate key; an integer of thousands of digits
         why = "a number of thousands of digits" if "digits" in str(exc) else str(exc)
         raise RecordError(f"{where}: not a run record: {why}; {fix}") from None
-    if too_deep or _depth(raw) > MAX_DEPTH:
+    if too_deep or depth(raw) > MAX_DEPTH:
         raise RecordError(f"{where}: not a run record: nested more than {MAX_DEPTH} levels deep; {fix}")
     return raw
 
 
+def run_key(task: str, protocol: str, algorithm: str, budget: str, fingerprint: str | None, seed: int,
+            split: str = "") -> str:
+    """A cell's key (`runner.Cell.key`): ``algorithm`` with the interface (``@``) and regime (``+``) the cell
+    named, ``fingerprint`` None in keys made before they carried one, ``split`` a private evaluation split."""
+    return "/".join([task, protocol, algorithm, budget, *([fingerprint] if fingerprint else []),
+                     f"seed{seed}" + (f"@{split}" if split else "")])
+
+
 def expected_key(record: dict) -> str | None:
-    """Whether the record's key is the key its fields give (`runner.Cell.key`): its task, protocol, algorithm
-    (with the interface and regime a cell named, if it named them), budget, fingerprint and seed. None if it
-    is, else what it should be."""
+    """Whether the record's key is the key its fields give (`run_key`): its task, protocol, algorithm (with the
+    interface and regime a cell named, if it named them), budget, fingerprint, seed and evaluation split. None
+    if it is, else what it should be."""
     parts = record["key"].split("/")
-    fingerprinted = "fingerprint" in record
     algorithms = {record["algorithm"] + interface + regime for interface in ("", f"@{record['interface']}")
                   for regime in ("", f"+{record['regime']}")}
-    head = [record["task"], record["protocol"], parts[2] if len(parts) > 2 and parts[2] in algorithms
-            else record["algorithm"], record["budget"]]
-    expected = "/".join([*head, *([record["fingerprint"]] if fingerprinted else []), f"seed{record['seed']}"])
+    algorithm = parts[2] if len(parts) > 2 and parts[2] in algorithms else record["algorithm"]
+    expected = run_key(record["task"], record["protocol"], algorithm, record["budget"], record.get("fingerprint"),
+                       record["seed"], record.get("eval_split", ""))
     return None if record["key"] == expected else expected
 
 
@@ -266,14 +264,14 @@ def read_jsonl(path: Path) -> list[dict]:
     return records
 
 
-def load_records(results_dir: Path, extra: Iterable[dict] = (), tasks: Iterable[str] | None = None) -> list[dict]:
-    """Successful runs from every ``*.jsonl`` under ``results_dir`` (with ``tasks``: only those tasks'
-    files, ``<task>.jsonl``), then ``extra`` (which wins), one per `identity`: a run of an older
+def load_records(results_dir: Path | None, extra: Iterable[dict] = (), tasks: Iterable[str] | None = None) -> list[dict]:
+    """Successful runs from every ``*.jsonl`` under ``results_dir`` (None: no folder; with ``tasks``: only
+    those tasks' files, ``<task>.jsonl``), then ``extra`` (which wins), one per `identity`: a run of an older
     record's cell made again with the same fingerprint replaces it."""
-    if not Path(results_dir).is_dir():
+    if results_dir is not None and not Path(results_dir).is_dir():
         raise RecordError(f"results folder {results_dir} does not exist; pass --results DIR (the folder of *.jsonl)")
     by_identity = {}
-    paths = sorted(Path(results_dir).glob("*.jsonl")) if tasks is None else \
+    paths = [] if results_dir is None else sorted(Path(results_dir).glob("*.jsonl")) if tasks is None else \
         [p for p in (Path(results_dir) / f"{t}.jsonl" for t in sorted(set(tasks))) if p.exists()]
     for path in paths:
         by_identity.update((identity(r), r) for r in read_jsonl(path))
@@ -282,9 +280,13 @@ def load_records(results_dir: Path, extra: Iterable[dict] = (), tasks: Iterable[
 
 
 def write_jsonl(path: Path, records: Iterable[dict]) -> None:
+    write_whole(path, "".join(dumps(r) + "\n" for r in sorted(records, key=lambda r: r["key"])))
+
+
+def write_whole(path: Path, text: str) -> None:
+    """``path`` holds ``text``, or, after a kill or a full disk, what it held before."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    text = "".join(dumps(r) + "\n" for r in sorted(records, key=lambda r: r["key"]))
-    tmp = path.with_suffix(".tmp")
+    tmp = path.with_name(path.name + ".tmp")
     try:
         tmp.write_text(text)
         tmp.replace(path)

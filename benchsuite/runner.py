@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import hyperparams, plugins, provenance
+from . import hyperparams, plugins, provenance, splits
 from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved
 from .contexts import ContextSets, context_sets
 from .errors import BenchsuiteError, UnknownIdError
@@ -48,7 +48,7 @@ from .hyperparams import hyperparameters, plain
 from .isolation import (MESSAGE_LIMIT, PLUGIN_DIED, Channel, PluginFailed, PluginProcess, RemotePolicy,
                         die_with_parent, last_line, serve)
 from .policies import Policy
-from .results import fingerprint
+from .results import fingerprint, run_key
 from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec, load_object
 from .training import TrainContext
 
@@ -70,6 +70,7 @@ class Cell:
     interface: str = ""  # "": the algorithm's default interface on the task
     regime: str = ""  # "": the algorithm's own; else one of the task's observation regimes
     table: str = ""  # "": the algorithm's default hyper-parameter table on the task; else a named one
+    split: str = ""  # "": the public evaluation split; else a private one's name (`splits`)
 
     def hyperparameters(self) -> dict:
         """The cell's resolved hyper-parameters, as its record holds them (a fresh copy)."""
@@ -85,7 +86,7 @@ class Cell:
     def key(self) -> str:
         algorithm = self.algorithm + (f"@{self.interface}" if self.interface else "") + (
             f"+{self.regime}" if self.regime else "")
-        return f"{self.task}/{self.protocol}/{algorithm}/{self.budget}/{self.fingerprint}/seed{self.seed}"
+        return run_key(self.task, self.protocol, algorithm, self.budget, self.fingerprint, self.seed, self.split)
 
 
 @dataclass
@@ -97,10 +98,10 @@ class Plan:
 
 def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence[str] | None = None,
          budget: str | None = None, seeds: Sequence[int] | None = None, interfaces: Sequence[str] | None = None,
-         regimes: Sequence[str] | None = None, table: str = "", done: Iterable[str] = ()) -> Plan:
+         regimes: Sequence[str] | None = None, table: str = "", split: str = "", done: Iterable[str] = ()) -> Plan:
     """Every compatible algorithm x task x interface x regime x protocol x seed at one budget
     (interfaces and regimes: default each algorithm's own; ``table``: a named hyper-parameter table
-    instead of each algorithm's default); raises on unknown ids. ``done`` holds the `results.identity`
+    instead of each algorithm's default; ``split``: a private evaluation split); raises on unknown ids. ``done`` holds the `results.identity`
     of recorded runs: a cell is skipped only if its fingerprint matches too."""
     done, result = set(done), Plan()
     specs = [plugins.get_algorithm(a) for a in algorithms]
@@ -117,13 +118,13 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
         chosen = task.budget(budget or task.default_budget)
         chosen_protocols = [task.protocol(p) for p in protocols] if protocols else list(task.protocols)
         for protocol in chosen_protocols:
-            context_sets(task, protocol)  # raises if the protocol breaks its disjointness claim
+            context_sets(task, protocol, split)  # raises if the protocol breaks its disjointness claim
         for metric in task.metrics:
             plugins.suite().metrics.get(metric)  # a task naming an unregistered metric fails before any cell
         for spec in specs:
             for interface in interfaces or [None]:
                 for regime in regimes or [None]:
-                    if reason := spec.compatible(task, interface, regime):
+                    if reason := spec.compatible(task, interface, regime) or _mirrors_evaluation(spec, task, regime, split):
                         result.incompatible.append((spec.id, task.id, reason))
                         continue
                     hyperparams.check(spec, task.id, table)  # a broken hyper-parameter file fails here, not in every cell
@@ -131,9 +132,17 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
                     own = "" if regime in (None, spec.regime) else regime
                     for protocol in chosen_protocols:
                         for seed in seeds if seeds is not None else range(chosen.seeds):
-                            cell = Cell(task.id, protocol.name, spec.id, chosen.name, seed, explicit, own, table)
+                            cell = Cell(task.id, protocol.name, spec.id, chosen.name, seed, explicit, own, table, split)
                             (result.recorded if cell.key in done else result.cells).append(cell)
     return result
+
+
+def _mirrors_evaluation(spec: AlgorithmSpec, task: TaskSpec, regime: str | None, split: str) -> str:
+    """Why a private split does not run an oracle that reads its evaluation envs ("" if it can run)."""
+    if split and evaluation_regime(regime or spec.regime) == "privileged" and task.privileged == "env":
+        return ("an oracle reading the evaluation envs is sent their contexts and seeds, and a private split's are "
+                "secret: run it on the public split")
+    return ""
 
 
 # -- one cell ---------------------------------------------------------------------------------
@@ -145,11 +154,17 @@ class _Resolved:
     budget: Budget
     interface: str
     regime: str
+    split: str
 
     @cached_property
     def sets(self) -> ContextSets:
-        """Drawn when first asked for (~0.1 s for thousands of contexts): a key or a step count needs none."""
-        return context_sets(self.task, self.protocol)
+        """Drawn when first asked for (~0.1 s for thousands of contexts): a key or a step count needs none.
+        A private split's evaluation contexts need its secret: the plugin's process reads `train_contexts`."""
+        return context_sets(self.task, self.protocol, self.split)
+
+    @property
+    def train_contexts(self):
+        return context_sets(self.task, self.protocol).train  # every split's: the public ones
 
 
 def _resolve(cell: Cell, live: bool = False) -> _Resolved:
@@ -157,7 +172,7 @@ def _resolve(cell: Cell, live: bool = False) -> _Resolved:
     task = plugins.live("tasks", cell.task) if live else plugins.get_task(cell.task)
     protocol, algorithm = task.protocol(cell.protocol), plugins.get_algorithm(cell.algorithm)
     return _Resolved(task, algorithm, protocol, task.budget(cell.budget),
-                     cell.interface or algorithm.default_interface(task), cell.regime or algorithm.regime)
+                     cell.interface or algorithm.default_interface(task), cell.regime or algorithm.regime, cell.split)
 
 
 def _train_steps(resolved: _Resolved) -> int:
@@ -183,6 +198,7 @@ def _base_record(cell: Cell, resolved: _Resolved) -> dict:
         "n_eval_contexts": len(sets.eval), "train_contexts_hash": sets.train_hash,
         "eval_contexts_hash": sets.eval_hash, "hyperparameters": cell.hyperparameters(),
         "table": cell.table, "fingerprint": cell.fingerprint, "media": {},
+        **({"eval_split": cell.split} if cell.split else {}),
     }
 
 
@@ -204,7 +220,7 @@ def _failure(cell: Cell, status: str, error: str, started_at: str, wall_time: fl
 
 IDENTITY_FIELDS = ("key", "task", "task_version", "protocol", "algorithm", "budget", "seed", "regime", "interface",
                    "train_steps", "eval_episodes", "n_train_contexts", "n_eval_contexts", "train_contexts_hash",
-                   "eval_contexts_hash", "hyperparameters", "table", "fingerprint")
+                   "eval_contexts_hash", "hyperparameters", "table", "fingerprint", "eval_split")
 
 
 def accepted_result(cell: Cell, result, started_at: str, wall_time: float) -> dict:
@@ -218,7 +234,7 @@ def accepted_result(cell: Cell, result, started_at: str, wall_time: float) -> di
         record = validate(result, f"the record of {cell.key}") if isinstance(result, dict) else None
     except BenchsuiteError as exc:  # a NaN score, a name that is no name, ...
         return _failure(cell, "failed", f"invalid record: {exc}", started_at, wall_time)
-    wrong = [f for f in IDENTITY_FIELDS if record is None or record.get(f) != expected[f]]
+    wrong = [f for f in IDENTITY_FIELDS if record is None or record.get(f) != expected.get(f)]
     if wrong:
         return _failure(cell, "failed", f"forged record: the worker's result does not answer for {cell.key} "
                                         f"({', '.join(wrong)} differ); nothing it sent was stored", started_at, wall_time)
@@ -237,22 +253,21 @@ def _score(metric: str, episodes) -> float:
 
 
 def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, media_dir: Path | None = None,
-             checkpoints: CheckpointSettings | None = None, *, isolated: bool = True, inherited: Sequence = ()) -> dict:
+             checkpoints: CheckpointSettings | None = None, *, isolated: bool = True, inherited: Sequence = (),
+             receive_split: Callable[[], None] = lambda: None) -> dict:
     """Train and evaluate one cell; returns its record (status ok or failed). The algorithm's code runs
     in a child process of its own (`isolation`): this process steps the evaluation envs and scores, and
     nothing the plugin does reaches it. ``isolated=False`` runs the plugin here instead (only to show
     that both give the same records). With ``media_dir``, a task that renders also gets a GIF of one
     evaluation episode there. With ``checkpoints``, training state is saved as it goes, and a cell
     killed earlier continues from its last checkpoint (for plugins that save one; `TrainContext.train_sb3`
-    does). ``inherited``: connections the plugin's process must not keep (the worker's pipe to the sweep)."""
+    does). ``inherited``: connections the plugin's process must not keep (the worker's pipes to the sweep).
+    ``receive_split`` is called once the plugin's process exists: a private split's secret arrives then."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.monotonic()
     resolved = _resolve(cell, live=True)
     task, budget = resolved.task, resolved.budget
-    record = _base_record(cell, resolved)
-    evaluator = Evaluator(task, resolved.protocol, resolved.sets.eval, interface=resolved.interface,
-                          regime=resolved.regime, seed=cell.seed)
-    curve = _Curve(t0)
+    curve, evaluator, record = _Curve(t0), None, {}
 
     def curve_point(steps: int, policy: Policy) -> dict:
         start = time.monotonic()
@@ -263,6 +278,10 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     try:
         trainer = (_Isolated(cell, checkpoints, send, inherited) if isolated
                    else _InProcess(cell, resolved, checkpoints, send))
+        receive_split()
+        record = _base_record(cell, resolved)
+        evaluator = Evaluator(task, resolved.protocol, resolved.sets.eval, interface=resolved.interface,
+                              regime=resolved.regime, seed=cell.seed, split=cell.split)
         curve.resume(trainer.start())
         policy = trainer.train(curve.state(), curve_point)
         episodes = evaluator.run(policy, budget.eval_episodes)
@@ -272,11 +291,12 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
             record["media"] = _rollout(cell, evaluator, policy, Path(media_dir), send)
         trainer.finished()
     except PluginFailed as exc:  # the plugin's own traceback, from its process
-        record.update(status="failed", error=exc.text)
+        record = {**(record or _base_record(cell, resolved)), "status": "failed", "error": exc.text}
     except Exception:
-        record.update(status="failed", error=traceback.format_exc(limit=20))
+        record = {**(record or _base_record(cell, resolved)), "status": "failed", "error": traceback.format_exc(limit=20)}
     finally:
-        evaluator.close()
+        if evaluator is not None:
+            evaluator.close()
         if trainer is not None:
             trainer.close()
     wall_time = time.monotonic() - t0 + curve.elapsed_before  # with the earlier tries' training
@@ -341,7 +361,7 @@ def _train(cell: Cell, resolved: _Resolved, saves: Checkpoints | None, resumed: 
     n_checkpoints = budget.checkpoints if steps else 0
     ctx = TrainContext(task=resolved.task, protocol=resolved.protocol, algorithm=resolved.algorithm,
                        interface=resolved.interface, regime=resolved.regime, budget=budget, seed=cell.seed,
-                       steps=steps, contexts=resolved.sets.train, hyperparameters=cell.hyperparameters(),
+                       steps=steps, contexts=resolved.train_contexts, hyperparameters=cell.hyperparameters(),
                        on_progress=_throttled(on_progress), on_checkpoint=on_checkpoint,
                        checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)),
                        checkpoints=saves, resumed=resumed)
@@ -513,7 +533,7 @@ def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, 
 
 # -- many cells, one process each ------------------------------------------------------------
 def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None,
-            checkpoints: CheckpointSettings | None = None) -> None:
+            checkpoints: CheckpointSettings | None = None, split_conn=None) -> None:
     os.setsid()  # a process group of the cell's own: whatever the plugin starts is killed with the cell (_kill)
     die_with_parent()  # the sweep's process
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
@@ -532,13 +552,26 @@ def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: 
     send = lambda message: conn.send_bytes(encode(message))  # noqa: E731
     try:
         with _scratch_folder(cell):
-            result = run_cell(cell, send, media_dir, checkpoints, inherited=(conn,))
+            result = run_cell(cell, send, media_dir, checkpoints, inherited=tuple(c for c in (conn, split_conn) if c),
+                              receive_split=_split_from(split_conn))
     except MemoryError:  # out of memory again while recording the first failure
         result = _failure(cell, "failed", "MemoryError", started_at, time.monotonic() - t0)
     if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(last_line(result["error"])):
         result["error"] += "\n" + _memory_reason(memory_mb)
     send(("done", result))
     conn.close()
+
+
+def _split_from(conn) -> Callable[[], None]:
+    """A private cell's secret, read from the sweep once the plugin's process has been forked (it closed its
+    copy of ``conn`` before any plugin code ran: the secret never reaches its memory)."""
+    if conn is None:
+        return lambda: None
+
+    def receive() -> None:
+        splits.hold_wire(conn.recv_bytes(splits.WIRE_LIMIT))
+        conn.close()
+    return receive
 
 
 def encode(message: tuple) -> bytes:
@@ -688,7 +721,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     media_dir = Path(media_dir).resolve() if media_dir is not None else None  # cells run in scratch folders
     if checkpoints is not None:
         checkpoints = dataclasses.replace(checkpoints, root=Path(checkpoints.root).resolve())
-    mp = multiprocessing.get_context(start_method())
+    mp = _context(cells)
     pending, running, summary = deque(cells), {}, Summary()
     reporter = reporter or NullReporter()
 
@@ -723,6 +756,14 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     return summary
 
 
+def _context(cells: Sequence[Cell]):
+    """How workers start: a private split's from a fork server, a fresh interpreter that never held its secret
+    (a fork of this process would copy it into the plugin's process); others as `start_method` says."""
+    splits.take_from_environment()  # no child inherits a secret from the environment
+    private = any(cell.split for cell in cells)
+    return multiprocessing.get_context("forkserver" if private else start_method())
+
+
 def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory_mb: float | None,
            output_limit_mb: float, checkpoints: CheckpointSettings | None) -> _Running:
     budget = plugins.get_task(cell.task).budget(cell.budget)
@@ -730,11 +771,16 @@ def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory
     parent_end, child_end = mp.Pipe(duplex=False)
     output, worker_output = mp.Pipe(duplex=False)  # raw bytes, not messages
     os.set_blocking(output.fileno(), False)
-    process = mp.Process(target=_worker, args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints),
-                         name=cell.key, daemon=True)
+    split_end, split_sender = mp.Pipe(duplex=False) if cell.split else (None, None)
+    process = mp.Process(target=_worker, name=cell.key, daemon=True,
+                         args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints, split_end))
     process.start()
     child_end.close()
     worker_output.close()
+    if split_sender is not None:  # waits in the pipe until the worker has forked its plugin's process
+        split_sender.send_bytes(splits.to_wire(cell.split))
+        split_sender.close()
+        split_end.close()
     return _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
                     time.monotonic(), timeout or budget.timeout, output, int(output_limit_mb * 2**20), memory_mb)
 

@@ -6,17 +6,24 @@ cheap to import: no gymnasium, torch or mujoco (listing tasks must stay instant)
 
 from __future__ import annotations
 
+import ast
+import functools
 import importlib
+import importlib.util
 import math
+import pkgutil
 import re
+import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from pathlib import Path
+from typing import Any, Literal, get_args
 
-from .errors import BenchsuiteError, UnknownIdError
+from .errors import BenchsuiteError, ProtocolError, UnknownIdError, nearest
 
 ID_PATTERN = re.compile(r"^[a-z0-9][a-z0-9-]*-v(\d+)$")
 Distribution = Literal["train", "test", "default"]
+DISTRIBUTIONS = get_args(Distribution)  # a protocol's train and eval split names
 REGIMES = ("proprioceptive", "privileged", "privileged-training")
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"  # every name that ends up in a record, a path or a page (<= 100)
 NAME = re.compile(NAME_PATTERN)
@@ -41,6 +48,71 @@ def load_object(target: str | Callable) -> Any:
     for part in attr.split("."):
         obj = getattr(obj, part)
     return obj
+
+
+def why_unresolved(target: str | Callable) -> str | None:
+    """Why `load_object` would fail on ``target``, or None; judged without running the module itself (its
+    spec, then the names its source binds), though its parent packages are imported: call it only where the
+    plugin's code may run (the registration process)."""
+    if not isinstance(target, str):
+        return None
+    module, _, attr = target.partition(":")
+    if not attr:
+        return f"{target!r} is not a reference: write it as 'module:attribute'"
+    try:
+        found = importlib.util.find_spec(module)
+    except ModuleNotFoundError:
+        found = None
+    except Exception as exc:  # a parent package that fails to import, a relative name
+        return f"{target!r} does not resolve: finding {module!r} raised {type(exc).__name__}: {exc}"
+    if found is None:
+        return f"{target!r} does not resolve: no module {module!r}{_hint(module, _modules_beside(module))}"
+    first, names = attr.split(".")[0], _bound_names(found.origin)
+    if names is None or first in names or (found.submodule_search_locations and _is_module(f"{module}.{first}")):
+        return None
+    return f"{target!r} does not resolve: module {module!r} defines no {first!r}{_hint(first, names)}"
+
+
+def _hint(wanted: str, available: Iterable[str]) -> str:
+    close = nearest(wanted, available)
+    return f"; did you mean {close!r}?" if close else "; fix the 'module:attribute' path"
+
+
+def _is_module(name: str) -> bool:
+    try:
+        return importlib.util.find_spec(name) is not None
+    except Exception:
+        return False
+
+
+def _modules_beside(module: str) -> list[str]:
+    """The modules importable beside ``module``: its package's, or the top-level ones."""
+    parent = module.rpartition(".")[0]
+    package = sys.modules.get(parent)
+    if parent and hasattr(package, "__path__"):
+        return [f"{parent}.{m.name}" for m in pkgutil.iter_modules(package.__path__)]
+    return [m.name for m in pkgutil.iter_modules()]
+
+
+@functools.lru_cache(maxsize=256)  # a module holds several tasks' code
+def _bound_names(origin: str | None) -> frozenset[str] | None:
+    """Every name a module's source binds, anywhere (more than its attributes: a typo still shows), or None
+    where the source cannot tell (no source, a star import, a module ``__getattr__``, ``globals()``)."""
+    if not (origin or "").endswith(".py"):
+        return None
+    try:
+        tree = ast.parse(Path(origin).read_bytes())
+    except (OSError, SyntaxError, ValueError):
+        return None
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        elif isinstance(node, ast.Name) and (isinstance(node.ctx, ast.Store) or node.id == "globals"):
+            names.add(node.id)
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            names.update((alias.asname or alias.name).split(".")[0] for alias in node.names)
+    return None if names & {"*", "__getattr__", "globals"} else frozenset(names)
 
 
 @dataclass(frozen=True)
@@ -73,6 +145,12 @@ class ContextSpace:
     def default(self) -> dict[str, float]:
         return {p.name: float(p.default) for p in self.parameters if p.default is not None}
 
+    def ranges_overlap(self) -> bool:
+        """Whether a context can lie in both the training and the testing ranges: every parameter's two ranges
+        share more than an end point (with no parameters, both hold only the nominal context)."""
+        return all(max(p.train[0], p.test[0]) < min(p.train[1], p.test[1]) or p.train == p.test
+                   for p in self.parameters)
+
 
 @dataclass(frozen=True)
 class Protocol:
@@ -94,6 +172,16 @@ class Protocol:
     disjoint: bool = False
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
     nonstationary_period: int | None = None  # re-sample the context every K steps within an episode
+
+    def __post_init__(self):
+        for split in ("train", "eval"):
+            if getattr(self, split) not in DISTRIBUTIONS:
+                raise UnknownIdError(f"{split} distribution", getattr(self, split), DISTRIBUTIONS,
+                                     f"protocol {self.name!r}")
+
+    def crosses_ranges(self) -> bool:
+        """Whether it trains in one range and evaluates in the other."""
+        return {self.train, self.eval} == {"train", "test"}
 
 
 @dataclass(frozen=True)
@@ -209,6 +297,30 @@ class TaskSpec:
         unlisted = set(self.observations) - set(self.regimes)
         if unlisted:
             raise BenchsuiteError(f"task {self.id!r}: observation regimes {sorted(unlisted)} must be in `regimes` too")
+        if self.default_budget not in {b.name for b in self.budgets}:
+            raise UnknownIdError("budget", self.default_budget, [b.name for b in self.budgets],
+                                 f"task {self.id!r} (its default_budget)")
+        self._check_disjoint_ranges()
+
+    def _check_disjoint_ranges(self) -> None:
+        """A protocol from one range to the other that claims disjoint contexts needs ranges that do not overlap."""
+        for protocol in self.protocols:
+            if protocol.disjoint and protocol.crosses_ranges() and self.context_space.ranges_overlap():
+                ranges = "; ".join(f"{p.name} train {list(p.train)}, test {list(p.test)}"
+                                   for p in self.context_space.parameters) or "no context parameters"
+                raise ProtocolError(f"task {self.id!r}: protocol {protocol.name!r} claims disjoint contexts, but its "
+                                    f"train and test ranges overlap ({ranges}): put some parameter's test range "
+                                    "outside its train range, or set disjoint=False")
+
+    def unresolved_code(self) -> str | None:
+        """Why its entry point or a capability would not load (`why_unresolved`), or None. Only where the plugin's
+        code may run (the registration process): it imports the references' packages."""
+        references = [("entry_point", self.entry_point), *((f"capability {k!r}", v) for k, v in self.capabilities.items())]
+        for what, target in references:
+            reason = why_unresolved(target)
+            if reason:
+                return f"task {self.id!r}: {what} {reason}"
+        return None
 
     @property
     def version(self) -> int:

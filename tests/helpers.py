@@ -69,7 +69,7 @@ def add_algorithm(name: str, train, **kwargs) -> AlgorithmSpec:
 
 def make_task(**kwargs) -> TaskSpec:
     defaults = dict(id="toy-v0", entry_point="x:y", summary="toy", protocols=(Protocol("p", "p"),),
-                    budgets=(Budget("smoke", steps=10),))
+                    budgets=(Budget("smoke", steps=10),), default_budget="smoke")
     return TaskSpec(**{**defaults, **kwargs})
 
 

@@ -180,12 +180,12 @@ def _toy_traced_task():
 
 @pytest.mark.parametrize("toy", [False, True], ids=["lower-is-better", "higher-is-better"])
 def test_boxes_are_ordered_best_median_first_in_the_metrics_direction(toy):
-    from benchsuite import plugins
+    from benchsuite.leaderboard import snapshot
 
     # drone: final map error ↓, the final value; toy: return ↑, 44 minus it. The same order either way
     task_id, panel = (_toy_traced_task(), ("p", "direct")) if toy else ("drone-mapping-v0", ("held-out-maps", "discrete"))
     records = _traced_records(task_id, (panel[1], "other"), panel[0])
-    boxes = leaderboard.distributions(plugins.get_task(task_id), records)[panel]
+    boxes = leaderboard.distributions(snapshot.task(task_id), records)[panel]
     assert [(a, n, len(v)) for a, n, v in boxes] == [("dqn", 2, 4), ("expert", 1, 2), ("random", 1, 2)]
     svg = leaderboard.render(records)[f"plots/{task_id}-smoke-distribution.svg"]
     ticks = [svg.index(f"{a} ({n} seeds)") for a, n, _ in boxes]

@@ -66,7 +66,8 @@ def _entry(spec, name="third-party") -> dict:
 
 def _task(**fields) -> TaskSpec:
     return TaskSpec(id="toy-v0", entry_point="toy:make", summary="a toy",
-                    protocols=(Protocol("p", "one protocol"),), budgets=(Budget("smoke", steps=10),), **fields)
+                    protocols=(Protocol("p", "one protocol"),), budgets=(Budget("smoke", steps=10),),
+                    default_budget="smoke", **fields)
 
 
 def _tampered(entry: dict, edit) -> dict:

@@ -1,7 +1,10 @@
+import sys
+
 import pytest
 
-from benchsuite import AlgorithmSpec, Budget, Protocol, plugins
-from benchsuite.errors import BenchsuiteError, UnknownIdError
+from benchsuite import AlgorithmSpec, Budget, ContextSpace, Parameter, Protocol, plugins
+from benchsuite.errors import BenchsuiteError, ProtocolError, UnknownIdError
+from benchsuite.specs import why_unresolved
 from helpers import make_task
 
 
@@ -85,3 +88,23 @@ def test_every_registered_task_has_a_benchmark_file():
     missing = [t for t in plugins.suite().tasks.ids()
                if not (ROOT / "benchmarks" / f"test_{t.replace('-', '_')}.py").exists()]
     assert not missing, f"tasks without a benchmark file: {missing}; write benchmarks/test_<task>.py (see speed.py)"
+
+
+def test_disjointness_needs_one_parameter_whose_ranges_only_touch_or_are_apart():
+    touching = Parameter("gravity", -9.81, train=(-30.0, -7.0), test=(-7.0, -1.0))  # cheetah's: an end point shared
+    overlapping = Parameter("mass", 1.0, train=(0.5, 1.5), test=(1.0, 2.0))
+    crossing = Protocol("held-out", "p", train="train", eval="test", disjoint=True)
+    make_task(context_space=ContextSpace((touching, overlapping)), protocols=(crossing,))  # no context in both
+    make_task(context_space=ContextSpace((overlapping,)), protocols=(Protocol("in", "p", train="train", disjoint=True),))
+    with pytest.raises(ProtocolError, match=r"ranges overlap \(mass train \[0.5, 1.5\], test \[1.0, 2.0\]\)"):
+        make_task(context_space=ContextSpace((overlapping,)), protocols=(crossing,))
+
+
+def test_a_reference_is_judged_from_its_modules_source_which_does_not_run(tmp_path, monkeypatch):
+    (tmp_path / "refs_lazy.py").write_text("raise RuntimeError('never run')\nfrom x import y as make\n")
+    (tmp_path / "refs_dynamic.py").write_text("def __getattr__(name):\n    return name\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert why_unresolved("refs_lazy:make") is None and why_unresolved("refs_dynamic:anything") is None
+    assert why_unresolved("refs_lazy:mkae").endswith("module 'refs_lazy' defines no 'mkae'; did you mean 'make'?")
+    assert why_unresolved("refs_lazi:make").endswith("no module 'refs_lazi'; did you mean 'refs_lazy'?")
+    assert "refs_lazy" not in sys.modules

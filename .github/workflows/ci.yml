@@ -16,3 +16,8 @@ jobs:
       - run: make leaderboard
       - uses: actions/upload-artifact@v4
         with: {name: leaderboard, path: leaderboard/}
+      # An official round on the private evaluation split (docs/security.md): the secret comes from the
+      # repository's secrets, only into this step's environment; records name the split by its hash.
+      # - run: .venv/bin/benchsuite evaluate --plugin ppo --task cheetah-v0 --budget paper --store private.sqlite
+      #   env:
+      #     BENCHSUITE_EVAL_SECRET: ${{ secrets.BENCHSUITE_EVAL_SECRET }}

@@ -10,7 +10,8 @@ The last two only for tasks that declare ``traces`` (their records carry per-ste
 without traces keeps its leaderboard as it was).
 
 Generic over tasks: it reads each task's primary metric, the metric's direction, its traces and
-its published numbers from the registry, never a task by name. Same records in, same bytes out.
+its published numbers from the task's snapshot (`snapshot`: written beside its results by `export`, so no
+plugin need be installed), never a task by name. Same records and snapshots in, same bytes out.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from ..results import schema
@@ -26,25 +27,31 @@ from .html import render_html
 from .markdown import render_markdown
 from .plots import (PLOTS, _by_task_budget, curve_path, distributions, improvement_plots, interval_plots, plot_path,
                     profile_plot, step_means)
+from . import snapshot
 from .rows import Aggregate, Row, aggregate, build_rows, generalization_pairs, load_records
+from .snapshot import TaskSnapshot
 from .tables import json_schema, render_csv, render_json
 
 __all__ = ["Aggregate", "Row", "aggregate", "build_rows", "curve_path", "distributions", "generalization_pairs",
            "load_records", "plot_path", "render", "render_csv", "render_markdown", "stale", "step_means", "write"]
 
 
-def render(records: Sequence[dict], sources: str = "`leaderboard/results`") -> dict[str, str]:
-    rows = build_rows(records)
-    plots = {plot_path(task_id, budget, kind): draw(task_id, budget, runs)
-             for (task_id, budget), runs in _by_task_budget(records).items()
-             for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}
-    plots |= interval_plots(rows) | improvement_plots(rows) | profile_plot(aggregate(rows), rows)
-    plots = dict(sorted(plots.items()))
-    files = {"README.md": render_markdown(rows, len(records), list(plots), sources),
-             "index.html": render_html(rows, list(plots), len(records), sources),
-             "leaderboard.csv": render_csv(rows), "leaderboard.json": render_json(rows),
-             "leaderboard.schema.json": json_schema(),
-             "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}
+def render(records: Sequence[dict], sources: str = "`leaderboard/results`",
+           snapshots: Mapping[str, TaskSnapshot] | None = None) -> dict[str, str]:
+    """Every file of the leaderboard of ``records``, their tasks described by ``snapshots`` (default: made
+    from the installed tasks, `snapshot.for_records`)."""
+    with snapshot.using(snapshot.for_records(records, None) if snapshots is None else snapshots):
+        rows = build_rows(records)
+        plots = {plot_path(task_id, budget, kind): draw(task_id, budget, runs)
+                 for (task_id, budget), runs in _by_task_budget(records).items()
+                 for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}
+        plots |= interval_plots(rows) | improvement_plots(rows) | profile_plot(aggregate(rows), rows)
+        plots = dict(sorted(plots.items()))
+        files = {"README.md": render_markdown(rows, len(records), list(plots), sources),
+                 "index.html": render_html(rows, list(plots), len(records), sources),
+                 "leaderboard.csv": render_csv(rows), "leaderboard.json": render_json(rows),
+                 "leaderboard.schema.json": json_schema(),
+                 "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}
     files.update(plots)
     return files
 

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import io
 import statistics
-import types
 from collections import defaultdict
 from collections.abc import Sequence
 
-from .. import plugins, stats
+from .. import stats
 from ..results import identity
+from . import snapshot
 from .rows import Aggregate, Row, arrow, higher_is_better, main_rows, names, registered_task
 
 
@@ -136,13 +136,12 @@ def _index(names: Sequence[str], name: str) -> int:
 def distributions(task, records: Sequence[dict]) -> dict[tuple[str, str], list[tuple[str, int, list[float]]]]:
     """(protocol, interface) -> [(algorithm, seeds, the primary metric of each single episode)], the
     best median first (in the metric's direction; ties by name)."""
-    metric = plugins.live("metrics", task.primary_metric)  # the task plugin's function, on each recorded episode
-    sign = -1.0 if metric.higher_is_better else 1.0
+    sign = -1.0 if higher_is_better(task, task.primary_metric) else 1.0
     out = {}
     for panel, algorithms in _panels(task, records).items():
-        boxes = [(algorithm, len(runs), [float(metric.fn([types.SimpleNamespace(**e)]))
-                                         for r in runs for e in r["episodes"]])
-                 for algorithm, runs in algorithms.items()]
+        scored = {algorithm: [(r, s) for r in runs if (s := snapshot.episode_scores(r)) is not None]
+                  for algorithm, runs in algorithms.items()}
+        boxes = [(algorithm, len(runs), [x for _, s in runs for x in s]) for algorithm, runs in scored.items() if runs]
         out[panel] = sorted(boxes, key=lambda box: (sign * statistics.median(box[2]), box[0]))
     return out
 
@@ -153,7 +152,7 @@ def render_distribution(task_id: str, budget: str, records: Sequence[dict]) -> s
     panels = distributions(task, records)
     widest = max(len(boxes) for boxes in panels.values())
     figure, axes = _figure(1, len(panels), max(5.0, 0.6 * widest), 3.8, f"{task_id} · budget {budget}")
-    direction = arrow(higher_is_better(task.primary_metric))
+    direction = arrow(higher_is_better(task, task.primary_metric))
     for ax, ((protocol, interface), boxes) in zip(axes[0], panels.items()):
         ax.boxplot([values for _, _, values in boxes])
         ax.set_xticks(range(1, len(boxes) + 1), [f"{a} ({n} seeds)" for a, n, _ in boxes],
@@ -224,9 +223,9 @@ def interval_plots(rows: Sequence[Row]) -> dict[str, str]:
         for ax, (protocol, interface) in zip(axes[0], panels):
             panel = [r for r in of if (r.protocol, r.interface) == (protocol, interface)][::-1]
             ys = range(len(panel))
-            ax.errorbar([r.iqm.point for r in panel], ys, xerr=[[r.iqm.point - r.iqm.low for r in panel],
-                                                               [r.iqm.high - r.iqm.point for r in panel]],
-                        fmt="o", capsize=3)
+            ax.errorbar([r.iqm.point for r in panel], ys, fmt="o", capsize=3,  # identical seeds: IQM and bounds
+                        xerr=[[max(0.0, r.iqm.point - r.iqm.low) for r in panel],  # differ by rounding only
+                              [max(0.0, r.iqm.high - r.iqm.point) for r in panel]])
             ax.set_yticks(ys, [r.name + (" (oracle)" if r.regime == "privileged" else "")
                                + (f" [{r.regime}]" if r.regime not in ("privileged", "proprioceptive") else "")
                                + (f" ({r.seeds} seeds: range)" if r.interval == "range" else "")

@@ -1,8 +1,11 @@
-"""Leaderboard rows: one per (task, protocol, regime, budget, algorithm, interface, fingerprint), from records only.
+"""Leaderboard rows: one per (task, protocol, regime, budget, algorithm, interface, fingerprint, evaluation
+split), from records only.
 
 A row pools only runs of one fingerprint (the same resolved hyper-parameters, training steps and
-algorithm plugin major version), and is named by its algorithm and, for a named hyper-parameter
-table, the table (`ppo (zoo)`); two rows that would still share a name add their fingerprints.
+algorithm plugin major version) on one evaluation split, and is named by its algorithm and, for a
+named hyper-parameter table, the table (`ppo (zoo)`); a private split's rows add the split's name
+(`ppo [private-…]`) and come after the public ones; two rows that would still share a name add their
+fingerprints.
 """
 
 from __future__ import annotations
@@ -16,8 +19,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import plugins, stats
-from ..errors import BenchsuiteError, UnknownIdError
 from ..results import identity, load_records, record_fingerprint  # noqa: F401 (load_records: the package's API)
+from . import snapshot
+from .snapshot import TaskSnapshot
 
 
 @dataclass(frozen=True)
@@ -55,6 +59,7 @@ class Row:
     fingerprint: str = ""  # of every run in the row (`results.fingerprint`)
     name: str = ""  # what the tables call the row: the algorithm, its table's name, its fingerprint if needed
 
+    split: str = ""  # the private evaluation split its runs were scored on ("": the public one)
     interval: str = ""  # what its intervals are: "95% CI", or "range" (the seeds' min and max) under CI_SEEDS seeds
 
     def __post_init__(self):
@@ -64,12 +69,9 @@ class Row:
             object.__setattr__(self, "interval", "95% CI" if len(self.scores) >= CI_SEEDS else "range")
 
 
-def registered_task(task_id: str):
-    """The task's spec, or None for records of a task no installed plugin registers."""
-    try:
-        return plugins.get_task(task_id)
-    except UnknownIdError:
-        return None
+def registered_task(task_id: str) -> TaskSnapshot | None:
+    """The task's snapshot (`snapshot`), or None for records of a task nothing describes."""
+    return snapshot.task(task_id)
 
 
 CI_SEEDS = 5  # fewer seeds: a row's intervals are its seeds' range, not a 95% CI
@@ -82,7 +84,10 @@ def table_name(record: dict) -> str:
     hyper-parameters ("" if none does: `names` then tells its row apart by its fingerprint)."""
     if record.get("table") is not None:
         return record["table"]
-    from ..hyperparams import table_of
+    task = registered_task(record["task"])
+    if task is not None and identity(record) in task.tables:
+        return task.tables[identity(record)]
+    from ..hyperparams import table_of  # a run from a store, not exported
 
     algorithms = plugins.suite().algorithms
     if record["algorithm"] not in algorithms:
@@ -93,7 +98,8 @@ def table_name(record: dict) -> str:
 def names(records: Sequence[dict]) -> dict[str, str]:
     """Each record's row name by `identity`: its algorithm, with its table's name where that is not the
     default table (``ppo (zoo)``), with its fingerprint where rows of one cell would share a name."""
-    named = {identity(r): r["algorithm"] + (f" ({t})" if (t := table_name(r)) else "") for r in records}
+    named = {identity(r): r["algorithm"] + (f" ({t})" if (t := table_name(r)) else "")
+             + (f" [{r['eval_split']}]" if r.get("eval_split") else "") for r in records}
 
     def place(r: dict) -> tuple:  # where two rows would meet: the same cell but for the algorithm, the same name
         return (*(r[f] for f in ROW_FIELDS if f != "algorithm"), named[identity(r)])
@@ -106,9 +112,10 @@ def names(records: Sequence[dict]) -> dict[str, str]:
 
 
 def build_rows(records: Sequence[dict]) -> list[Row]:
+    """The rows of ``records``, and the published ones of their tasks (as the snapshots in use say)."""
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for r in records:
-        groups[(*(r[f] for f in ROW_FIELDS), record_fingerprint(r))].append(r)
+        groups[(*(r[f] for f in ROW_FIELDS), record_fingerprint(r), r.get("eval_split", ""))].append(r)
     named = names(records)
     rows = [_row(sorted(runs, key=lambda r: r["seed"]), registered_task(runs[0]["task"]), named[identity(runs[0])])
             for runs in groups.values()]
@@ -123,7 +130,7 @@ def _level(rows: Sequence[Row], like: Row, algorithm: str) -> float | None:
     default hyper-parameter table where recorded; else the best published number; else None."""
     same = [r for r in rows if (r.task, r.protocol, r.algorithm) == (like.task, like.protocol, algorithm)
             and r.metric == like.metric]
-    ours = sorted((r.interface != like.interface, r.budget != like.budget, r.name != algorithm, r.interface, r.budget,
+    ours = sorted((r.split != like.split, r.interface != like.interface, r.budget != like.budget, r.name != algorithm, r.interface, r.budget,
                    r.name, r.mean)
                   for r in same if not r.published)
     if ours:
@@ -156,9 +163,8 @@ def normalize(rows: Sequence[Row]) -> list[Row]:
 
 def _published_row(task, p) -> Row:
     """A source document's number as its own row: the seeds it states, no intervals (we have no runs)."""
-    interface = p.interface or (plugins.get_algorithm(p.algorithm).default_interface(task)
-                                if p.algorithm in plugins.suite().algorithms.ids() else task.interfaces[0])
-    return Row(task.id, p.protocol, "—", "published", p.algorithm, interface, p.metric, higher_is_better(p.metric),
+    return Row(task.id, p.protocol, "—", "published", p.algorithm, p.interface, p.metric,
+               higher_is_better(task, p.metric),
                p.seeds or 0, p.mean, p.sd, p.episodes, None, published=True,
                source=p.source + (f" ({p.note})" if p.note else ""))
 
@@ -171,15 +177,15 @@ def _row(runs: list[dict], task, name: str) -> Row:
     iqm, mean_ci = _intervals(scores)
     curve = _mean_curve(runs)
     return Row(first["task"], first["protocol"], first["regime"], first["budget"], first["algorithm"],
-               first["interface"], metric, higher_is_better(metric), len(runs), *_mean_sd(scores),
+               first["interface"], metric, higher_is_better(task, metric), len(runs), *_mean_sd(scores),
                episodes_per_seed=first["eval_episodes"] * first["n_eval_contexts"], train_steps=first["train_steps"],
                shown=tuple((m, *_mean_sd([r["metrics"][m] for r in runs])) for m in (task.shown if task else ())),
                rollout=next((r["media"]["rollout"] for r in runs if r.get("media", {}).get("rollout")), ""),
                iqm=iqm, mean_ci=mean_ci, median=statistics.median(scores), contexts=first["n_eval_contexts"],
                provenance=_provenance(runs), scores=tuple(scores), curve=curve,
-               steps_to_threshold=stats.steps_to_threshold(*zip(*curve), task.threshold, higher_is_better(metric))
+               steps_to_threshold=stats.steps_to_threshold(*zip(*curve), task.threshold, higher_is_better(task, metric))
                if curve and task and task.threshold is not None else None,
-               fingerprint=record_fingerprint(first), name=name)
+               fingerprint=record_fingerprint(first), name=name, split=first.get("eval_split", ""))
 
 
 def _mean_curve(runs: list[dict]) -> tuple[tuple[int, float], ...]:
@@ -235,10 +241,9 @@ def _mean_sd(scores: Sequence[float]) -> tuple[float, float | None]:
     return statistics.fmean(scores), statistics.stdev(scores) if len(scores) > 1 else None
 
 
-def higher_is_better(metric: str) -> bool:
-    """The metric's direction (an unregistered metric: higher)."""
-    metrics = plugins.suite().metrics
-    return metrics.get(metric).higher_is_better if metric in metrics else True
+def higher_is_better(task: TaskSnapshot | None, metric: str) -> bool:
+    """The metric's direction, as the task's snapshot says (a task nothing describes: higher)."""
+    return task.higher_is_better(metric) if task is not None else True
 
 
 def _order(row: Row):
@@ -247,7 +252,7 @@ def _order(row: Row):
     rank = protocols.index(row.protocol) if row.protocol in protocols else len(protocols)
     score = -math.inf if row.mean is None else (row.mean if row.higher_is_better else -row.mean)
     oracle = row.regime == "privileged"  # oracles and published rows are never ranked among ours
-    return (row.task, rank, row.protocol, row.published, row.budget, oracle, -score, row.name)
+    return (row.task, rank, row.protocol, row.published, row.split, row.budget, oracle, -score, row.name)
 
 
 @dataclass(frozen=True)
@@ -271,11 +276,10 @@ def main_rows(rows: Sequence[Row]) -> list[Row]:
         task = registered_task(r.task)
         if r.normalized is None or task is None:
             continue
-        algorithm = plugins.suite().algorithms.get(r.algorithm) if r.algorithm in plugins.suite().algorithms else None
-        own = algorithm.default_interface(task) if algorithm else task.interfaces[0]
+        own = task.default_interfaces.get(r.algorithm, task.interfaces[0])
         if (r.protocol, r.interface) != (task.main_protocol or task.protocols[0].name, own):
             continue
-        budgets = [b.name for b in task.budgets]
+        budgets = list(task.budgets)
         rank = budgets.index(r.budget) if r.budget in budgets else -1
         key = (r.task, r.name, r.regime)
         if key not in best or rank > best[key][0]:

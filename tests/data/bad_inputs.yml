@@ -496,3 +496,71 @@
   error: "disabled plugin(s), see the warnings above: nosuch"
   warning: "$BENCHSUITE_LOAD_PLUGINS names it, but no installed plugin or distribution has that name"
   why: BENCHSUITE_LOAD_PLUGINS naming no installed plugin
+- args: [evaluate, --plugin, random, --task, split-name-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "unknown train distribution 'training' for protocol 'p': did you mean 'train'? available: default, test, train"
+  error: "unknown task 'split-name-v0'"
+  why: a task plugin whose protocol trains on an unknown split (train="training"; the plugin is disabled as it registers)
+- args: [evaluate, --plugin, random, --task, metric-name-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "unknown metric 'retrun' for task 'metric-name-v0': did you mean 'return'?"
+  error: "unknown task 'metric-name-v0'"
+  why: a task plugin naming a metric no plugin registers (its primary or shown metrics; the plugin is disabled once all plugins have loaded)
+- args: [evaluate, --plugin, random, --task, entry-module-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "task 'entry-module-v0': entry_point 'benchsuite_tasks.cartpole.envs:make' does not resolve"
+  error: "unknown task 'entry-module-v0'"
+  why: a task plugin whose entry point names a module that does not exist (found by the registration process without importing it; the plugin is disabled)
+- args: [evaluate, --plugin, random, --task, entry-attribute-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "task 'entry-attribute-v0': entry_point 'benchsuite_tasks.cartpole.env:mkae' does not resolve"
+  error: "unknown task 'entry-attribute-v0'"
+  why: a task plugin whose entry point names a function its module does not define (read from the module's source, which is not run; the plugin is disabled)
+- args: [evaluate, --plugin, expert, --task, capability-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "task 'capability-v0': capability 'expert' 'benchsuite_tasks.cartpole.env:expret' does not resolve"
+  error: "unknown task 'capability-v0'"
+  why: a task plugin whose capability (an expert, a linear model) names a function that does not exist (the plugin is disabled)
+- args: [evaluate, --plugin, random, --task, overlap-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "task 'overlap-v0': protocol 'held-out' claims disjoint contexts, but its train and test ranges overlap"
+  error: "unknown task 'overlap-v0'"
+  why: a task plugin whose train-to-test protocol claims disjoint contexts over overlapping train and test ranges (the plugin is disabled)
+- args: [evaluate, --plugin, random, --task, no-default-budget-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "unknown budget 'default' for task 'no-default-budget-v0' (its default_budget): did you mean 'smoke'?"
+  error: "unknown task 'no-default-budget-v0'"
+  why: a task plugin whose default budget is none of its budgets (the plugin is disabled)
+- args: [new-plugin, my-algo, --task, my-pendulum, --dir, "{tmp}"]
+  error: "new-plugin scaffolds an algorithm (`new-plugin NAME`) or a task (`new-plugin --task NAME`): give one of them"
+  why: scaffolding an algorithm and a task at once
+- args: [new-plugin, --task, noisy-cartpole, --dir, "{tmp}"]
+  error: "task id 'noisy-cartpole-v0' is taken by plugin 'tasks'; choose another name"
+  why: scaffolding a task plugin whose task id is taken (installed, it would be disabled)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --eval-secret, "{tmp}/secret.txt", --store, "{store}"]
+  error: "no such file; it takes a file holding the secret, not the secret itself"
+  why: --eval-secret given the secret instead of a file that holds it (a command line is visible to every process)
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
+  env: {BENCHSUITE_EVAL_SECRET: hunter2}
+  error: "the evaluation secret has 7 characters; it needs at least 16"
+  why: a secret short enough to guess from its hash in the records
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --eval-secret, "{bad_json}", --store, "{store}"]
+  env: {BENCHSUITE_EVAL_SECRET: a-secret-of-enough-length}
+  error: "an evaluation secret came from both --eval-secret and $BENCHSUITE_EVAL_SECRET; give it once"
+  why: two secrets for one sweep
+- args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smoke, --executor, ray, --store, "{store}"]
+  env: {BENCHSUITE_EVAL_SECRET: a-secret-of-enough-length}
+  error: "a private evaluation split (--eval-secret) runs with --executor local only"
+  why: Ray's workers would need the secret
+- args: [leaderboard, --store, "{tmp}/missing.sqlite", --out, "{tmp}/out"]
+  error: "no results store at"
+  why: a store to read that does not exist (it is not created empty)
+- args: [compare, lqr, random, --task, noisy-cartpole-v0, --store, "{tmp}/missing.sqlite"]
+  error: "no results store at"
+  why: compare reading a store that does not exist
+- args: [runs, --store, "{tmp}/missing.sqlite"]
+  error: "no results store at"
+  why: listing a store that does not exist
+- args: [export, --store, "{tmp}/missing.sqlite", --out, "{tmp}/out"]
+  error: "no results store at"
+  why: exporting a store that does not exist

@@ -24,4 +24,4 @@ def benchsuite_register_algorithms(register):
 def benchsuite_register_tasks(register):
     leaky = Protocol("leaky", "claims disjoint sets but evaluates on its training context", disjoint=True)
     register(TaskSpec(id="leaky-cartpole-v0", entry_point="benchsuite_tasks.cartpole.env:make", summary="leaky",
-                      protocols=(leaky,), budgets=(Budget("smoke", steps=10),)))
+                      protocols=(leaky,), budgets=(Budget("smoke", steps=10),), default_budget="smoke"))

@@ -1,0 +1,270 @@
+"""Task snapshots: what the leaderboard needs to know of a task, as validated plain data beside its results.
+
+`benchsuite export` writes ``<task>.snapshot.json`` beside ``<task>.jsonl``: the task's protocols in order
+with their context hashes, its metrics with their directions, shown metrics, threshold, main protocol,
+references, published rows (their interfaces resolved), interfaces and action kinds, traces, budgets, the
+default interface of each installed algorithm, the table names of records made before records named their
+table, and the primary metric of each episode where it is not the episode's return. The leaderboard reads
+records and snapshots only: the committed one regenerates byte for byte with no plugin installed. A task
+without a snapshot file (runs from a store only) gets one made from its installed registration; a task
+with neither renders with defaults (the metric "return", higher is better).
+"""
+
+from __future__ import annotations
+
+import json
+import types
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from ..errors import RecordError
+from ..results import Name, identity
+
+SUFFIX = ".snapshot.json"
+
+
+class _Data(BaseModel):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+
+
+class ProtocolInfo(_Data):
+    name: Name
+    summary: str
+    train: Literal["train", "test", "default"]
+    eval: Literal["train", "test", "default"]
+    n_train: int
+    context_seed: int
+    nonstationary_period: int | None
+    train_hash: str
+    eval_hash: str
+
+
+class MetricInfo(_Data):
+    id: Name
+    higher_is_better: bool
+
+
+class PublishedInfo(_Data):
+    protocol: Name
+    algorithm: Name
+    metric: Name
+    mean: int | float  # as the source states it (1000 stays 1000 in the tables)
+    sd: int | float | None
+    seeds: int | None
+    episodes: int | None
+    source: str
+    note: str
+    interface: Name  # resolved: the number's own, else the algorithm's default, else the task's first
+
+
+class TaskSnapshot(_Data):
+    schema_version: Literal[1] = 1
+    id: Name
+    version: int
+    summary: str
+    protocols: tuple[ProtocolInfo, ...]
+    budgets: tuple[Name, ...]  # in the task's order: the last is the largest
+    metrics: tuple[MetricInfo, ...]  # the task's metrics (the first is its score) and every one it shows
+    shown: tuple[Name, ...]
+    threshold: float | None
+    main_protocol: Name | None
+    references: dict[str, Name]
+    published: tuple[PublishedInfo, ...]
+    interfaces: tuple[Name, ...]
+    actions: Literal["continuous", "discrete"] | dict[Name, Literal["continuous", "discrete"]]  # every interface's
+    # kind, or each one's
+    traces: tuple[str, ...]
+    default_interfaces: dict[Name, Name]  # algorithm -> the interface it drives here unless a cell names another
+    tables: dict[str, str]  # record identity -> its table's name, for records made before records named it
+    episode_scores: dict[str, tuple[float, ...]]  # record identity -> the primary metric of each episode
+
+    @property
+    def primary_metric(self) -> str:
+        return self.metrics[0].id
+
+    def higher_is_better(self, metric: str) -> bool:
+        return next((m.higher_is_better for m in self.metrics if m.id == metric), True)
+
+
+# -- the snapshots in use while a leaderboard renders ---------------------------------------------
+_in_use: ContextVar[Mapping[str, TaskSnapshot] | None] = ContextVar("snapshots", default=None)
+_made: dict[int, tuple[object, TaskSnapshot]] = {}  # outside a render: per installed spec object, made once
+
+
+@contextmanager
+def using(snapshots: Mapping[str, TaskSnapshot]) -> Iterator[None]:
+    token = _in_use.set(dict(snapshots))
+    try:
+        yield
+    finally:
+        _in_use.reset(token)
+
+
+def task(task_id: str) -> TaskSnapshot | None:
+    """The snapshot of ``task_id`` in use (None: a task nothing describes); outside `using` (the rows and plots
+    called one by one, in a notebook or a test), the installed task's."""
+    snapshots = _in_use.get()
+    return snapshots.get(task_id) if snapshots is not None else _installed(task_id)
+
+
+def _installed(task_id: str) -> TaskSnapshot | None:
+    from .. import plugins
+    from ..errors import UnknownIdError
+
+    try:
+        spec = plugins.get_task(task_id)
+    except UnknownIdError:
+        return None
+    hit = _made.get(id(spec))
+    if hit is None or hit[0] is not spec:
+        hit = _made[id(spec)] = (spec, of(spec, []))
+    return hit[1]
+
+
+def episode_scores(record: dict) -> list[float] | None:
+    """The primary metric of each of the record's episodes (None: not known for this record)."""
+    snapshot = task(record["task"])
+    if snapshot is None or snapshot.primary_metric == "return":
+        return [float(e["ret"]) for e in record["episodes"]]
+    scores = snapshot.episode_scores.get(identity(record))
+    if scores is None:  # a run from a store, not exported: its task's installed metric, if there is one
+        return _live_scores(snapshot.primary_metric, record)
+    return list(scores)
+
+
+def _live_scores(metric_id: str, record: dict) -> list[float] | None:
+    from .. import plugins
+    from ..errors import UnknownIdError
+
+    try:
+        metric = plugins.live("metrics", metric_id)
+    except UnknownIdError:
+        return None
+    return [float(metric.fn([types.SimpleNamespace(**e)])) for e in record["episodes"]]
+
+
+# -- reading, writing, making ---------------------------------------------------------------------
+def path(results_dir: Path, task_id: str) -> Path:
+    return Path(results_dir) / f"{task_id}{SUFFIX}"
+
+
+def dumps(snapshot: TaskSnapshot) -> str:
+    return json.dumps(snapshot.model_dump(mode="json"), indent=1, sort_keys=True) + "\n"
+
+
+def read(file: Path) -> TaskSnapshot:
+    try:
+        snapshot = TaskSnapshot.model_validate_json(file.read_bytes())
+    except (OSError, ValidationError, UnicodeDecodeError) as exc:
+        first = exc.errors()[0]["msg"] if isinstance(exc, ValidationError) else str(exc)
+        raise RecordError(f"{file}: not a task snapshot ({first}); regenerate it with `benchsuite export`") from None
+    if file.name != f"{snapshot.id}{SUFFIX}":
+        raise RecordError(f"{file}: holds the snapshot of {snapshot.id!r}; regenerate it with `benchsuite export`")
+    return snapshot
+
+
+def committed(results_dir: Path | None) -> dict[str, TaskSnapshot]:
+    """Every snapshot in ``results_dir``, by task id."""
+    if results_dir is None or not Path(results_dir).is_dir():
+        return {}
+    return {s.id: s for s in map(read, sorted(Path(results_dir).glob(f"*{SUFFIX}")))}
+
+
+def of(task_spec, records: Sequence[dict]) -> TaskSnapshot:
+    """The snapshot of an installed task, for ``records`` (its runs): from the registry, and for a primary
+    metric other than the return, the metric plugin's function on each episode (`plugins.live`)."""
+    from .. import plugins
+    from ..contexts import context_sets
+
+    metrics = plugins.suite().metrics
+    algorithms = plugins.suite().algorithms
+    defaults = {a: algorithms.get(a).default_interface(task_spec) for a in algorithms.ids()}
+    protocols = []
+    for p in task_spec.protocols:
+        sets = context_sets(task_spec, p)
+        protocols.append(ProtocolInfo(name=p.name, summary=p.summary, train=p.train, eval=p.eval, n_train=p.n_train,
+                                      context_seed=p.context_seed, nonstationary_period=p.nonstationary_period,
+                                      train_hash=sets.train_hash, eval_hash=sets.eval_hash))
+    named = dict.fromkeys([*task_spec.metrics, *task_spec.shown, *(p.metric for p in task_spec.published)])
+    return TaskSnapshot(
+        id=task_spec.id, version=task_spec.version, summary=task_spec.summary, protocols=tuple(protocols),
+        budgets=tuple(b.name for b in task_spec.budgets),
+        metrics=tuple(MetricInfo(id=m, higher_is_better=metrics.get(m).higher_is_better if m in metrics else True)
+                      for m in named),
+        shown=tuple(task_spec.shown), threshold=task_spec.threshold, main_protocol=task_spec.main_protocol,
+        references=dict(task_spec.references), interfaces=tuple(task_spec.interfaces),
+        published=tuple(_published(task_spec, p, defaults) for p in task_spec.published),
+        actions=task_spec.actions if isinstance(task_spec.actions, str) else dict(task_spec.actions), traces=tuple(task_spec.traces),
+        default_interfaces=defaults, tables=_tables(records, algorithms),
+        episode_scores=_episode_scores(task_spec, records))
+
+
+def _published(task_spec, p, defaults: Mapping[str, str]) -> PublishedInfo:
+    return PublishedInfo(protocol=p.protocol, algorithm=p.algorithm, metric=p.metric, mean=p.mean, sd=p.sd,
+                         seeds=p.seeds, episodes=p.episodes, source=p.source, note=p.note,
+                         interface=p.interface or defaults.get(p.algorithm, task_spec.interfaces[0]))
+
+
+def _tables(records: Sequence[dict], algorithms) -> dict[str, str]:
+    from ..hyperparams import table_of
+
+    return {identity(r): table_of(algorithms.get(r["algorithm"]), r["task"], r["hyperparameters"]) or ""
+            for r in records if r.get("table") is None and r["algorithm"] in algorithms}
+
+
+def _episode_scores(task_spec, records: Sequence[dict]) -> dict[str, tuple[float, ...]]:
+    if task_spec.primary_metric == "return" or not task_spec.traces:  # only tasks with traces plot episodes
+        return {}
+    return {identity(r): tuple(_live_scores(task_spec.primary_metric, r)) for r in records if r["episodes"]}
+
+
+def refresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> list[str]:
+    """Write the snapshot of each installed task with results in ``results_dir`` (``task_ids``: only those),
+    made for the runs there; returns the tasks written."""
+    from .. import plugins
+    from ..results import read_jsonl, write_whole
+
+    written = []
+    for task_id in task_ids or sorted(p.name[:-len(".jsonl")] for p in Path(results_dir).glob("*.jsonl")):
+        results = Path(results_dir) / f"{task_id}.jsonl"
+        if task_id in plugins.suite().tasks and results.exists():
+            write_whole(path(results_dir, task_id), dumps(of(plugins.get_task(task_id), read_jsonl(results))))
+            written.append(task_id)
+    return written
+
+
+def stale(results_dir: Path) -> list[str]:
+    """The installed tasks whose snapshot in ``results_dir`` is missing or differs from what `refresh` writes."""
+    from .. import plugins
+    from ..results import read_jsonl
+
+    out = []
+    for results in sorted(Path(results_dir).glob("*.jsonl")):
+        task_id = results.name[:-len(".jsonl")]
+        if task_id in plugins.suite().tasks:
+            file = path(results_dir, task_id)
+            fresh = dumps(of(plugins.get_task(task_id), read_jsonl(results)))
+            if not file.exists() or file.read_text() != fresh:
+                out.append(task_id)
+    return out
+
+
+def for_records(records: Sequence[dict], results_dir: Path | None) -> dict[str, TaskSnapshot]:
+    """The snapshot of each task among ``records``: the committed one in ``results_dir``, else one made from
+    the installed task (a task neither describes gets none)."""
+    from .. import plugins
+    from ..errors import UnknownIdError
+
+    snapshots = committed(results_dir)
+    for task_id in sorted({r["task"] for r in records} - set(snapshots)):
+        try:
+            spec = plugins.get_task(task_id)
+        except UnknownIdError:
+            continue
+        snapshots[task_id] = of(spec, [r for r in records if r["task"] == task_id])
+    return snapshots
