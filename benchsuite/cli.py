@@ -110,7 +110,7 @@ def cmd_evaluate(args) -> int:
     if split is not None and args.executor == "ray":
         raise BenchsuiteError("a private evaluation split (--eval-secret) runs with --executor local only: Ray's "
                               "workers would need its secret too")
-    algorithms = _names("--plugin", args.plugin)
+    algorithms = _names("--algorithm", args.algorithm)
     tasks = _names("--task", args.task) or plugins.suite().tasks.ids()
     if args.budget is not None and not args.budget.strip():
         raise BenchsuiteError("--budget '' names no budget: pass one, or leave --budget out for the task's default")
@@ -473,7 +473,8 @@ def parser() -> argparse.ArgumentParser:
     command("plugins", cmd_plugins, "list loaded plugins, their versions and what each registered")
 
     c = command("evaluate", cmd_evaluate, "train and evaluate algorithms on tasks; record every cell")
-    c.add_argument("--plugin", "-p", required=True, help="algorithm id(s), comma-separated")
+    c.add_argument("--algorithm", "--plugin", "-p", dest="algorithm", required=True,
+                   help="algorithm id(s), comma-separated (--plugin: the same, as in `evaluate --plugin rma`)")
     c.add_argument("--task", "-t", help="task id(s), comma-separated (default: every task)")
     c.add_argument("--protocol", help="protocol name(s), comma-separated (default: all of the task's)")
     c.add_argument("--budget", "-b", help="budget name (default: the task's default budget)")

@@ -6,12 +6,15 @@ import hashlib
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import splits
 from .errors import ProtocolError
-from .specs import ContextSpace, Protocol, TaskSpec
+
+if TYPE_CHECKING:
+    from .specs import ContextSpace, Protocol, TaskSpec
 
 Context = dict[str, float]
 

@@ -15,11 +15,17 @@ training and evaluation alike, such as the obstacle course's ``no-obstacle-obs``
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Literal
+
 import gymnasium as gym
 import numpy as np
 
 from .contexts import draw, normalize
-from .specs import ContextSpace
+from .references import load_object
+
+if TYPE_CHECKING:
+    from .specs import ContextSpace, Protocol, TaskSpec
 
 
 def evaluation_regime(regime: str) -> str:
@@ -81,3 +87,19 @@ class NonStationary(gym.Wrapper):
         if self._t % self.period == 0:
             self.env.unwrapped.set_context(draw(self.space, self.distribution, 1, self._rng)[0])
         return self.env.step(action)
+
+
+def make(task: TaskSpec, context: Mapping[str, float] | None = None, *, protocol: Protocol | None = None,
+         interface: str = "direct", regime: str = "proprioceptive", split: Literal["train", "eval"] = "train", **kwargs):
+    """`TaskSpec.make_env`: the task's env in ``context`` (default its nominal one), with the protocol's and
+    the regime's options, the non-stationary drift of ``split``'s distribution, and the regime's wrappers."""
+    options = {**(protocol.env_kwargs if protocol else {}), **task.observations.get(regime, {}), **kwargs}
+    env = load_object(task.entry_point)(dict(context or task.context_space.default()), interface=interface, **options)
+    if protocol and protocol.nonstationary_period:
+        distribution = protocol.train if split == "train" else protocol.eval
+        env = NonStationary(env, task.context_space, distribution, protocol.nonstationary_period)
+    if regime == "privileged" and task.privileged == "observation":
+        env = PrivilegedObservation(env, task.context_space)
+    elif regime == "privileged-training" and split == "train":
+        env = PrivilegedInfo(env, task.context_space)
+    return env

@@ -6,20 +6,14 @@ cheap to import: no gymnasium, torch or mujoco (listing tasks must stay instant)
 
 from __future__ import annotations
 
-import ast
-import functools
-import importlib
-import importlib.util
 import math
-import pkgutil
 import re
-import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Literal, get_args
 
-from .errors import BenchsuiteError, ProtocolError, UnknownIdError, nearest
+from .errors import BenchsuiteError, ProtocolError, UnknownIdError
+from .references import load_object, why_unresolved  # noqa: F401 (load_object: part of the plugin API here)
 
 ID_PATTERN = re.compile(r"^[a-z0-9][a-z0-9-]*-v(\d+)$")
 Distribution = Literal["train", "test", "default"]
@@ -35,84 +29,6 @@ def check_names(owner: str, kind: str, names) -> None:
         if not (isinstance(name, str) and len(name) <= 100 and NAME.fullmatch(name)):
             raise BenchsuiteError(f"{owner}: {kind} name {name!r} is not a plain name (letters, digits, '_', '.', '-'; "
                                   "no leading dot or dash; at most 100 characters): rename it")
-
-
-def load_object(target: str | Callable) -> Any:
-    """Resolve a lazy ``"module:attr"`` reference (gymnasium-style); callables pass through."""
-    if not isinstance(target, str):
-        return target
-    module, _, attr = target.partition(":")
-    if not attr:
-        raise BenchsuiteError(f"bad reference {target!r}: write it as 'module:attribute'")
-    obj = importlib.import_module(module)
-    for part in attr.split("."):
-        obj = getattr(obj, part)
-    return obj
-
-
-def why_unresolved(target: str | Callable) -> str | None:
-    """Why `load_object` would fail on ``target``, or None; judged without running the module itself (its
-    spec, then the names its source binds), though its parent packages are imported: call it only where the
-    plugin's code may run (the registration process)."""
-    if not isinstance(target, str):
-        return None
-    module, _, attr = target.partition(":")
-    if not attr:
-        return f"{target!r} is not a reference: write it as 'module:attribute'"
-    try:
-        found = importlib.util.find_spec(module)
-    except ModuleNotFoundError:
-        found = None
-    except Exception as exc:  # a parent package that fails to import, a relative name
-        return f"{target!r} does not resolve: finding {module!r} raised {type(exc).__name__}: {exc}"
-    if found is None:
-        return f"{target!r} does not resolve: no module {module!r}{_hint(module, _modules_beside(module))}"
-    first, names = attr.split(".")[0], _bound_names(found.origin)
-    if names is None or first in names or (found.submodule_search_locations and _is_module(f"{module}.{first}")):
-        return None
-    return f"{target!r} does not resolve: module {module!r} defines no {first!r}{_hint(first, names)}"
-
-
-def _hint(wanted: str, available: Iterable[str]) -> str:
-    close = nearest(wanted, available)
-    return f"; did you mean {close!r}?" if close else "; fix the 'module:attribute' path"
-
-
-def _is_module(name: str) -> bool:
-    try:
-        return importlib.util.find_spec(name) is not None
-    except Exception:
-        return False
-
-
-def _modules_beside(module: str) -> list[str]:
-    """The modules importable beside ``module``: its package's, or the top-level ones."""
-    parent = module.rpartition(".")[0]
-    package = sys.modules.get(parent)
-    if parent and hasattr(package, "__path__"):
-        return [f"{parent}.{m.name}" for m in pkgutil.iter_modules(package.__path__)]
-    return [m.name for m in pkgutil.iter_modules()]
-
-
-@functools.lru_cache(maxsize=256)  # a module holds several tasks' code
-def _bound_names(origin: str | None) -> frozenset[str] | None:
-    """Every name a module's source binds, anywhere (more than its attributes: a typo still shows), or None
-    where the source cannot tell (no source, a star import, a module ``__getattr__``, ``globals()``)."""
-    if not (origin or "").endswith(".py"):
-        return None
-    try:
-        tree = ast.parse(Path(origin).read_bytes())
-    except (OSError, SyntaxError, ValueError):
-        return None
-    names = set()
-    for node in ast.walk(tree):
-        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
-            names.add(node.name)
-        elif isinstance(node, ast.Name) and (isinstance(node.ctx, ast.Store) or node.id == "globals"):
-            names.add(node.id)
-        elif isinstance(node, (ast.Import, ast.ImportFrom)):
-            names.update((alias.asname or alias.name).split(".")[0] for alias in node.names)
-    return None if names & {"*", "__getattr__", "globals"} else frozenset(names)
 
 
 @dataclass(frozen=True)
@@ -349,20 +265,10 @@ class TaskSpec:
                  **kwargs):
         """One environment in ``context`` with the protocol's options, observation regime and, for a
         non-stationary protocol, the context re-drawn from the ``split``'s distribution every K steps
-        (the training one unless the evaluator asks for ``split="eval"``)."""
-        from . import envs
+        (the training one unless the evaluator asks for ``split="eval"``): `envs.make`."""
+        from . import envs  # gymnasium: not imported by listing tasks
 
-        options = {**(protocol.env_kwargs if protocol else {}), **self.observations.get(regime, {}), **kwargs}
-        env = load_object(self.entry_point)(dict(context or self.context_space.default()),
-                                             interface=interface, **options)
-        if protocol and protocol.nonstationary_period:
-            distribution = protocol.train if split == "train" else protocol.eval
-            env = envs.NonStationary(env, self.context_space, distribution, protocol.nonstationary_period)
-        if regime == "privileged" and self.privileged == "observation":
-            env = envs.PrivilegedObservation(env, self.context_space)
-        elif regime == "privileged-training" and split == "train":
-            env = envs.PrivilegedInfo(env, self.context_space)
-        return env
+        return envs.make(self, context, protocol=protocol, interface=interface, regime=regime, split=split, **kwargs)
 
 
 def _pick(kind: str, name: str, items: Mapping[str, Any], owner: str):

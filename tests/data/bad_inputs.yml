@@ -57,7 +57,7 @@
   error: "nothing to run: no compatible algorithm x task pair"
   why: an algorithm incompatible with the task (the reason is printed above the error)
 - args: [evaluate, --task, noisy-cartpole-v0]
-  error: "the following arguments are required: --plugin/-p"
+  error: "the following arguments are required: --algorithm/--plugin/-p"
   why: a missing required option
 - args: [evaluate, --plugin, lqr, --bogus]
   error: "unrecognized arguments: --bogus"
@@ -272,7 +272,7 @@
   error: "--retries must be at least 0 (got -1)"
   why: negative Ray retries
 - args: [evaluate, --plugin, ",", --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
-  error: "--plugin ',' names nothing: pass one or more names, comma-separated"
+  error: "--algorithm ',' names nothing: pass one or more names, comma-separated"
   why: an algorithm list of commas only (it used to say only that nothing was compatible)
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --protocol, ",", --budget, smoke, --store, "{store}"]
   error: "--protocol ',' names nothing"
