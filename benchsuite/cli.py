@@ -358,6 +358,7 @@ def cmd_leaderboard(args) -> int:
 def cmd_compare(args) -> int:
     """Two algorithms' recorded seeds on one task x protocol x budget: intervals, difference, P(A > B)."""
     from . import leaderboard, stats
+    from .leaderboard.rows import seeds_claim
     from .store import Store
 
     task = plugins.get_task(args.task)
@@ -405,7 +406,9 @@ def cmd_compare(args) -> int:
               + (f" · evaluation split {escape(args.split)}" if args.split else ""))
     out.print(table)
     better = stats.probability_of_improvement([[sign * x for x in a]], [[sign * x for x in b]])
-    out.print(f"difference of means {escape(args.a)} − {escape(args.b)}: {_fmt_interval(stats.difference(a, b))}")
+    difference, n = stats.difference(a, b), min(len(a), len(b))
+    out.print(f"difference of means {escape(args.a)} − {escape(args.b)}: {_fmt_interval(difference)}; seeds per "
+              f"algorithm for its 95% interval to exclude 0: {seeds_claim(stats.seeds_needed(difference, n), n)}")
     out.print(f"P({escape(args.a)} better than {escape(args.b)}) = {_fmt_interval(better)}"
               f"  (rliable's probability of improvement; {len(a)} x {len(b)} seeds)")
     return 0

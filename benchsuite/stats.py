@@ -16,6 +16,8 @@ Every interval uses a fixed seed, so the same scores give the same bytes.
 
 from __future__ import annotations
 
+import math
+
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -129,3 +131,15 @@ def steps_to_threshold(steps: Sequence[int], values: Sequence[float], threshold:
         if (value >= threshold) if higher_is_better else (value <= threshold):
             return int(step)
     return None
+
+
+def seeds_needed(difference: Interval, n: int) -> int | None:
+    """Seeds per algorithm at which a difference of means whose 95% interval is ``difference``, measured on ``n``
+    seeds each, would have an interval that excludes 0, if the seeds' spread stays as measured (the interval
+    narrows as 1/sqrt(seeds)): ``n`` where it excludes 0 already; None where the difference is 0."""
+    if difference.low > 0 or difference.high < 0:
+        return n
+    if difference.point == 0:
+        return None
+    half = (difference.high - difference.low) / 2
+    return max(n + 1, math.ceil(n * (half / abs(difference.point)) ** 2))

@@ -7,7 +7,7 @@ import statistics
 
 import pytest
 
-from benchsuite import leaderboard, results, runner
+from benchsuite import leaderboard, plugins, results, runner
 
 
 def _records(scores=(190.0, 196.0, 199.0)):
@@ -331,3 +331,27 @@ def test_a_record_whose_configuration_was_edited_under_its_fingerprint_is_reject
     older["key"] = results.unfingerprinted(record["key"])  # keys without them
     assert results.identity(older).endswith(f"/{record['fingerprint']}/seed0")
     assert not {"fingerprint", "table"} & set(results.validate(older))  # read as it was written
+
+
+def test_pairwise_comparisons_say_how_many_seeds_a_claim_needs():
+    from benchsuite.leaderboard.rows import pairs, seeds_claim
+
+    base = _records()[0]
+    main = plugins.get_task("noisy-cartpole-v0").main_protocol or "noiseless"
+    records = []
+    for algorithm, level in (("lqr", 190.0), ("sac", 180.0), ("random", 20.0)):
+        for seed, spread in enumerate((-30.0, 10.0, 25.0, -5.0, 0.0)):
+            r = copy.deepcopy(base)
+            r.update(algorithm=algorithm, protocol=main, seed=seed,
+                     key=f"noisy-cartpole-v0/{main}/{algorithm}/smoke/{base['fingerprint']}/seed{seed}")
+            r["metrics"]["return"] = level + spread
+            records.append(r)
+    compared = pairs(leaderboard.build_rows(records))["noisy-cartpole-v0"]
+    assert [(p.a.name, p.b.name) for p in compared] == [("lqr", "sac"), ("lqr", "random"), ("sac", "random")]
+    lqr_sac, lqr_random = compared[0], compared[1]
+    assert lqr_random.needs() == "5 (excludes 0 now)"
+    assert lqr_sac.difference.low < 0 < lqr_sac.difference.high and lqr_sac.needed > 5
+    assert lqr_sac.needs() == f"about {lqr_sac.needed}"
+    assert seeds_claim(3, 3) == "about 5" and seeds_claim(None, 5) == "— (no difference)"
+    readme = leaderboard.render(records)["README.md"]
+    assert f"### pairwise comparisons on `{main}`" in readme and f"| about {lqr_sac.needed} |" in readme

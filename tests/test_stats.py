@@ -64,3 +64,14 @@ def test_difference_of_two_samples_has_a_bootstrap_interval():
     gap = stats.difference([10.0, 12.0, 14.0], [1.0, 2.0, 3.0])
     assert gap.point == pytest.approx(10.0) and gap.low < 10.0 < gap.high
     assert stats.difference([5.0], [5.0]) == stats.Interval(0.0, 0.0, 0.0)
+
+
+def test_seeds_needed_scale_the_interval_of_a_difference_as_one_over_root_seeds():
+    from benchsuite.stats import Interval, seeds_needed
+
+    assert seeds_needed(Interval(1.0, 0.2, 1.8), 5) == 5  # excludes 0 already
+    assert seeds_needed(Interval(-1.0, -1.5, -0.5), 3) == 3
+    assert seeds_needed(Interval(1.0, -1.0, 3.0), 5) == 20  # half-width 2 -> 1 needs 4x the seeds
+    assert seeds_needed(Interval(0.1, -0.9, 1.1), 4) == 400
+    assert seeds_needed(Interval(0.0, -1.0, 1.0), 5) is None
+    assert seeds_needed(Interval(1.0, -0.01, 2.01), 5) == 6  # just short: at least one more

@@ -28,7 +28,7 @@ from .markdown import render_markdown
 from .plots import (PLOTS, _by_task_budget, curve_path, distributions, improvement_plots, interval_plots, plot_path,
                     profile_plot, step_means)
 from . import snapshot
-from .rows import Aggregate, Row, aggregate, build_rows, generalization_pairs, load_records
+from .rows import Aggregate, Row, aggregate, build_rows, generalization_pairs, load_records, pairs
 from .snapshot import TaskSnapshot
 from .tables import json_schema, render_csv, render_json
 
@@ -47,8 +47,9 @@ def render(records: Sequence[dict], sources: str = "`leaderboard/results`",
                  for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}
         plots |= interval_plots(rows) | improvement_plots(rows) | profile_plot(aggregate(rows), rows)
         plots = dict(sorted(plots.items()))
-        files = {"README.md": render_markdown(rows, len(records), list(plots), sources),
-                 "index.html": render_html(rows, list(plots), len(records), sources),
+        compared = pairs(rows)
+        files = {"README.md": render_markdown(rows, len(records), list(plots), sources, compared),
+                 "index.html": render_html(rows, list(plots), len(records), sources, compared),
                  "leaderboard.csv": render_csv(rows), "leaderboard.json": render_json(rows),
                  "leaderboard.schema.json": json_schema(),
                  "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from .. import stats
 from ..results import identity
 from . import snapshot
-from .rows import Aggregate, Row, arrow, higher_is_better, main_rows, names, registered_task
+from .rows import PAIR_REPS, Aggregate, Row, arrow, compared, higher_is_better, main_rows, names, registered_task
 
 
 def plot_path(task_id: str, budget: str, kind: str) -> str:
@@ -239,18 +239,11 @@ def interval_plots(rows: Sequence[Row]) -> dict[str, str]:
 def improvement_plots(rows: Sequence[Row]) -> dict[str, str]:
     """Per task: the matrix P(row algorithm > column algorithm) on its main protocol (rliable's
     probability of improvement over seeds; the rows the suite-level score takes, oracles left out)."""
-    by_task: dict[str, list[Row]] = defaultdict(list)
-    for r in main_rows(rows):
-        if r.regime != "privileged" and len(r.scores) > 1:
-            by_task[r.task].append(r)
     out = {}
-    for task_id, of in sorted(by_task.items()):
-        if len(of) < 2:
-            continue
-        of = sorted(of, key=lambda r: -r.normalized.point)
+    for task_id, of in compared(rows).items():
         sign = 1.0 if of[0].higher_is_better else -1.0
         matrix = [[stats.probability_of_improvement([[sign * x for x in a.scores]], [[sign * x for x in b.scores]],
-                                                    reps=200).point for b in of] for a in of]
+                                                    reps=PAIR_REPS).point for b in of] for a in of]
         figure, axes = _figure(1, 1, 1.2 + 0.55 * len(of), 0.9 + 0.5 * len(of),
                                f"{task_id} · {of[0].protocol}\nP(row better than column)")
         ax = axes[0][0]

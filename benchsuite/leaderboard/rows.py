@@ -287,6 +287,60 @@ def main_rows(rows: Sequence[Row]) -> list[Row]:
     return [r for _, r in sorted(best.values(), key=lambda x: (x[1].task, x[1].name, x[1].regime))]
 
 
+PAIR_REPS = 200  # bootstrap resamples of a pairwise comparison (many per task: the improvement plot's too)
+
+
+def compared(rows: Sequence[Row]) -> dict[str, list[Row]]:
+    """Per task, the rows compared pairwise: the main rows (`main_rows`) of 2+ seeds, oracles left out, the best
+    normalized score first; tasks with fewer than two such rows left out."""
+    by_task: dict[str, list[Row]] = defaultdict(list)
+    for r in main_rows(rows):
+        if r.regime != "privileged" and len(r.scores) > 1:
+            by_task[r.task].append(r)
+    return {t: sorted(of, key=lambda r: -r.normalized.point) for t, of in sorted(by_task.items()) if len(of) > 1}
+
+
+@dataclass(frozen=True)
+class Pair:
+    """Two rows of a task compared: the difference of their means (``a`` − ``b``, in the metric's units) with its
+    bootstrap 95% interval, P(``a`` better than ``b``), and the seeds per algorithm that interval needs to
+    exclude 0 (`stats.seeds_needed`)."""
+    a: Row
+    b: Row
+    difference: stats.Interval
+    better: stats.Interval
+    needed: int | None
+
+    def needs(self) -> str:
+        return seeds_claim(self.needed, min(self.a.seeds, self.b.seeds))
+
+
+def seeds_claim(needed: int | None, seeds: int) -> str:
+    """What the seeds a difference needs (`stats.seeds_needed`, measured on ``seeds`` each) say. Under CI_SEEDS
+    seeds a bootstrap interval is no confidence interval (as in the rows): the estimate is then at least
+    CI_SEEDS, and never "excludes 0 now"."""
+    if needed is None:
+        return "— (no difference)"
+    if seeds < CI_SEEDS:
+        return f"about {max(needed, CI_SEEDS)}"
+    return f"{needed} (excludes 0 now)" if needed <= seeds else f"about {needed}"
+
+
+def pairs(rows: Sequence[Row]) -> dict[str, list[Pair]]:
+    """Per task, every two rows it compares (`compared`), the better-ranked one as ``a``."""
+    out = {}
+    for task_id, of in compared(rows).items():
+        sign = 1.0 if of[0].higher_is_better else -1.0
+        out[task_id] = []
+        for i, a in enumerate(of):
+            for b in of[i + 1:]:
+                x, y = sorted(a.scores), sorted(b.scores)
+                difference = stats.difference(x, y, reps=PAIR_REPS)
+                better = stats.probability_of_improvement([[sign * v for v in x]], [[sign * v for v in y]], reps=PAIR_REPS)
+                out[task_id].append(Pair(a, b, difference, better, stats.seeds_needed(difference, min(len(x), len(y)))))
+    return out
+
+
 def aggregate(rows: Sequence[Row]) -> list[Aggregate]:
     """Per (algorithm, regime): the IQM and mean of its normalized seed scores over every task it ran
     (`main_rows`), with stratified-bootstrap intervals (rliable's suite-level aggregate), best first."""
