@@ -62,3 +62,10 @@ def test_a_file_that_is_not_a_snapshot_is_one_line_with_the_fix(tmp_path):
     made = run_cli("leaderboard", "--results", str(tmp_path), "--out", str(tmp_path / "out"))
     assert made.returncode == 2 and len(made.stderr.strip().splitlines()) == 1
     assert "not a task snapshot" in made.stderr and "benchsuite export" in made.stderr
+
+
+def test_installing_another_algorithm_plugin_leaves_the_committed_snapshots_current():
+    from helpers import ConstantPolicy, add_algorithm
+
+    add_algorithm("newcomer", lambda ctx: ConstantPolicy(0.0), trains=False)
+    assert "newcomer" in plugins.suite().algorithms and snapshot.stale(RESULTS) == []

@@ -122,7 +122,7 @@ def _installed(task_id: str) -> TaskSnapshot | None:
         return None
     hit = _made.get(id(spec))
     if hit is None or hit[0] is not spec:
-        hit = _made[id(spec)] = (spec, of(spec, []))
+        hit = _made[id(spec)] = (spec, of(spec, [], every_algorithm=True))
     return hit[1]
 
 
@@ -175,15 +175,19 @@ def committed(results_dir: Path | None) -> dict[str, TaskSnapshot]:
     return {s.id: s for s in map(read, sorted(Path(results_dir).glob(f"*{SUFFIX}")))}
 
 
-def of(task_spec, records: Sequence[dict]) -> TaskSnapshot:
+def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> TaskSnapshot:
     """The snapshot of an installed task, for ``records`` (its runs): from the registry, and for a primary
-    metric other than the return, the metric plugin's function on each episode (`plugins.live`)."""
+    metric other than the return, the metric plugin's function on each episode (`plugins.live`). Default
+    interfaces of the algorithms the records or the published rows name (``every_algorithm``: of all), so
+    that installing another plugin leaves the snapshot as it is."""
     from .. import plugins
     from ..contexts import context_sets
 
     metrics = plugins.suite().metrics
     algorithms = plugins.suite().algorithms
-    defaults = {a: algorithms.get(a).default_interface(task_spec) for a in algorithms.ids()}
+    named = {r["algorithm"] for r in records} | {p.algorithm for p in task_spec.published}
+    defaults = {a: algorithms.get(a).default_interface(task_spec) for a in algorithms.ids()
+                if every_algorithm or a in named}
     protocols = []
     for p in task_spec.protocols:
         sets = context_sets(task_spec, p)
