@@ -101,8 +101,9 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
          regimes: Sequence[str] | None = None, table: str = "", split: str = "", done: Iterable[str] = ()) -> Plan:
     """Every compatible algorithm x task x interface x regime x protocol x seed at one budget
     (interfaces and regimes: default each algorithm's own; ``table``: a named hyper-parameter table
-    instead of each algorithm's default; ``split``: a private evaluation split); raises on unknown ids. ``done`` holds the `results.identity`
-    of recorded runs: a cell is skipped only if its fingerprint matches too."""
+    instead of each algorithm's default; ``split``: a private evaluation split); raises on unknown ids.
+    ``done`` holds the `results.identity` of recorded runs: a cell is skipped only if its fingerprint
+    matches too."""
     done, result = set(done), Plan()
     specs = [plugins.get_algorithm(a) for a in algorithms]
     offered = {i for t in tasks for i in plugins.get_task(t).interfaces}
@@ -124,7 +125,8 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
         for spec in specs:
             for interface in interfaces or [None]:
                 for regime in regimes or [None]:
-                    if reason := spec.compatible(task, interface, regime) or _mirrors_evaluation(spec, task, regime, split):
+                    reason = spec.compatible(task, interface, regime) or _mirrors_evaluation(spec, task, regime, split)
+                    if reason:
                         result.incompatible.append((spec.id, task.id, reason))
                         continue
                     hyperparams.check(spec, task.id, table)  # a broken hyper-parameter file fails here, not in every cell
@@ -293,7 +295,8 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     except PluginFailed as exc:  # the plugin's own traceback, from its process
         record = {**(record or _base_record(cell, resolved)), "status": "failed", "error": exc.text}
     except Exception:
-        record = {**(record or _base_record(cell, resolved)), "status": "failed", "error": traceback.format_exc(limit=20)}
+        error = traceback.format_exc(limit=20)
+        record = {**(record or _base_record(cell, resolved)), "status": "failed", "error": error}
     finally:
         if evaluator is not None:
             evaluator.close()

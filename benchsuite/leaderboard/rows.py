@@ -125,13 +125,13 @@ def build_rows(records: Sequence[dict]) -> list[Row]:
 
 
 def _level(rows: Sequence[Row], like: Row, algorithm: str) -> float | None:
-    """``algorithm``'s score where ``like`` was measured (same task and protocol): our recorded mean,
-    through the same interface and at the same budget where recorded (the interface first), with its
-    default hyper-parameter table where recorded; else the best published number; else None."""
+    """``algorithm``'s score where ``like`` was measured (same task and protocol): our recorded mean, on
+    the same evaluation split, through the same interface and at the same budget where recorded (in that
+    order), with its default hyper-parameter table where recorded; else the best published number; else None."""
     same = [r for r in rows if (r.task, r.protocol, r.algorithm) == (like.task, like.protocol, algorithm)
             and r.metric == like.metric]
-    ours = sorted((r.split != like.split, r.interface != like.interface, r.budget != like.budget, r.name != algorithm, r.interface, r.budget,
-                   r.name, r.mean)
+    ours = sorted((r.split != like.split, r.interface != like.interface, r.budget != like.budget,
+                   r.name.removesuffix(f" [{r.split}]") != algorithm, r.interface, r.budget, r.name, r.mean)
                   for r in same if not r.published)
     if ours:
         return ours[0][-1]

@@ -203,7 +203,8 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         shown=tuple(task_spec.shown), threshold=task_spec.threshold, main_protocol=task_spec.main_protocol,
         references=dict(task_spec.references), interfaces=tuple(task_spec.interfaces),
         published=tuple(_published(task_spec, p, defaults) for p in task_spec.published),
-        actions=task_spec.actions if isinstance(task_spec.actions, str) else dict(task_spec.actions), traces=tuple(task_spec.traces),
+        actions=task_spec.actions if isinstance(task_spec.actions, str) else dict(task_spec.actions),
+        traces=tuple(task_spec.traces),
         default_interfaces=defaults, tables=_tables(records, algorithms),
         episode_scores=_episode_scores(task_spec, records))
 
