@@ -30,6 +30,16 @@ use the numbers literally as 000 states them.
 
 Privileged information (the `privileged` and `privileged-training` regimes) is the context
 normalized to [0, 1] over the union of each parameter's training and testing ranges.
+
+At the `paper` budget (8M steps), PPO's train-to-test seeds score 2515.60, 2997.94, 625.54 and
+1765.24 (seeds 0, 1, 3, 4; seed 2 is still to run): about twice 000's ~1000, with a wide spread.
+The records say where the spread comes from. The low seed (3) is low on every one of the five
+test contexts (233 to 788 per context), so no single context explains it. Its learning curve,
+measured on those contexts, peaked at 1945 at 4M steps, fell to -128 at 7.2M and ended at 481.
+Seed 4's curve swings between 1008 and 1996 over its last five points. The best seeds' curves
+stay near 2500-3150. So the seeds differ in how stable late training is, not in which contexts
+they meet. An evaluation at the curve's best point would score them higher; the suite scores the
+final policy, as 000's "asymptotic" numbers suggest.
 """
 
 SPEC = TaskSpec(
