@@ -96,5 +96,18 @@ SPEC_V1 = dataclasses.replace(
     summary="noisy-cartpole-v0 with gymnasium-style failure termination (abs(x) > 2.4, abs(theta) > 12 deg)",
     protocols=tuple(dataclasses.replace(p, env_kwargs={**p.env_kwargs, "terminate_on_failure": True})
                     for p in SPEC.protocols),
-    card=CARD.replace("@EPISODE@", EPISODE[1]),
+    card=CARD.replace("@EPISODE@", EPISODE[1]) + """
+Under noise, at 003's 200k steps and with 5 seeds, neither learner reproduces 003: SAC scores 83.20
+and PD-SAC 79.14, against 003's 30.0 and 165.6 (the README's table). PD-SAC is not ahead of SAC:
+P(pd-sac better) is 0.36 [0.00, 0.76]. The records show how both fall short.
+- **Early failures.** Both end nearly every noisy evaluation episode early, on failure (episode
+  lengths 54 to 200). PD-SAC lasts all 200 steps in 4 of its 50 episodes, SAC in 1 of 50, and the
+  LQR fails in 3 of 50.
+- **Curves above their final scores.** Measured on 3 episodes at each of 20 points, the curves
+  peaked at 158-187 (SAC) and 123-194 (PD-SAC) during training. They ended at 67-105 and 63-116.
+  The maximum of 20 noisy 3-episode estimates overstates the policy at that point. Still, both
+  learners came near 003's PD-SAC level at times and did not hold it.
+- **What the suite scores.** It scores each run's final policy on 10 episodes. 003 does not say
+  which policy its numbers are from.
+"""
 )
