@@ -78,6 +78,7 @@ def test_training_observation_carries_previous_action_and_context_from_info():
 
 
 def test_intrinsic_reward_is_the_scaled_entropy_drop_of_phis_estimate():
+    th.manual_seed(0)  # phi's initial weights: with some, one entry moves its estimate by less than 1e-4
     ctx = cheetah_ctx()
     settings = Settings(intrinsic_scale=2.0)
     phi = AdaptationModule(17 + 6, settings.history, settings.z_dim, settings.embedding)
