@@ -332,7 +332,7 @@ def cmd_leaderboard(args) -> int:
         for task in wanted:
             plugins.get_task(task)  # an unknown id fails with did-you-mean
         records = [r for r in records if r["task"] in wanted]
-    sources = " and ".join(([f"`{args.results}`"] if _results_folder(args) else [])
+    sources = " and ".join(([f"`{args.results}`"] if folder else [])
                            + ([f"the store `{args.store}`"] if args.store else [])) or "nothing"
     files = leaderboard.render(records, sources, snapshot.for_records(records, folder))
     out_dir = Path(args.out)

@@ -3,7 +3,7 @@
 `benchsuite export` writes ``<task>.snapshot.json`` beside ``<task>.jsonl``: the task's protocols in order
 with their context hashes, its metrics with their directions, shown metrics, threshold, main protocol,
 references, published rows (their interfaces resolved), interfaces and action kinds, traces, budgets, the
-default interface of each installed algorithm, the table names of records made before records named their
+default interface of each algorithm its runs and published rows name, the table names of records made before records named their
 table, and the primary metric of each episode where it is not the episode's return. The leaderboard reads
 records and snapshots only: the committed one regenerates byte for byte with no plugin installed. A task
 without a snapshot file (runs from a store only) gets one made from its installed registration; a task
@@ -24,6 +24,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..errors import RecordError
 from ..results import Name, identity
+from ..specs import Distribution
 
 SUFFIX = ".snapshot.json"
 
@@ -35,8 +36,8 @@ class _Data(BaseModel):
 class ProtocolInfo(_Data):
     name: Name
     summary: str
-    train: Literal["train", "test", "default"]
-    eval: Literal["train", "test", "default"]
+    train: Distribution
+    eval: Distribution
     n_train: int
     context_seed: int
     nonstationary_period: int | None
@@ -228,35 +229,34 @@ def _episode_scores(task_spec, records: Sequence[dict]) -> dict[str, tuple[float
     return {identity(r): tuple(_live_scores(task_spec.primary_metric, r)) for r in records if r["episodes"]}
 
 
-def refresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> list[str]:
-    """Write the snapshot of each installed task with results in ``results_dir`` (``task_ids``: only those),
-    made for the runs there; returns the tasks written."""
+def _fresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> Iterator[tuple[str, str]]:
+    """(task, its snapshot's text made for the runs in ``results_dir``) for each installed task with results
+    there (``task_ids``: only those)."""
     from .. import plugins
-    from ..results import read_jsonl, write_whole
+    from ..results import read_jsonl
 
-    written = []
     for task_id in task_ids or sorted(p.name[:-len(".jsonl")] for p in Path(results_dir).glob("*.jsonl")):
         results = Path(results_dir) / f"{task_id}.jsonl"
         if task_id in plugins.suite().tasks and results.exists():
-            write_whole(path(results_dir, task_id), dumps(of(plugins.get_task(task_id), read_jsonl(results))))
-            written.append(task_id)
+            yield task_id, dumps(of(plugins.get_task(task_id), read_jsonl(results)))
+
+
+def refresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> list[str]:
+    """Write the snapshot of each installed task with results in ``results_dir`` (``task_ids``: only those),
+    made for the runs there; returns the tasks written."""
+    from ..results import write_whole
+
+    written = []
+    for task_id, text in _fresh(results_dir, task_ids):
+        write_whole(path(results_dir, task_id), text)
+        written.append(task_id)
     return written
 
 
 def stale(results_dir: Path) -> list[str]:
     """The installed tasks whose snapshot in ``results_dir`` is missing or differs from what `refresh` writes."""
-    from .. import plugins
-    from ..results import read_jsonl
-
-    out = []
-    for results in sorted(Path(results_dir).glob("*.jsonl")):
-        task_id = results.name[:-len(".jsonl")]
-        if task_id in plugins.suite().tasks:
-            file = path(results_dir, task_id)
-            fresh = dumps(of(plugins.get_task(task_id), read_jsonl(results)))
-            if not file.exists() or file.read_text() != fresh:
-                out.append(task_id)
-    return out
+    return [task_id for task_id, text in _fresh(results_dir)
+            if not (file := path(results_dir, task_id)).exists() or file.read_text() != text]
 
 
 def for_records(records: Sequence[dict], results_dir: Path | None) -> dict[str, TaskSnapshot]:
