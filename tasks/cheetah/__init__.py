@@ -17,7 +17,8 @@ Source: `shared/seeds/000_d4cf2b0ceeeba502.txt` (*Active Information Gathering A
 | contexts | 15 training and 5 evaluation contexts, uniform in the ranges, from a fixed seed | 000 "15 different environments ... 5 different testing environments" |
 | non-stationary | the context re-drawn from the same range every 200 steps | 000 evaluates "randomized and non-stationary" parameters; K = 200 is our choice (`nonstationary_period`) |
 | evaluation | 2 episodes per evaluation context (10 per run), deterministic actions | 000 is silent; our choice |
-| `paper` budget | 8M steps | 000 Table 2 (PPO baseline's samples; the RMA-like variants reach their asymptote at 2.5M and 4M) |
+| `paper` budget | each system's own samples: 8M steps (PPO baseline, privileged PPO, policy change), 2.5M (RMA-like, state representation), 4M (intrinsic reward); 5 seeds | 000 Table 2's "Samples" column |
+| `paper-8m` budget | 8M steps for every system, 5 seeds | ours: the RMA-like variants at the PPO baseline's samples, so that Table 2's "fewer samples" claim can be read at equal samples too |
 | `cpu` budget | 2M steps, 3 seeds | ours: a quick look, ~6 min per PPO cell on a quiet core with the default table (5.8k env steps/s); `paper` itself takes ~23 min at that rate |
 | PPO table | 16 envs x 256 steps, minibatches of 1024, 5 epochs, lr 3e-4, GAE 0.95, clip 0.2, log-std -1, 256x256 ReLU, VecNormalize; `--table zoo`: rl-baselines3-zoo's (1 env, minibatches of 64, 20 epochs), the table of the rows recorded before the default changed | ours (000 gives no PPO hyper-parameters): the default learns as well per step at ~10x the speed (the README's study); ppo, privileged-ppo and rma's PPO phase share it |
 | published | PPO baseline ~1000 (8M samples), RMA-like state representation ~2000 (2.5M), intrinsic reward ~1500 (4M); policy change "–" (no number) | 000 Table 2, read as asymptotic returns on train-to-test |
@@ -69,8 +70,11 @@ SPEC = TaskSpec(
                summary="seconds; exercises every code path"),
         Budget("cpu", steps=2_000_000, seeds=3, eval_episodes=2, checkpoints=20, curve_episodes=1,
                timeout=4 * 3600, summary="CPU scale: about 6 minutes per PPO cell on one core"),
-        Budget("paper", steps=8_000_000, seeds=3, eval_episodes=2, checkpoints=40, curve_episodes=1,
-               timeout=24 * 3600, summary="000 Table 2: the PPO baseline's 8M samples"),
+        Budget("paper", steps=8_000_000, seeds=5, eval_episodes=2, checkpoints=40, curve_episodes=1,
+               algorithm_steps={"rma": 2_500_000, "rma-intrinsic-reward": 4_000_000},
+               timeout=24 * 3600, summary="000 Table 2: each system's own samples (PPO 8M, RMA-like 2.5M and 4M)"),
+        Budget("paper-8m", steps=8_000_000, seeds=5, eval_episodes=2, checkpoints=40, curve_episodes=1,
+               timeout=24 * 3600, summary="8M samples for every system: RMA-like variants at the PPO baseline's budget"),
     ),
     default_budget="cpu",
     regimes=("proprioceptive", "privileged", "privileged-training"),
