@@ -6,11 +6,11 @@ What a plugin author needs is importable from here; the rest lives in submodules
 from .errors import BenchsuiteError
 from .hookspecs import hookimpl
 from .policies import LinearPolicy, Policy, RandomPolicy, SB3Policy
-from .specs import AlgorithmSpec, Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec
+from .specs import AlgorithmSpec, Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference, TaskSpec
 
 __all__ = [
     "AlgorithmSpec", "BenchsuiteError", "Budget", "ContextSpace", "LinearPolicy", "MetricSpec", "Parameter",
-    "Policy", "Protocol", "Published", "RandomPolicy", "SB3Policy", "TaskSpec", "TrainContext", "hookimpl",
+    "Policy", "Protocol", "Published", "RandomPolicy", "Reference", "SB3Policy", "TaskSpec", "TrainContext", "hookimpl",
 ]
 
 

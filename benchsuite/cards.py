@@ -31,7 +31,7 @@ def task_card(task: TaskSpec) -> str:
               f"- observation regimes: {', '.join(task.regimes)}",
               f"- capabilities: {', '.join(sorted(task.capabilities)) or 'none'}",
               f"- metrics: {', '.join(task.metrics)} (primary: {task.primary_metric})",
-              f"- references: {', '.join(f'{k} = {v}' for k, v in task.references.items()) or 'none'}"]
+              f"- references: {'; '.join(_reference(r) for r in task.references) or 'none'}"]
     if task.published:
         lines += ["", "## Published numbers", "", "| protocol | algorithm | mean | SD | seeds | episodes | source | note |",
                   "|---|---|---:|---:|---:|---:|---|---|"]
@@ -39,3 +39,8 @@ def task_card(task: TaskSpec) -> str:
             lines.append(f"| {p.protocol} | {p.algorithm} | {p.mean} | {'' if p.sd is None else p.sd} | "
                          f"{p.seeds or ''} | {p.episodes or ''} | {p.source} | {p.note} |")
     return "\n".join(lines) + "\n"
+
+
+def _reference(r) -> str:
+    where = ", ".join(filter(None, (r.protocol, r.interface))) or "every protocol"
+    return f"{r.role} {r.score:g} ({r.label}; {where}; {r.source})"

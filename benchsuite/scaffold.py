@@ -96,7 +96,9 @@ SPEC = TaskSpec(
                     summary="seconds; exercises every code path"),
              Budget("default", steps=100_000, seeds=3, eval_episodes=5, summary="a few minutes per cell")),
     metrics=("return",),
-    references={{"low": "random"}},
+    # references=(Reference("low", -1200.0, "random: mean of 3 seeds at default", "random"),
+    #             Reference("high", ..., "a published or expert score", "expert")),  # fixed levels that
+    # normalize the leaderboard's scores (0 at low, 1 at high); measure and document them, then declare them
 )
 
 

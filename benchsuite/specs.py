@@ -156,6 +156,40 @@ class Published:
 
 
 @dataclass(frozen=True)
+class Reference:
+    """A fixed score the leaderboard normalizes to: 0 at the ``low`` reference, 1 at the ``high`` one.
+
+    A documented number with its source (a published score, or a named run of random, an expert or an
+    LQR), never the mean of whatever runs happen to be recorded: rows stay comparable as runs arrive.
+    ``protocol`` and ``interface`` narrow where it applies ("" = every one); the most specific wins.
+    """
+
+    role: Literal["low", "high"]
+    score: float
+    source: str  # where the number comes from, e.g. "000 Table 2" or "random: 5 seeds at `paper`, 2026-12-14"
+    label: str  # what scored it, as the plots name its line: "random", "published RMA-like"
+    protocol: str = ""
+    interface: str = ""
+
+    @classmethod
+    def per_protocol(cls, role: str, label: str, source: str, scores: Mapping[str, float]) -> tuple[Reference, ...]:
+        return tuple(cls(role, score, source, label, protocol=protocol) for protocol, score in scores.items())
+
+    def __post_init__(self):
+        if self.role not in ("low", "high"):
+            raise BenchsuiteError(f"reference role {self.role!r} must be 'low' or 'high'")
+        if not (isinstance(self.score, (int, float)) and math.isfinite(self.score)):
+            raise BenchsuiteError(f"reference {self.label!r}: score must be a finite number (got {self.score!r})")
+
+
+def pick_reference(references: Iterable, role: str, protocol: str, interface: str):
+    """The reference of ``role`` that applies to (protocol, interface), the most specific first; or None.
+    Takes `Reference` or its snapshot twin (anything with those fields)."""
+    fits = [r for r in references if r.role == role and r.protocol in ("", protocol) and r.interface in ("", interface)]
+    return max(fits, key=lambda r: (bool(r.protocol), bool(r.interface)), default=None)
+
+
+@dataclass(frozen=True)
 class TaskSpec:
     """A versioned task: environment factory, contexts, protocols, budgets, metrics and references.
 
@@ -186,7 +220,7 @@ class TaskSpec:
     # regimes (listed in ``regimes`` too): name -> env options, in training and evaluation. An ablation of
     # what the policy sees (``no-obstacle-obs``); any proprioceptive algorithm can run under one
     capabilities: Mapping[str, str] = field(default_factory=dict)  # e.g. linear_model -> "module:attr"
-    references: Mapping[str, str] = field(default_factory=dict)  # {"low": algorithm id, "high": ...}
+    references: tuple[Reference, ...] = ()  # fixed normalization levels (low = 0, high = 1), with sources
     published: tuple[Published, ...] = ()
     source: str = ""
     card: str = ""  # Markdown: every choice made where the source is silent
@@ -217,6 +251,28 @@ class TaskSpec:
             raise UnknownIdError("budget", self.default_budget, [b.name for b in self.budgets],
                                  f"task {self.id!r} (its default_budget)")
         self._check_disjoint_ranges()
+        self._check_references()
+
+    def _check_references(self) -> None:
+        protocols = {p.name for p in self.protocols}
+        seen = set()
+        for r in self.references:
+            if not isinstance(r, Reference):
+                raise BenchsuiteError(f"task {self.id!r}: references must be Reference objects (got {r!r}); "
+                                      "e.g. Reference('low', -195.9, 'random: 5 seeds at paper', 'random')")
+            if r.protocol and r.protocol not in protocols:
+                raise UnknownIdError("protocol", r.protocol, sorted(protocols), f"task {self.id!r} (reference {r.label!r})")
+            if r.interface and r.interface not in self.interfaces:
+                raise UnknownIdError("interface", r.interface, list(self.interfaces),
+                                     f"task {self.id!r} (reference {r.label!r})")
+            where = (r.role, r.protocol, r.interface)
+            if where in seen:
+                raise BenchsuiteError(f"task {self.id!r} declares two {r.role} references for protocol "
+                                      f"{r.protocol or '*'!r}, interface {r.interface or '*'!r}: keep one")
+            seen.add(where)
+
+    def reference(self, role: str, protocol: str, interface: str) -> Reference | None:
+        return pick_reference(self.references, role, protocol, interface)
 
     def _check_disjoint_ranges(self) -> None:
         """A protocol from one range to the other that claims disjoint contexts needs ranges that do not overlap."""

@@ -48,7 +48,8 @@ def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
     first = leaderboard.render(records)
     assert first == leaderboard.render(list(reversed(records)))
-    assert "| 196.00 | 195.00 ± 4.58 |  |  |  | 3: 190.00, 196.00, 199.00 | 1 | 2 | 0 |  |" in first["README.md"]  # median, mean ± SD, ...
+    assert ("| 196.00 | 195.00 ± 4.58 | 0.99 range [0.99, 1.00] |  |  | 3: 190.00, 196.00, 199.00 | 1 | 2 | 0 |  |"
+            in first["README.md"])  # median, mean ± SD, normalized to the declared references, ...
     assert "| lqr | **published** | — |  | 199.20 |  | 199.20 ± 0.05 |" in first["README.md"]
     assert first["leaderboard.csv"].splitlines()[0].startswith("task,protocol,regime,budget,algorithm")
 
@@ -149,7 +150,7 @@ def test_a_task_with_traces_gets_a_distribution_and_a_traces_plot_in_its_section
 
 def test_a_task_without_traces_gets_neither_plot():
     files = leaderboard.render(_records())  # noisy-cartpole-v0 declares no traces (and lqr records no curve)
-    assert [p for p in files if p.startswith("plots/")] == ["plots/noisy-cartpole-v0-smoke-intervals.svg"]  # rows: 3 seeds
+    assert [p for p in files if p.startswith("plots/noisy")] == ["plots/noisy-cartpole-v0-smoke-intervals.svg"]  # 3 seeds
     assert "distribution" not in files["README.md"] and "traces" not in files["README.md"]
 
 
@@ -263,7 +264,7 @@ def test_hostile_plugin_text_is_escaped_in_markdown_and_csv():
     files = leaderboard.render(records)
     readme = files["README.md"]
     assert "<script>" not in readme and "&lt;script&gt;alert(1)&lt;/script&gt;x\\|y =cmd()" in readme
-    line = next(x for x in readme.splitlines() if x.startswith("| &lt;script"))
+    line = next(x for x in readme.splitlines() if x.startswith("| &lt;script") and "| smoke |" in x)  # its task table
     header = next(x for x in readme.splitlines() if x.startswith("| algorithm | budget"))
     assert line.replace("\\|", "").count("|") == header.count("|")  # still one cell: the table keeps its shape
     svgs = [text for name, text in files.items() if name.endswith(".svg")]
@@ -278,22 +279,28 @@ def test_hostile_plugin_text_is_escaped_in_markdown_and_csv():
     assert {row[4] for row in rows[1:] if "HYPERLINK" in row[4]} == {"'=HYPERLINK(1)"}
 
 
-def test_normalized_scores_run_from_the_low_to_the_high_reference_and_aggregate_across_tasks():
+def test_normalized_scores_run_from_the_fixed_low_to_the_fixed_high_reference_and_aggregate_across_tasks():
     records = []
     for algorithm, scores in (("random", [10.0, 12.0]), ("lqr", [110.0, 110.0]), ("sac", [60.0, 70.0])):
         for seed, score in enumerate(scores):
             r = copy.deepcopy(_records()[0]) if not records else copy.deepcopy(records[0])
             r.update(seed=seed, algorithm=algorithm, key=f"noisy-cartpole-v0/noisy/{algorithm}/smoke/seed{seed}")
             r["metrics"]["return"] = score
-            r["curve"] = [{"step": 0, "value": 11.0}, {"step": 10, "value": score}]
+            r["curve"] = [{"step": 0, "value": -524.76}, {"step": 10, "value": score}]
             records.append(r)
+    low, high = -524.76, 199.2  # the task's declared references: random's documented mean, 003's LQR
     rows = {r.algorithm: r for r in leaderboard.build_rows(records) if not r.published}
-    assert rows["sac"].references == (11.0, 110.0)  # random's and lqr's means on the same protocol
-    assert rows["sac"].normalized.point == pytest.approx((65.0 - 11.0) / 99.0)
-    assert rows["sac"].auc == pytest.approx((0.0 + (65.0 - 11.0) / 99.0) / 2)  # the curve from 0 to its final
+    assert rows["sac"].references == (low, high)  # not the recorded random's and lqr's means (11, 110)
+    assert rows["sac"].normalized.point == pytest.approx((65.0 - low) / (high - low))
+    assert rows["sac"].auc == pytest.approx((0.0 + (65.0 - low) / (high - low)) / 2)  # the curve from 0 to its final
     (sac,) = [a for a in leaderboard.aggregate(list(rows.values())) if a.algorithm == "sac"]
     assert sac.tasks == ("noisy-cartpole-v0 (smoke)",) and sac.iqm.low <= sac.iqm.point <= sac.iqm.high
-    assert "## Across tasks" in leaderboard.render(records)["README.md"]
+    readme = leaderboard.render(records)["README.md"]
+    assert "## Across tasks" in readme and "high 199.2 (003 Table II" in readme  # the sources under the table
+    more = [*records, *(dict(copy.deepcopy(records[0]), seed=s, key=f"noisy-cartpole-v0/noisy/random/smoke/seed{s}",
+                             metrics={"return": 500.0}) for s in (2, 3))]
+    moved = {r.algorithm: r for r in leaderboard.build_rows(more) if not r.published}
+    assert moved["sac"].normalized == rows["sac"].normalized  # other runs arriving move no row's normalized score
 
 
 def _reconfigured(record: dict, table: str | None, **changes) -> dict:

@@ -29,8 +29,10 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
            "no confidence interval) and lists each seed's score beside its seed count, the median, and mean ± SD (sample SD) for comparison with papers. "
            "Rows marked **published** quote a source document (its number and the seeds it states); they are not "
            "our measurement. Oracle rows (privileged information at evaluation) come after the rows they are "
-           "not comparable with. *normalized*: 0 at the task's low reference (random), 1 at its high one (an oracle "
-           "or the published best), IQM over seeds; *curve AUC*: the mean height of the normalized learning curve."
+           "not comparable with. *normalized*: 0 at the task's low reference, 1 at its high one, IQM over seeds: fixed "
+           "numbers each task declares with their source (a published score, or a named run of random, an expert or "
+           "an LQR; listed under each table), so a row's normalized score does not move as other runs arrive, and a "
+           "score beyond the high reference is above 1; *curve AUC*: the mean height of the normalized learning curve."
            + (PRIVATE_NOTE if any(r.split for r in rows) else ""),
            ""] + _aggregate_table(aggregate(rows), [p for p in plots if p.startswith("plots/suite-")])
     for task_id in dict.fromkeys(r.task for r in rows):
@@ -58,6 +60,7 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
                                                                              + bool(threshold))
                         + "---:|---:|---:|---:|---|" + ("---|" if rollouts else "")]
                 out += [_markdown_row(r, rollouts) for r in group if interface_of(r, interface) and r.split == split] + [""]
+                out += _references_line(task, protocol, interface or group[0].interface)
         out += _gap_table(task, [r for r in rows if r.task == task_id])
         out += _pairs_table(compared.get(task_id, ()))
     return "\n".join(out)
@@ -162,3 +165,10 @@ def _markdown_row(r: Row, rollouts: bool = False) -> str:
 
 def _plot_alt(path: str) -> str:
     return PLOT_ALT.get(path.removesuffix(".svg").rsplit("-", 1)[-1], "plot")
+
+
+def _references_line(task, protocol: str, interface: str) -> list[str]:
+    """The protocol's fixed references with their sources, under its table (none: nothing)."""
+    found = [(role, task.reference(role, protocol, interface)) for role in ("low", "high")] if task else []
+    parts = [f"{role} {r.score:g} ({cell(r.source)})" for role, r in found if r]
+    return [f"References: {'; '.join(parts)}.", ""] if parts else []

@@ -54,8 +54,8 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
     deterministic SVG. Records made before curves kept their wall time place their points at the
     run's mean rate (marked "wall time interpolated").
 
-    The task's references (e.g. random, LQR) appear as dashed lines at their final mean score, and
-    frame the y axis when both are recorded.
+    The task's fixed references (e.g. random's, a published LQR's) appear as dashed lines, and frame
+    the y axis when the protocol has both.
     """
     task = registered_task(task_id)
     protocols = list(dict.fromkeys(r["protocol"] for r in records if r["curve"]))
@@ -66,7 +66,8 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
         for ax, against in zip((axes[0][column], axes[1][column]), ("steps", "wall")):
             for name in sorted({named[identity(r)] for r in runs if r["curve"]}):
                 _draw_curve(ax, name, [r for r in runs if named[identity(r)] == name and r["curve"]], against)
-            _references(ax, task, runs, named)
+            interfaces = {r["interface"] for r in runs}
+            _references(ax, task, protocol, interfaces.pop() if len(interfaces) == 1 else "")
             ax.set(title=f"{task_id} · {protocol} · budget {budget}", ylabel=task.primary_metric if task else "score",
                    xlabel="environment steps" if against == "steps" else "wall time (minutes)")
             ax.legend(fontsize="x-small", loc="best")
@@ -98,15 +99,15 @@ def _wall_times(record: dict) -> list[float]:
     return [p["step"] * rate for p in record["curve"]]
 
 
-def _references(ax, task, runs: Sequence[dict], named: dict[str, str]) -> None:
-    """The task's references at their final mean score (their default tables' runs), framing the y axis."""
+def _references(ax, task, protocol: str, interface: str) -> None:
+    """The task's fixed references for the panel, as dashed lines framing the y axis."""
     levels = {}
-    for role, algorithm in sorted((task.references if task else {}).items()):
-        finals = [r["metrics"][task.primary_metric] for r in runs if named[identity(r)] == algorithm]
-        if finals:
-            levels[role] = statistics.fmean(finals)
-            ax.axhline(levels[role], linestyle="--" if role == "high" else ":", color="gray",
-                       label=f"{algorithm} ({role} reference)")
+    for role in ("high", "low"):
+        reference = task.reference(role, protocol, interface) if task else None
+        if reference:
+            levels[role] = reference.score
+            ax.axhline(reference.score, linestyle="--" if role == "high" else ":", color="gray",
+                       label=f"{reference.label} ({role} reference)")
     if len(levels) == 2:  # frame the references; early curve points far below them are cut off
         span = levels["high"] - levels["low"]
         ax.set_ylim(min(levels.values()) - 0.1 * abs(span), max(levels.values()) + 0.1 * abs(span))

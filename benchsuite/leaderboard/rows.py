@@ -124,30 +124,15 @@ def build_rows(records: Sequence[dict]) -> list[Row]:
     return sorted(normalize(rows), key=_order)
 
 
-def _level(rows: Sequence[Row], like: Row, algorithm: str) -> float | None:
-    """``algorithm``'s score where ``like`` was measured (same task and protocol): our recorded mean, on
-    the same evaluation split, through the same interface and at the same budget where recorded (in that
-    order), with its default hyper-parameter table where recorded; else the best published number; else None."""
-    same = [r for r in rows if (r.task, r.protocol, r.algorithm) == (like.task, like.protocol, algorithm)
-            and r.metric == like.metric]
-    ours = sorted((r.split != like.split, r.interface != like.interface, r.budget != like.budget,
-                   r.name.removesuffix(f" [{r.split}]") != algorithm, r.interface, r.budget, r.name, r.mean)
-                  for r in same if not r.published)
-    if ours:
-        return ours[0][-1]
-    published = [r.mean for r in same if r.published]
-    return (max if like.higher_is_better else min)(published) if published else None
-
-
 def normalize(rows: Sequence[Row]) -> list[Row]:
-    """Our rows with scores normalized to the task's references: 0 at ``references["low"]`` (random),
-    1 at ``references["high"]`` (an oracle or the published best), each measured as `_level` says;
-    rows of a task without both references (or with equal ones) stay unnormalized."""
+    """Our rows with scores normalized to the task's fixed references (`TaskSpec.references`: documented
+    numbers with sources, never recorded means): 0 at the low one, 1 at the high one, either may be passed;
+    rows of a protocol without both references (or with equal ones) stay unnormalized."""
     out = []
     for r in rows:
         task = registered_task(r.task)
-        refs = task.references if task else {}
-        levels = tuple(_level(rows, r, refs[k]) if k in refs else None for k in ("low", "high"))
+        levels = tuple((ref := task.reference(role, r.protocol, r.interface)) and ref.score if task else None
+                       for role in ("low", "high"))
         if r.published or None in levels or levels[0] == levels[1]:
             out.append(r)
             continue

@@ -12,6 +12,7 @@ with neither renders with defaults (the metric "return", higher is better).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import types
 from collections.abc import Iterator, Mapping, Sequence
@@ -24,7 +25,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..errors import RecordError
 from ..results import Name, identity
-from ..specs import Distribution
+from ..specs import Distribution, pick_reference
 
 SUFFIX = ".snapshot.json"
 
@@ -63,8 +64,17 @@ class PublishedInfo(_Data):
     interface: Name  # resolved: the number's own, else the algorithm's default, else the task's first
 
 
+class ReferenceInfo(_Data):
+    role: Literal["low", "high"]
+    score: float
+    source: str
+    label: str
+    protocol: Name | Literal[""]
+    interface: Name | Literal[""]
+
+
 class TaskSnapshot(_Data):
-    schema_version: Literal[1] = 1
+    schema_version: Literal[2] = 2  # 2: references are fixed scores with sources (1: algorithm ids)
     id: Name
     version: int
     summary: str
@@ -74,7 +84,7 @@ class TaskSnapshot(_Data):
     shown: tuple[Name, ...]
     threshold: float | None
     main_protocol: Name | None
-    references: dict[str, Name]
+    references: tuple[ReferenceInfo, ...]
     published: tuple[PublishedInfo, ...]
     interfaces: tuple[Name, ...]
     actions: Literal["continuous", "discrete"] | dict[Name, Literal["continuous", "discrete"]]  # every interface's
@@ -90,6 +100,9 @@ class TaskSnapshot(_Data):
 
     def higher_is_better(self, metric: str) -> bool:
         return next((m.higher_is_better for m in self.metrics if m.id == metric), True)
+
+    def reference(self, role: str, protocol: str, interface: str) -> ReferenceInfo | None:
+        return pick_reference(self.references, role, protocol, interface)
 
 
 # -- the snapshots in use while a leaderboard renders ---------------------------------------------
@@ -202,7 +215,7 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         metrics=tuple(MetricInfo(id=m, higher_is_better=metrics.get(m).higher_is_better if m in metrics else True)
                       for m in named),
         shown=tuple(task_spec.shown), threshold=task_spec.threshold, main_protocol=task_spec.main_protocol,
-        references=dict(task_spec.references), interfaces=tuple(task_spec.interfaces),
+        references=tuple(ReferenceInfo(**dataclasses.asdict(r)) for r in task_spec.references), interfaces=tuple(task_spec.interfaces),
         published=tuple(_published(task_spec, p, defaults) for p in task_spec.published),
         actions=task_spec.actions if isinstance(task_spec.actions, str) else dict(task_spec.actions),
         traces=tuple(task_spec.traces),

@@ -6,7 +6,7 @@ gymnasium's failure termination, which 003's own numbers suggest (see the card).
 
 import dataclasses
 
-from benchsuite.specs import Budget, Protocol, Published, TaskSpec
+from benchsuite.specs import Budget, Protocol, Published, Reference, TaskSpec
 
 SOURCE = "003 (Weng), Table II"
 CARD = """\
@@ -39,7 +39,8 @@ gymnasium-style termination (|x| > 2.4 or |theta| > 12 degrees) would give; 003 
 `noisy-cartpole-v0` keeps it off (its scores for failing agents are not on 003's scale);
 `noisy-cartpole-v1` turns it on in both protocols and is otherwise identical.
 
-References: `random` (uniform actions) is the low reference, `lqr` the high one. The LQR knows
+References: the low one is `random`'s (uniform actions) recorded mean on each protocol, the high
+one 003's published LQR score, 199.2; both are fixed numbers in the spec. Our `lqr` row knows
 the true parameters (as 003's does): discrete-time LQR on the exact Euler linearization about the
 upright state, Q = diag(1, 0, 0.5, 0) and R = 1e-4, the quadratic expansion of the reward
 (cos th ~ 1 - th^2/2); it acts on the observation every other agent sees. `lqg` puts a
@@ -72,7 +73,12 @@ SPEC = TaskSpec(
     interfaces=("direct", "pd"),
     capabilities={"linear_model": "benchsuite_tasks.cartpole.env:linear_model",
                   "expert": "benchsuite_tasks.cartpole.env:expert"},
-    references={"low": "random", "high": "lqr"},
+    references=(
+        *Reference.per_protocol("low", "random", "random: mean of 3 seeds at `paper` (leaderboard/results)",
+                                {"noiseless": -531.64, "noisy": -524.76}),
+        *Reference.per_protocol("high", "published LQR", "003 Table II: LQR (MATLAB lqr), 199.2",
+                                {"noiseless": 199.2, "noisy": 199.2}),
+    ),
     threshold=195.0,  # steps to a return of 195 (003's learners end near 196 noiseless): ours
     main_protocol="noisy",  # the suite-level score's: 003 is about noisy observations
     published=tuple(
@@ -96,6 +102,11 @@ SPEC_V1 = dataclasses.replace(
     summary="noisy-cartpole-v0 with gymnasium-style failure termination (abs(x) > 2.4, abs(theta) > 12 deg)",
     protocols=tuple(dataclasses.replace(p, env_kwargs={**p.env_kwargs, "terminate_on_failure": True})
                     for p in SPEC.protocols),
+    references=(
+        *Reference.per_protocol("low", "random", "random: mean of 5 seeds at `paper` (leaderboard/results)",
+                                {"noiseless": 25.35, "noisy": 25.18}),
+        *SPEC.references[2:],
+    ),
     card=CARD.replace("@EPISODE@", EPISODE[1]) + """
 Under noise, at 003's 200k steps and with 5 seeds, neither learner reproduces 003: SAC scores 83.20
 and PD-SAC 79.14, against 003's 30.0 and 165.6 (the README's table). PD-SAC is not ahead of SAC:

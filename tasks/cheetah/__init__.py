@@ -1,6 +1,6 @@
 """The `cheetah-v0` task spec (000). Importing this module imports no simulation code."""
 
-from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Published, TaskSpec
+from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Published, Reference, TaskSpec
 
 SOURCE = "000 (Active Information Gathering), Table 2"
 SEED = 1000  # train-to-test, train-to-train and the non-stationary protocol share their 15 training contexts
@@ -23,7 +23,7 @@ Source: `shared/seeds/000_d4cf2b0ceeeba502.txt` (*Active Information Gathering A
 | PPO table | 16 envs x 256 steps, minibatches of 1024, 5 epochs, lr 3e-4, GAE 0.95, clip 0.2, log-std -1, 256x256 ReLU, VecNormalize; `--table zoo`: rl-baselines3-zoo's (1 env, minibatches of 64, 20 epochs), the table of the rows recorded before the default changed | ours (000 gives no PPO hyper-parameters): the default learns as well per step at ~10x the speed (the README's study); ppo, privileged-ppo and rma's PPO phase share it |
 | published | PPO baseline ~1000 (8M samples), RMA-like state representation ~2000 (2.5M), intrinsic reward ~1500 (4M); policy change "–" (no number) | 000 Table 2, read as asymptotic returns on train-to-test |
 | published ordering | Normal PPO > Privilege PPO > PPO baseline and PPO in train range; PPO in test range "remarkably high" | 000 Main Results (no numbers given) |
-| references | low: `random`; high: `privileged-ppo` (the oracle that sees the context) | ours |
+| references | low: `random`'s recorded mean on each protocol (5 seeds at `paper`); high, on train-to-test only: 2000, 000's best published number (the RMA-like agent); the other protocols have no published number, so their rows are not normalized | ours, fixed numbers: a row's normalized score does not move as oracle runs arrive |
 
 Note on stiffness: HalfCheetah-v5 does not override the XML's stiffness; its joints are stiff
 (60-240 N m/rad), so Table 1's [2, 20] makes every actuated joint much softer than nominal. We
@@ -78,7 +78,13 @@ SPEC = TaskSpec(
     ),
     default_budget="cpu",
     regimes=("proprioceptive", "privileged", "privileged-training"),
-    references={"low": "random", "high": "privileged-ppo"},
+    references=(
+        *Reference.per_protocol("low", "random", "random: mean of 5 seeds at `paper` (leaderboard/results)", {
+            "train-to-test": -195.88, "train-to-train": -227.46, "test-to-test": -209.13, "normal": -322.44,
+            "train-to-test-nonstationary": -203.88}),
+        Reference("high", 2000, "000 Table 2: RMA-like (state representation), ~2000 at 2.5M samples, its best",
+                  "published RMA-like", protocol="train-to-test"),
+    ),
     threshold=1000.0,  # the leaderboard's steps-to-threshold: 000's PPO baseline asymptote
     published=(
         Published("train-to-test", "ppo", 1000, None, None, SOURCE, note="asymptotic, 8M samples"),

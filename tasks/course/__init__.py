@@ -5,7 +5,7 @@ from __future__ import annotations
 
 
 from benchsuite.metrics import final_trace
-from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec
+from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference, TaskSpec
 
 from .course import BODIES
 
@@ -68,7 +68,7 @@ def _budgets(eval_episodes: int) -> tuple[Budget, ...]:
     )
 
 
-def _spec(body: str, **card) -> TaskSpec:
+def _spec(body: str, random: dict[str, float], **card) -> TaskSpec:
     profile = BODIES[body]
     layout = profile.layout
     return TaskSpec(
@@ -87,7 +87,8 @@ def _spec(body: str, **card) -> TaskSpec:
         traces=("success", "cleared", "cleared_fraction", "distance"),
         regimes=("proprioceptive", "no-obstacle-obs"),
         observations={"no-obstacle-obs": {"obstacle_obs": False}},
-        references={"low": "random"},
+        references=Reference.per_protocol("low", "random", "random: mean return of 3 seeds at `cpu` (leaderboard/results)",
+                                          random),
         main_protocol="randomized",
         published=card.pop("published", ()),
         source="001_0ced9115f97385f7.txt",
@@ -99,7 +100,7 @@ def _spec(body: str, **card) -> TaskSpec:
 
 
 HUMANOID_SPEC = _spec(
-    "humanoid", summary="Humanoid-v5 on a randomized obstacle course: jump the low ones, pass under the bars (001)",
+    "humanoid", random={"static": 0.17, "randomized": 0.09}, summary="Humanoid-v5 on a randomized obstacle course: jump the low ones, pass under the bars (001)",
     body_line="gymnasium `Humanoid-v5` (17 actuators; the thesis's Unity humanoid has 39 actions and 26 DOFs)",
     body_source="001 Sec. 4.1.2",
     speed_source="001 Sec. 4.3.1 (5 m/s)",
@@ -109,7 +110,7 @@ HUMANOID_SPEC = _spec(
 )
 
 WALKER_SPEC = _spec(
-    "walker", summary="Walker2d-v5 on the same obstacle course: CPU-trainable (ours, after 001)",
+    "walker", random={"static": 0.01, "randomized": 0.01}, summary="Walker2d-v5 on the same obstacle course: CPU-trainable (ours, after 001)",
     body_line="gymnasium `Walker2d-v5` (planar, 6 actuators): the course scaled to its reach",
     body_source="ours: a body this machine's CPUs can train",
     speed_source="ours (Walker2d's PPO gaits run at 2-4 m/s)",

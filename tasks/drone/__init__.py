@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from benchsuite.metrics import final_trace
-from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, TaskSpec
+from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference, TaskSpec
 
 SOURCE = "002 (Online Informative Path Planning), Sec. V-C"
 MAPS_PER_SPLIT = 1e9  # training maps have seeds in [0, 1e9), evaluation maps in [1e9, 2e9)
@@ -51,6 +51,7 @@ METRICS = (
                summary="episode return over episode length, mean over evaluation episodes"),
 )
 
+RECORDED = "{}: mean final map error of 3 seeds at `paper` (leaderboard/results)"
 SPEC = TaskSpec(
     id="drone-mapping-v0",
     entry_point="benchsuite_tasks.drone.env:make",
@@ -75,7 +76,11 @@ SPEC = TaskSpec(
     traces=("reward", "map_error"),
     capabilities={"expert": "benchsuite_tasks.drone.experts:perfect_action",
                   "pseudo_reward": "benchsuite_tasks.drone.env:pseudo_reward"},
-    references={"low": "random", "high": "expert"},
+    references=(
+        Reference("low", 35.48, RECORDED.format("random"), "random", interface="discrete"),
+        Reference("low", 35.59, RECORDED.format("random"), "random", interface="continuous"),
+        Reference("high", 29.11, RECORDED.format("expert") + "; 002's Perfect agent", "expert"),
+    ),
     threshold=33.0,  # steps to a final map error of 33 (between random's ~35.5 and the expert's ~29.1): ours
     published=(
         Published("held-out-maps", "model-based", 36.7, None, None, SOURCE, metric="final_map_error",
@@ -111,5 +116,7 @@ MULTI_SPEC = dataclasses.replace(
     capabilities={"expert": "benchsuite_tasks.drone.multi:team_expert",
                   "team": "benchsuite_tasks.drone.multi:MultiDroneMappingEnv"},  # a team task: ParallelEnv inside
     published=(),
+    references=(Reference("low", 23.54, RECORDED.format("random"), "random"),
+                Reference("high", 2.84, RECORDED.format("expert"), "expert")),
     card=MULTI_CARD,
 )

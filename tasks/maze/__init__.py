@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, TaskSpec
+from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Reference, TaskSpec
 
 LAYOUTS_PER_SPLIT = 1e9  # training layouts have seeds in [0, 1e9), held-out layouts in [1e9, 2e9)
 STATIC_LAYOUT = 2.0  # the `static` protocol's layout: an 8-move path around two walls
@@ -32,7 +32,7 @@ for this, so every choice below is ours; the simulation is gymnasium-robotics' P
 | evaluation | 5 episodes per evaluation context at `cpu` (100 per run), 10 at `paper`; deterministic actions | ours |
 | `cpu` budget | 1M steps (SAC 200k), 3 seeds | ours: on one core PPO trains at about 3k steps/s (1M in minutes), SAC at about 35-60 (a 200k-step cell took 58-96 min in the recorded runs, beside one or two other trainings) |
 | `paper` budget | 5M steps (SAC 1M), 3 seeds | ours: 001 gives no budget for this task |
-| references | low: `random` | ours |
+| references | low: `random`'s recorded success rate (0.0 static, 0.01 randomized); no high one, so rows are not normalized | ours |
 | ant | env option `body="ant"`: gymnasium-robotics' `AntMazeEnv` (v5; 4 m cells, 8 actions, its 105-float observation in place of the velocity, 1000 steps) in the same layouts; no protocol or budget uses it, nothing is recorded for it | ours |
 
 Fast path: the maze env is built once with a wall block in every cell; a layout switches the
@@ -70,7 +70,8 @@ SPEC = TaskSpec(
     default_budget="cpu",
     metrics=("success_rate", "return"),
     traces=("success", "distance"),
-    references={"low": "random"},
+    references=Reference.per_protocol("low", "random", "random: mean success rate of 3 seeds at `cpu` "
+                                      "(leaderboard/results)", {"static": 0.0, "randomized": 0.01}),
     threshold=0.5,  # steps to a 50% success rate: ours
     main_protocol="randomized",
     source="001_0ced9115f97385f7.txt",

@@ -531,6 +531,16 @@
   warning: "unknown budget 'default' for task 'no-default-budget-v0' (its default_budget): did you mean 'smoke'?"
   error: "unknown task 'no-default-budget-v0'"
   why: a task plugin whose default budget is none of its budgets (the plugin is disabled)
+- args: [evaluate, --plugin, random, --task, reference-dict-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "task 'reference-dict-v0': references must be Reference objects (got 'low')"
+  error: "unknown task 'reference-dict-v0'"
+  why: a task plugin whose references name algorithms (the old form), not fixed scores with their sources (the plugin is disabled)
+- args: [evaluate, --plugin, random, --task, reference-protocol-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "unknown protocol 'q' for task 'reference-protocol-v0' (reference 'random'): did you mean 'p'?"
+  error: "unknown task 'reference-protocol-v0'"
+  why: a task plugin whose normalization reference names a protocol it does not have (the plugin is disabled)
 - args: [new-plugin, my-algo, --task, my-pendulum, --dir, "{tmp}"]
   error: "new-plugin scaffolds an algorithm (`new-plugin NAME`) or a task (`new-plugin --task NAME`): give one of them"
   why: scaffolding an algorithm and a task at once

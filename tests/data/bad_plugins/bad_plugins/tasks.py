@@ -1,7 +1,7 @@
 """Task plugins, each wrong in one way, that `benchsuite plugins` once listed as loaded (the mistake surfaced as
 a traceback or a failed cell): each is now disabled as it registers, with the reason."""
 
-from benchsuite import Budget, ContextSpace, Parameter, Protocol, TaskSpec, hookimpl
+from benchsuite import Budget, ContextSpace, Parameter, Protocol, Reference, TaskSpec, hookimpl
 
 
 class _TaskPlugin:
@@ -31,3 +31,6 @@ capability = _TaskPlugin(lambda: _task("capability-v0", capabilities={"expert": 
 overlap = _TaskPlugin(lambda: _task("overlap-v0", context_space=MASS, protocols=(
     Protocol("held-out", "claims held-out masses, but the ranges overlap", train="train", eval="test", disjoint=True),)))
 budget = _TaskPlugin(lambda: _task("no-default-budget-v0", default_budget="default"))
+references = _TaskPlugin(lambda: _task("reference-dict-v0", references={"low": "random"}))  # before fixed scores
+reference_protocol = _TaskPlugin(lambda: _task("reference-protocol-v0", references=(
+    Reference("low", 0.0, "random: mean of 3 seeds", "random", protocol="q"),)))
