@@ -6,11 +6,12 @@ What a plugin author needs is importable from here; the rest lives in submodules
 from .errors import BenchsuiteError
 from .hookspecs import hookimpl
 from .policies import LinearPolicy, Policy, RandomPolicy, SB3Policy
-from .specs import AlgorithmSpec, Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference, TaskSpec
+from .specs import (AlgorithmSpec, Budget, Claim, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference,
+                    Side, TaskSpec)
 
 __all__ = [
-    "AlgorithmSpec", "BenchsuiteError", "Budget", "ContextSpace", "LinearPolicy", "MetricSpec", "Parameter",
-    "Policy", "Protocol", "Published", "RandomPolicy", "Reference", "SB3Policy", "TaskSpec", "TrainContext", "hookimpl",
+    "AlgorithmSpec", "BenchsuiteError", "Budget", "Claim", "ContextSpace", "LinearPolicy", "MetricSpec", "Parameter",
+    "Policy", "Protocol", "Published", "RandomPolicy", "Reference", "SB3Policy", "Side", "TaskSpec", "TrainContext", "hookimpl",
 ]
 
 

@@ -414,6 +414,28 @@ def cmd_compare(args) -> int:
     return 0
 
 
+def cmd_reproduce(args) -> int:
+    """Each source's published numbers and claims beside our rows, with their verdicts (`leaderboard.reproduction`)."""
+    from . import leaderboard
+    from .leaderboard import reproduction, snapshot
+
+    folder = _results_folder(args)
+    records = leaderboard.load_records(folder, _stored_runs(args.store))
+    with snapshot.using(snapshot.for_records(records, folder)):
+        report = reproduction.lines(leaderboard.build_rows(records), records)
+    sources = sorted({line.source for line in report})
+    if args.source is not None and args.source not in sources:
+        raise UnknownIdError("source", args.source, sources, "the reproduction report")
+    report = [line for line in report if args.source in (None, line.source)]
+    table = _table("source", "claim", "published", "ours", "verdict")
+    for line in report:
+        table.add_row(escape(line.source), escape(line.claim), escape(line.published), escape(line.ours),
+                      escape(line.verdict + (f" (why: {line.why})" if line.why else "")))
+    out.print(table)
+    out.print(", ".join(f"{n} {verdict}" for verdict, n in reproduction.counts(report).items()) + f" ({len(report)} lines)")
+    return 0
+
+
 def _results_folder(args) -> Path | None:
     """``--results``; None for the default folder where there is none (outside a checkout: no committed runs)."""
     folder = Path(args.results)
@@ -553,6 +575,12 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--regime", help="default: each algorithm's own (e.g. no-obstacle-obs for an ablation)")
     c.add_argument("--split", help="a private evaluation split's runs (private-…, as their records name it) "
                                    "instead of the public split's")
+    c.add_argument("--results", default=str(RESULTS_DIR), help=f"recorded JSON lines (default {RESULTS_DIR})")
+    c.add_argument("--store", help="also include this store's successful runs")
+
+    c = command("reproduce", cmd_reproduce, "each source's published numbers and claims beside our recorded rows, "
+                                            "with a verdict computed from the records")
+    c.add_argument("--source", help="only this source document's lines (000, 001, 002 or 003)")
     c.add_argument("--results", default=str(RESULTS_DIR), help=f"recorded JSON lines (default {RESULTS_DIR})")
     c.add_argument("--store", help="also include this store's successful runs")
 

@@ -28,7 +28,7 @@ from .errors import BenchsuiteError, UnknownIdError
 from .nesting import walk
 from .specs import AlgorithmSpec, load_object
 
-SUITE_KEYS = {"n_envs", "normalize"}  # TrainContext.train_sb3's own; the rest are the algorithm's keyword arguments
+SUITE_KEYS = {"n_envs", "normalize", "schedule_horizon"}  # TrainContext's own; the rest are the algorithm's arguments
 NOISE_KEYS = {"noise_type", "noise_std"}  # rl-baselines3-zoo's spelling of an off-policy algorithm's action_noise
 # The names YAML gives for what TrainContext.sb3_hyperparameters turns into objects, and those objects' classes.
 NOISE_TYPES = {"normal": "NormalActionNoise", "ornstein-uhlenbeck": "OrnsteinUhlenbeckActionNoise"}

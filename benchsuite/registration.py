@@ -31,8 +31,8 @@ TIMEOUT = 300.0  # seconds the registration process may take
 SIZE_LIMIT = 64 * 2**20  # bytes of registrations it may hand back
 DEPTH_LIMIT = 64
 TYPES = {cls.__name__: cls for cls in (specs.TaskSpec, specs.Protocol, specs.Budget, specs.ContextSpace,
-                                       specs.Parameter, specs.Published, specs.Reference, specs.AlgorithmSpec,
-                                       specs.MetricSpec)}
+                                       specs.Parameter, specs.Published, specs.Reference, specs.Side, specs.Claim,
+                                       specs.AlgorithmSpec, specs.MetricSpec)}
 KINDS = ("metrics", "tasks", "algorithms")
 
 

@@ -153,6 +153,46 @@ class Published:
     episodes: int | None = None
     note: str = ""
     interface: str = ""  # the action interface the number is for, where the task has several
+    why: str = ""  # a heading of the task's card that explains why ours differs, where it does (`reproduce`)
+
+
+@dataclass(frozen=True)
+class Side:
+    """One of the two rows a `Claim` compares: an algorithm on a protocol ("" interface: the algorithm's
+    default; "" regime: its own, not one of the task's observation ablations)."""
+
+    algorithm: str
+    protocol: str
+    interface: str = ""
+    regime: str = ""
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A source's ordering or ratio claim, declared beside its published numbers; `benchsuite reproduce`
+    computes its verdict from the records.
+
+    ``kind``: ``better``, ``a`` beats ``b``; ``tie``, the two do not differ; ``ratio``, ``a`` over ``b`` is
+    ``value`` (000's "2.0x higher final score"). ``measure``: ``score``, each seed's final score; ``steps``,
+    each seed's training steps to the task's threshold (fewer is better; a seed that never reaches it counts
+    its whole budget, a bound the report marks).
+    """
+
+    text: str  # the source's own words
+    source: str  # where it says so
+    kind: Literal["better", "tie", "ratio"]
+    a: Side
+    b: Side
+    value: float | None = None  # the claimed ratio (``kind="ratio"``)
+    measure: Literal["score", "steps"] = "score"
+    budget: str = "paper"  # the budget whose rows test it
+    why: str = ""  # a heading of the task's card that explains a non-reproduction
+
+    def __post_init__(self):
+        if self.kind not in ("better", "tie", "ratio") or self.measure not in ("score", "steps"):
+            raise BenchsuiteError(f"claim {self.text[:40]!r}: kind must be better, tie or ratio, measure score or steps")
+        if (self.kind == "ratio") != (self.value is not None):
+            raise BenchsuiteError(f"claim {self.text[:40]!r}: a ratio claim states its value, other kinds none")
 
 
 @dataclass(frozen=True)
@@ -180,6 +220,16 @@ class Reference:
             raise BenchsuiteError(f"reference role {self.role!r} must be 'low' or 'high'")
         if not (isinstance(self.score, (int, float)) and math.isfinite(self.score)):
             raise BenchsuiteError(f"reference {self.label!r}: score must be a finite number (got {self.score!r})")
+
+
+def card_headings(card: str) -> list[str]:
+    """The Markdown headings of a task card, without their #s."""
+    return [line.lstrip("#").strip() for line in card.splitlines() if re.match(r"^#{1,6} ", line)]
+
+
+def heading_anchor(heading: str) -> str:
+    """GitHub's anchor for a Markdown heading: lower case, punctuation dropped, spaces to dashes."""
+    return re.sub(r"[^\w\- ]", "", heading.lower()).replace(" ", "-")
 
 
 def pick_reference(references: Iterable, role: str, protocol: str, interface: str):
@@ -222,6 +272,8 @@ class TaskSpec:
     capabilities: Mapping[str, str] = field(default_factory=dict)  # e.g. linear_model -> "module:attr"
     references: tuple[Reference, ...] = ()  # fixed normalization levels (low = 0, high = 1), with sources
     published: tuple[Published, ...] = ()
+    claims: tuple[Claim, ...] = ()  # the source's ordering and ratio claims (`benchsuite reproduce`)
+    reported: bool = True  # False: a variant whose source's published numbers another task reports
     source: str = ""
     card: str = ""  # Markdown: every choice made where the source is silent
     default_budget: str = "default"
@@ -252,6 +304,7 @@ class TaskSpec:
                                  f"task {self.id!r} (its default_budget)")
         self._check_disjoint_ranges()
         self._check_references()
+        self._check_claims()
 
     def _check_references(self) -> None:
         protocols = {p.name for p in self.protocols}
@@ -270,6 +323,25 @@ class TaskSpec:
                 raise BenchsuiteError(f"task {self.id!r} declares two {r.role} references for protocol "
                                       f"{r.protocol or '*'!r}, interface {r.interface or '*'!r}: keep one")
             seen.add(where)
+
+    def _check_claims(self) -> None:
+        """Claims name this task's protocols and interfaces, and budgets it has; every ``why`` names a heading
+        of its card, where the explanation is."""
+        protocols, budgets = [p.name for p in self.protocols], [b.name for b in self.budgets]
+        headings = card_headings(self.card)
+        for claim in self.claims:
+            for side in (claim.a, claim.b):
+                if side.protocol not in protocols:
+                    raise UnknownIdError("protocol", side.protocol, protocols, f"task {self.id!r} (a claim)")
+                if side.interface and side.interface not in self.interfaces:
+                    raise UnknownIdError("interface", side.interface, self.interfaces, f"task {self.id!r} (a claim)")
+            if claim.budget not in budgets:
+                raise UnknownIdError("budget", claim.budget, budgets, f"task {self.id!r} (a claim)")
+            if claim.measure == "steps" and self.threshold is None:
+                raise BenchsuiteError(f"task {self.id!r}: a claim on steps needs the task's threshold")
+        for why in [c.why for c in self.claims] + [p.why for p in self.published]:
+            if why and why not in headings:
+                raise UnknownIdError("card heading", why, headings, f"task {self.id!r} (a claim's why)")
 
     def reference(self, role: str, protocol: str, interface: str) -> Reference | None:
         return pick_reference(self.references, role, protocol, interface)

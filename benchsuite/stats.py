@@ -88,6 +88,16 @@ def difference(x: Scores, y: Scores, *, reps: int = REPS, seed: int = SEED, leve
     return _percentile(float(xs.mean() - ys.mean()), x.mean(axis=1) - y.mean(axis=1), level)
 
 
+def ratio(x: Scores, y: Scores, *, reps: int = REPS, seed: int = SEED, level: float = LEVEL) -> Interval:
+    """mean(x) / mean(y) of two independent samples, with a bootstrap percentile interval (each resampled on
+    its own; resamples whose mean(y) is 0 dropped)."""
+    xs, ys = _strata([x, y])
+    x, y = _resample([xs, ys], np.random.default_rng(seed), reps)
+    below = y.mean(axis=1)
+    keep = below != 0
+    return _percentile(float(xs.mean() / ys.mean()), x.mean(axis=1)[keep] / below[keep], level)
+
+
 def _improvement(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """P(X > Y) + P(X = Y) / 2 over the last axis of x and y (runs), batched over leading axes."""
     diff = x[..., :, None] - y[..., None, :]

@@ -30,14 +30,18 @@ def _named(classes: dict[str, str], kind: str, name: str) -> str:
     return classes[name]
 
 
-def _schedule(name: str, value: Any) -> Any:
+def _schedule(name: str, value: Any, steps: int, horizon: int | None) -> Any:
+    """``lin_<start>``: SB3 schedule falling linearly from start to 0 over ``horizon`` environment steps (None:
+    over the cell's ``steps``), so that cells of every budget follow one schedule where a table fixes it."""
     if not (isinstance(value, str) and value.startswith("lin_")):
         return value
     try:
         start = float(value[4:])
     except ValueError:
         raise ValueError(f"{name}: {value!r} is not a linear schedule; write lin_<number>, e.g. lin_4.5e-4") from None
-    return lambda progress_remaining: progress_remaining * start  # SB3's progress goes from 1 to 0
+    over = horizon or steps
+    return lambda progress_remaining: start * max(0.0, 1.0 - (1.0 - progress_remaining) * steps / over)  # SB3's
+    # progress goes from 1 to 0 over the cell's steps
 
 
 class ContextSampler(gym.Wrapper):
@@ -100,11 +104,14 @@ class TrainContext:
     def sb3_hyperparameters(self) -> dict[str, Any]:
         """The hyper-parameters with what YAML cannot hold resolved: ``policy_kwargs.activation_fn`` names
         ("relu", "tanh") to torch modules, and rl-baselines3-zoo's ``lin_<value>`` (a learning rate or
-        clip range decaying linearly to 0 over training) to SB3 schedules, and its ``noise_type``
+        clip range decaying linearly to 0 over training, or over ``schedule_horizon`` steps where the table
+        sets it) to SB3 schedules, and its ``noise_type``
         ("normal", "ornstein-uhlenbeck") with ``noise_std`` to an ``action_noise`` object."""
         from torch import nn
 
-        hp = {k: _schedule(k, v) for k, v in self.hyperparameters.items()}
+        hp = dict(self.hyperparameters)
+        horizon = hp.pop("schedule_horizon", None)
+        hp = {k: _schedule(k, v, self.steps, horizon) for k, v in hp.items()}
         if "noise_type" in hp:
             hp["action_noise"] = self._action_noise(hp.pop("noise_type"), hp.pop("noise_std", 0.1))
         policy_kwargs = dict(hp.get("policy_kwargs", {}))

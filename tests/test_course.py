@@ -101,6 +101,24 @@ def test_the_obstacle_observation_points_at_the_next_uncleared_obstacle():
     assert blind.observation_space.shape[0] == env.observation_space.shape[0] - 3 == 17 + 1
 
 
+def test_the_v1_tasks_observe_the_next_obstacle_as_the_thesis_does():
+    """001 Sec. 4.4.1: its coordinates on the vertical and forward axes and its height (Unity is y-up)."""
+    env = ObstacleCourseEnv({"course": 7}, body="walker", obstacle_frame="thesis")
+    env.reset(seed=0)
+    centres, half = env.course.boxes()
+    x = env.course.far_edge()[1] + 0.05
+    _state(env, x=x)
+    obs, _ = env._observation_and_info(env.body._get_obs(), {})
+    np.testing.assert_allclose(obs[-3:], [env.course.x[2] - x, centres[2, 2], 2 * half[2, 2]])
+    bar = int(np.flatnonzero(env.course.kind != env.course.kind[0])[0])  # a bar and a box differ in centre height
+    assert centres[bar, 2] != centres[0, 2]
+    spec = plugins.get_task("obstacle-course-humanoid-v1")
+    assert {p.env_kwargs["obstacle_frame"] for p in spec.protocols} == {"thesis"}
+    assert all("obstacle_frame" not in p.env_kwargs for p in plugins.get_task("obstacle-course-humanoid-v0").protocols)
+    with pytest.raises(ValueError, match="obstacle_frame is 'track' or 'thesis'"):
+        ObstacleCourseEnv({"course": 7}, body="walker", obstacle_frame="unity")
+
+
 def test_resized_obstacles_collide_and_stale_bounds_would_miss():
     env = ObstacleCourseEnv({"course": STATIC}, body="walker")
     env.reset(seed=0)

@@ -12,7 +12,8 @@ def test_builtins_load_through_entry_points_with_versions():
     suite = plugins.suite()
     assert suite.plugins["tasks"].registered == {"task": ["noisy-cartpole-v0", "noisy-cartpole-v1", "cheetah-v0", "drone-mapping-v0",
                                                           "drone-mapping-multi-v0", "obstacle-course-humanoid-v0",
-                                                          "obstacle-course-walker-v0", "maze-course-v0"],
+                                                          "obstacle-course-walker-v0", "obstacle-course-humanoid-v1",
+                                                          "obstacle-course-walker-v1", "maze-course-v0"],
                                                  "metric": ["final_map_error", "reward_per_step", "obstacles_cleared",
                                                             "cleared_fraction", "distance"]}
     assert suite.plugins["sac"].distribution == "benchsuite-sac" and suite.plugins["sac"].version == "0.1.0"

@@ -108,3 +108,16 @@ def test_a_reference_is_judged_from_its_modules_source_which_does_not_run(tmp_pa
     assert why_unresolved("refs_lazy:mkae").endswith("module 'refs_lazy' defines no 'mkae'; did you mean 'make'?")
     assert why_unresolved("refs_lazi:make").endswith("no module 'refs_lazi'; did you mean 'refs_lazy'?")
     assert "refs_lazy" not in sys.modules
+
+
+def test_a_linear_schedule_falls_over_its_tables_horizon_whatever_the_budget():
+    from benchsuite.training import _schedule
+
+    def at(schedule, done, steps):  # SB3 calls it with the progress remaining
+        return schedule(1 - done / steps)
+
+    short, long = _schedule("lr", "lin_4.5e-4", 1_000_000, 80_000_000), _schedule("lr", "lin_4.5e-4", 5_000_000, 80_000_000)
+    assert at(short, 1_000_000, 1_000_000) == pytest.approx(at(long, 1_000_000, 5_000_000)) == pytest.approx(4.5e-4 * 79 / 80)
+    budget = _schedule("lr", "lin_4.5e-4", 1_000_000, None)  # no horizon: over the cell's own steps
+    assert at(budget, 500_000, 1_000_000) == pytest.approx(2.25e-4) and at(budget, 1_000_000, 1_000_000) == 0.0
+    assert _schedule("lr", "lin_1e-3", 10, 5)(0.0) == 0.0  # past its horizon it stays at 0

@@ -39,12 +39,15 @@ cheetah@zoo:  # `--table zoo`: rl-baselines3-zoo's tuned PPO for HalfCheetah (it
 # 20480 -> n_steps x n_envs = 2048 x 10 (the thesis trains 10 agents that share experience); learning_rate
 # 4.5e-4 with a linear schedule -> lin_4.5e-4; beta (entropy) 0.005 -> ent_coef; epsilon 0.2 -> clip_range;
 # lambda 0.95 -> gae_lambda; num_epoch 3 -> n_epochs; gamma 0.995. 001 is silent on the network and
-# normalization: ours are two 256-unit layers and VecNormalize (observations and rewards).
+# normalization: ours are two 256-unit layers and VecNormalize (observations and rewards). It does not give
+# ML-Agents' max_steps, over which the linear schedule falls: ours falls over 80M steps, the thesis's longest
+# run (Sec. 4.3.2), whatever the budget, so a 1M and a 5M cell share their first 1M steps' schedule.
 obstacle-course-humanoid: &obstacle-course
   n_envs: 10
   n_steps: 2048
   batch_size: 2048
   learning_rate: lin_4.5e-4
+  schedule_horizon: 80000000
   ent_coef: 0.005
   clip_range: 0.2
   gae_lambda: 0.95

@@ -1,5 +1,6 @@
-"""Render the leaderboard from recorded results only: `README.md`, `leaderboard.csv`, the
-records' JSON Schema, `schema.json`, and SVG plots under `plots/`, per (task, budget):
+"""Render the leaderboard from recorded results only: `README.md`, `REPRODUCTION.md` (the sources' numbers
+and claims with verdicts), `leaderboard.csv`, the records' JSON Schema, `schema.json`, and SVG plots under
+`plots/`, per (task, budget):
 
 - `<task>-<budget>-curves.svg`: learning curves, where some run recorded one;
 - `<task>-<budget>-distribution.svg`: the primary metric of every single evaluation episode, one box
@@ -27,7 +28,7 @@ from .html import render_html
 from .markdown import render_markdown
 from .plots import (PLOTS, _by_task_budget, curve_path, distributions, improvement_plots, interval_plots, plot_path,
                     profile_plot, step_means)
-from . import snapshot
+from . import reproduction, snapshot
 from .rows import Aggregate, Row, aggregate, build_rows, generalization_pairs, load_records, pairs
 from .snapshot import TaskSnapshot
 from .tables import json_schema, render_csv, render_json
@@ -48,8 +49,10 @@ def render(records: Sequence[dict], sources: str = "`leaderboard/results`",
         plots |= interval_plots(rows) | improvement_plots(rows) | profile_plot(aggregate(rows), rows)
         plots = dict(sorted(plots.items()))
         compared = pairs(rows)
+        report = reproduction.lines(rows, records)
         files = {"README.md": render_markdown(rows, len(records), list(plots), sources, compared),
-                 "index.html": render_html(rows, list(plots), len(records), sources, compared),
+                 "REPRODUCTION.md": reproduction.render_markdown(report),
+                 "index.html": render_html(rows, list(plots), len(records), sources, compared, report),
                  "leaderboard.csv": render_csv(rows), "leaderboard.json": render_json(rows),
                  "leaderboard.schema.json": json_schema(),
                  "schema.json": json.dumps(schema(), indent=2, sort_keys=True) + "\n"}

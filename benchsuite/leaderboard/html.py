@@ -9,6 +9,7 @@ import json
 from collections.abc import Mapping, Sequence
 from importlib import resources
 
+from .reproduction import Line, counts
 from .rows import Pair, Row, aggregate, pairs, registered_task
 from .tables import row_dicts
 
@@ -35,7 +36,7 @@ def _pair(p: Pair) -> dict:
 
 
 def render_html(rows: Sequence[Row], plots: Sequence[str], n_records: int, sources: str,
-                compared: Mapping[str, Sequence[Pair]] | None = None) -> str:
+                compared: Mapping[str, Sequence[Pair]] | None = None, report: Sequence[Line] = ()) -> str:
     compared = pairs(rows) if compared is None else compared
     tasks = {}
     for task_id in dict.fromkeys(r.task for r in rows):
@@ -45,6 +46,7 @@ def render_html(rows: Sequence[Row], plots: Sequence[str], n_records: int, sourc
                           "pairs": [_pair(p) for p in compared.get(task_id, ())]}
     data = {"summary": SUMMARY.format(n=n_records, sources=sources.replace("`", "")), "rows": row_dicts(rows),
             "tasks": tasks, "aggregate": [dataclasses.asdict(a) for a in aggregate(rows)],
-            "suite_plots": [p.removeprefix("plots/") for p in plots if p.startswith("plots/suite-")]}
+            "suite_plots": [p.removeprefix("plots/") for p in plots if p.startswith("plots/suite-")],
+            "reproduction": {"lines": [dataclasses.asdict(line) for line in report], "counts": counts(report)}}
     page = resources.files(__package__).joinpath("page.html").read_text()
     return page.replace("__DATA__", script_json(data))

@@ -33,7 +33,9 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
            "numbers each task declares with their source (a published score, or a named run of random, an expert or "
            "an LQR; listed under each table), so a row's normalized score does not move as other runs arrive, and a "
            "score beyond the high reference is above 1; *curve AUC*: the mean height of the normalized learning curve."
-           + (PRIVATE_NOTE if any(r.split for r in rows) else ""),
+           + (PRIVATE_NOTE if any(r.split for r in rows) else ""), "",
+           "Each source's published numbers and claims, beside these rows with a verdict computed from the records: "
+           "[REPRODUCTION.md](REPRODUCTION.md).",
            ""] + _aggregate_table(aggregate(rows), [p for p in plots if p.startswith("plots/suite-")])
     for task_id in dict.fromkeys(r.task for r in rows):
         task = registered_task(task_id)

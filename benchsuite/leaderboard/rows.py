@@ -68,6 +68,11 @@ class Row:
         if not self.interval and len(self.scores) > 1:
             object.__setattr__(self, "interval", "95% CI" if len(self.scores) >= CI_SEEDS else "range")
 
+    @property
+    def group(self) -> tuple:
+        """`group_of` each of its records."""
+        return (*(getattr(self, f) for f in ROW_FIELDS), self.fingerprint, self.split)
+
 
 def registered_task(task_id: str) -> TaskSnapshot | None:
     """The task's snapshot (`snapshot`), or None for records of a task nothing describes."""
@@ -111,11 +116,16 @@ def names(records: Sequence[dict]) -> dict[str, str]:
             for r in records}
 
 
+def group_of(record: dict) -> tuple:
+    """What the record's row is: its ROW_FIELDS, fingerprint and evaluation split (`Row.group` is the same)."""
+    return (*(record[f] for f in ROW_FIELDS), record_fingerprint(record), record.get("eval_split", ""))
+
+
 def build_rows(records: Sequence[dict]) -> list[Row]:
     """The rows of ``records``, and the published ones of their tasks (as the snapshots in use say)."""
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for r in records:
-        groups[(*(r[f] for f in ROW_FIELDS), record_fingerprint(r), r.get("eval_split", ""))].append(r)
+        groups[group_of(r)].append(r)
     named = names(records)
     rows = [_row(sorted(runs, key=lambda r: r["seed"]), registered_task(runs[0]["task"]), named[identity(runs[0])])
             for runs in groups.values()]

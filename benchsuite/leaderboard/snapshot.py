@@ -62,6 +62,26 @@ class PublishedInfo(_Data):
     source: str
     note: str
     interface: Name  # resolved: the number's own, else the algorithm's default, else the task's first
+    why: str  # the card heading that explains a difference ("": none)
+
+
+class SideInfo(_Data):
+    algorithm: Name
+    protocol: Name
+    interface: Name  # resolved, as a published row's
+    regime: Name | Literal[""]
+
+
+class ClaimInfo(_Data):
+    text: str
+    source: str
+    kind: Literal["better", "tie", "ratio"]
+    a: SideInfo
+    b: SideInfo
+    value: float | None
+    measure: Literal["score", "steps"]
+    budget: Name
+    why: str
 
 
 class ReferenceInfo(_Data):
@@ -86,6 +106,9 @@ class TaskSnapshot(_Data):
     main_protocol: Name | None
     references: tuple[ReferenceInfo, ...]
     published: tuple[PublishedInfo, ...]
+    claims: tuple[ClaimInfo, ...]
+    reported: bool  # whether `reproduce` reports its published numbers and claims
+    source: str  # the source document's file name, e.g. 000_d4cf2b0ceeeba502.txt
     interfaces: tuple[Name, ...]
     actions: Literal["continuous", "discrete"] | dict[Name, Literal["continuous", "discrete"]]  # every interface's
     # kind, or each one's
@@ -117,6 +140,11 @@ def using(snapshots: Mapping[str, TaskSnapshot]) -> Iterator[None]:
         yield
     finally:
         _in_use.reset(token)
+
+
+def described() -> list[str]:
+    """The tasks the snapshots in use describe (outside `using`: none)."""
+    return sorted(_in_use.get() or {})
 
 
 def task(task_id: str) -> TaskSnapshot | None:
@@ -199,7 +227,8 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
 
     metrics = plugins.suite().metrics
     algorithms = plugins.suite().algorithms
-    named = {r["algorithm"] for r in records} | {p.algorithm for p in task_spec.published}
+    named = ({r["algorithm"] for r in records} | {p.algorithm for p in task_spec.published}
+             | {s.algorithm for c in task_spec.claims for s in (c.a, c.b)})
     defaults = {a: algorithms.get(a).default_interface(task_spec) for a in algorithms.ids()
                 if every_algorithm or a in named}
     protocols = []
@@ -217,6 +246,8 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         shown=tuple(task_spec.shown), threshold=task_spec.threshold, main_protocol=task_spec.main_protocol,
         references=tuple(ReferenceInfo(**dataclasses.asdict(r)) for r in task_spec.references), interfaces=tuple(task_spec.interfaces),
         published=tuple(_published(task_spec, p, defaults) for p in task_spec.published),
+        claims=tuple(_claim(task_spec, c, defaults) for c in task_spec.claims), reported=task_spec.reported,
+        source=task_spec.source,
         actions=task_spec.actions if isinstance(task_spec.actions, str) else dict(task_spec.actions),
         traces=tuple(task_spec.traces),
         default_interfaces=defaults, tables=_tables(records, algorithms),
@@ -225,8 +256,21 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
 
 def _published(task_spec, p, defaults: Mapping[str, str]) -> PublishedInfo:
     return PublishedInfo(protocol=p.protocol, algorithm=p.algorithm, metric=p.metric, mean=p.mean, sd=p.sd,
-                         seeds=p.seeds, episodes=p.episodes, source=p.source, note=p.note,
-                         interface=p.interface or defaults.get(p.algorithm, task_spec.interfaces[0]))
+                         seeds=p.seeds, episodes=p.episodes, source=p.source, note=p.note, why=p.why,
+                         interface=_interface(task_spec, p.algorithm, p.interface, defaults))
+
+
+def _claim(task_spec, c, defaults: Mapping[str, str]) -> ClaimInfo:
+    sides = {k: SideInfo(algorithm=s.algorithm, protocol=s.protocol, regime=s.regime,
+                         interface=_interface(task_spec, s.algorithm, s.interface, defaults))
+             for k, s in (("a", c.a), ("b", c.b))}
+    return ClaimInfo(text=c.text, source=c.source, kind=c.kind, value=c.value, measure=c.measure, budget=c.budget,
+                     why=c.why, **sides)
+
+
+def _interface(task_spec, algorithm: str, interface: str, defaults: Mapping[str, str]) -> str:
+    """An interface a number or claim names: its own, else the algorithm's default, else the task's first."""
+    return interface or defaults.get(algorithm, task_spec.interfaces[0])
 
 
 def _tables(records: Sequence[dict], algorithms) -> dict[str, str]:
@@ -244,14 +288,23 @@ def _episode_scores(task_spec, records: Sequence[dict]) -> dict[str, tuple[float
 
 def _fresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> Iterator[tuple[str, str]]:
     """(task, its snapshot's text made for the runs in ``results_dir``) for each installed task with results
-    there (``task_ids``: only those)."""
+    there, and each new version of one of those that reports a source's numbers (so that the reproduction
+    report has its lines before it has runs); ``task_ids``: only those."""
     from .. import plugins
     from ..results import read_jsonl
 
-    for task_id in task_ids or sorted(p.name[:-len(".jsonl")] for p in Path(results_dir).glob("*.jsonl")):
+    def family(task_id: str) -> str:  # a task id without its version
+        return task_id.rsplit("-v", 1)[0]
+
+    tasks = plugins.suite().tasks
+    with_results = {p.name[:-len(".jsonl")] for p in Path(results_dir).glob("*.jsonl")}
+    families = set(map(family, with_results))
+    reporting = {t for t in tasks.ids() if family(t) in families
+                 and (spec := tasks.get(t)).reported and (spec.published or spec.claims)}
+    for task_id in task_ids or sorted(with_results | reporting):
         results = Path(results_dir) / f"{task_id}.jsonl"
-        if task_id in plugins.suite().tasks and results.exists():
-            yield task_id, dumps(of(plugins.get_task(task_id), read_jsonl(results)))
+        if task_id in tasks and (results.exists() or task_id in reporting):
+            yield task_id, dumps(of(plugins.get_task(task_id), read_jsonl(results) if results.exists() else []))
 
 
 def refresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> list[str]:

@@ -6,9 +6,11 @@ gymnasium's failure termination, which 003's own numbers suggest (see the card).
 
 import dataclasses
 
-from benchsuite.specs import Budget, Protocol, Published, Reference, TaskSpec
+from benchsuite.specs import Budget, Claim, Protocol, Published, Reference, Side, TaskSpec
 
 SOURCE = "003 (Weng), Table II"
+NOISY_WHY = "Why the noisy rows do not reproduce 003"  # a heading of v1's card, for its noisy learners' lines
+LEARNERS_NOISY = {("noisy", "sac"), ("noisy", "pd-sac")}
 CARD = """\
 Source: `shared/seeds/003_3c35c13747ffbf41.txt` (Weng, *Efficient learning in noisy environment
 using policy modulated PD controller*).
@@ -92,6 +94,17 @@ SPEC = TaskSpec(
             ("noisy", "lqr", 199.2, 0.05, None, "LQR (MATLAB lqr)"),
         )
     ),
+    claims=(
+        Claim("The direct RL with SAC showed more efficient convergence to the maximum available reward",
+              "003 V (Fig. 2)", "better", Side("sac", "noiseless"), Side("pd-sac", "noiseless"), measure="steps"),
+        Claim("The direct RL with SAC performed poorly in the noisy environment ... the RL modulated PD controller "
+              "showed relatively steady improvement", "003 V, Table II", "better", Side("pd-sac", "noisy"),
+              Side("sac", "noisy")),
+        *(Claim("The optimal LQR controller showed better performance than all other learning based controllers in "
+                "both the noiseless and the noisy environment", "003 V, Table II", "better", Side("lqr", protocol),
+                Side(learner, protocol)) for protocol in ("noiseless", "noisy") for learner in ("sac", "pd-sac")),
+    ),
+    reported=False,  # v1 reports 003's numbers: v0 is the variant without early termination
     source="003_3c35c13747ffbf41.txt",
     card=CARD.replace("@EPISODE@", EPISODE[0]),
 )
@@ -107,7 +120,14 @@ SPEC_V1 = dataclasses.replace(
                                 {"noiseless": 25.35, "noisy": 25.18}),
         *SPEC.references[2:],
     ),
+    reported=True,
+    published=tuple(dataclasses.replace(p, why=NOISY_WHY) if (p.protocol, p.algorithm) in LEARNERS_NOISY else p
+                    for p in SPEC.published),
+    claims=tuple(dataclasses.replace(c, why=NOISY_WHY) if (c.a.protocol, c.a.algorithm) in LEARNERS_NOISY else c
+                 for c in SPEC.claims),
     card=CARD.replace("@EPISODE@", EPISODE[1]) + """
+### Why the noisy rows do not reproduce 003
+
 Under noise, at 003's 200k steps and with 5 seeds, neither learner reproduces 003: SAC scores 83.20
 and PD-SAC 79.14, against 003's 30.0 and 165.6 (the README's table). PD-SAC is not ahead of SAC:
 P(pd-sac better) is 0.36 [0.00, 0.76]. The records show how both fall short.

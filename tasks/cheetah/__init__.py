@@ -1,8 +1,9 @@
 """The `cheetah-v0` task spec (000). Importing this module imports no simulation code."""
 
-from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Published, Reference, TaskSpec
+from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Claim, Published, Reference, Side, TaskSpec
 
 SOURCE = "000 (Active Information Gathering), Table 2"
+MAIN = "000 Main Results (environmental variations)"
 SEED = 1000  # train-to-test, train-to-train and the non-stationary protocol share their 15 training contexts
 CARD = """\
 Source: `shared/seeds/000_d4cf2b0ceeeba502.txt` (*Active Information Gathering Agent*).
@@ -31,6 +32,8 @@ use the numbers literally as 000 states them.
 
 Privileged information (the `privileged` and `privileged-training` regimes) is the context
 normalized to [0, 1] over the union of each parameter's training and testing ranges.
+
+### Why the 8M PPO seeds spread
 
 At the `paper` budget (8M steps), PPO's train-to-test seeds score 2515.60, 2997.94, 625.54 and
 1765.24 (seeds 0, 1, 3, 4; seed 2 is still to run): about twice 000's ~1000, with a wide spread.
@@ -87,10 +90,28 @@ SPEC = TaskSpec(
     ),
     threshold=1000.0,  # the leaderboard's steps-to-threshold: 000's PPO baseline asymptote
     published=(
-        Published("train-to-test", "ppo", 1000, None, None, SOURCE, note="asymptotic, 8M samples"),
+        Published("train-to-test", "ppo", 1000, None, None, SOURCE, note="asymptotic, 8M samples",
+                  why="Why the 8M PPO seeds spread"),
         Published("train-to-test", "rma", 2000, None, None, SOURCE, note="RMA-like, state representation; 2.5M samples"),
         Published("train-to-test", "rma-intrinsic-reward", 1500, None, None, SOURCE,
                   note="RMA-like, intrinsic reward; 4M samples"),
+    ),
+    claims=(
+        Claim("Privilege PPO outperforms PPO baseline", MAIN, "better", Side("privileged-ppo", "train-to-test"),
+              Side("ppo", "train-to-test")),
+        Claim("Privilege PPO outperforms ... PPO in train range", MAIN, "better",
+              Side("privileged-ppo", "train-to-test"), Side("ppo", "train-to-train")),
+        Claim("[Privilege PPO] is beaten by Normal PPO", MAIN, "better", Side("ppo", "normal"),
+              Side("privileged-ppo", "train-to-test")),
+        Claim("PPO in test range achieves remarkably high performance, indicating that the testing domain might be "
+              "comparatively easier than the training domain", MAIN, "better", Side("ppo", "test-to-test"),
+              Side("ppo", "train-to-train")),
+        Claim("a final score 2.0x higher than standard RL algorithms", "000 abstract, Table 2", "ratio",
+              Side("rma", "train-to-test"), Side("ppo", "train-to-test"), value=2.0),
+        Claim("a notable 3.2x improvement in sample efficiency", "000 Table 2 (2.5M against 8M samples)", "ratio",
+              Side("rma", "train-to-test"), Side("ppo", "train-to-test"), value=3.2, measure="steps"),
+        Claim("directly incorporating the intrinsic reward ... somewhat hampers the performance at convergence",
+              "000 Table 2", "better", Side("rma", "train-to-test"), Side("rma-intrinsic-reward", "train-to-test")),
     ),
     source="000_d4cf2b0ceeeba502.txt",
     card=CARD,

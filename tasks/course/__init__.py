@@ -3,9 +3,11 @@ simulation code."""
 
 from __future__ import annotations
 
+import dataclasses
 
 from benchsuite.metrics import final_trace
-from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference, TaskSpec
+from benchsuite.specs import (Budget, Claim, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference, Side,
+                              TaskSpec)
 
 from .course import BODIES
 
@@ -28,7 +30,7 @@ obstacle course with PPO). We rebuild its course in MuJoCo around a gymnasium bo
 | context | `{{"course": seed}}`: the course is a function of its seed (floored) | ours |
 | reward | lookAtTarget x matchSpeed x distanceTraveled (see the env's docstring for the MuJoCo quantities) | 001 Sec. 4.3.1 |
 | target speed | {target_speed} m/s (env option `target_speed`) | {speed_source} |
-| observation | the body env's observation, distance to the goal (1), next uncleared obstacle's position along and across the track relative to the torso and its height (3; the goal and 0 once all are cleared) | 001 Sec. 4.4.1 |
+| observation | the body env's observation, distance to the goal (1), {obstacle_line} | {obstacle_source} |
 | regime `no-obstacle-obs` | drops the 3 obstacle values (env option `obstacle_obs=False`) | 001 Sec. 4.4.2's ablation |
 | termination | fall: {fall}; goal reached (torso x >= goal); {episode_steps} steps | ours, chosen with the bar heights |
 | metrics | return (primary), success_rate (goal reached), obstacles_cleared (count of 11), cleared_fraction, distance (torso x at the end) | the issue |
@@ -68,17 +70,31 @@ def _budgets(eval_episodes: int) -> tuple[Budget, ...]:
     )
 
 
-def _spec(body: str, random: dict[str, float], **card) -> TaskSpec:
+OBSTACLE_OBS = {  # per task version: the obstacle observation (env option obstacle_frame), as the card says it
+    0: ("track", "next uncleared obstacle's position along and across the track relative to the torso and its "
+                 "height, a low box's top or a bar's clearance (3; the goal and 0 once all are cleared)",
+        "001 Sec. 4.4.1 in our frame (v0); `-v1` follows the thesis's"),
+    1: ("thesis", "next uncleared obstacle's distance ahead of the torso, the height of its centre and its own "
+                  "vertical extent (3; the goal, 0 and 0 once all are cleared)",
+        "001 Sec. 4.4.1: \"its coordinates on the y and z axes, as well as its height\" (Unity: y up, z forward); "
+        "the v0 tasks gave the forward and lateral offsets instead"),
+}
+
+
+def _spec(body: str, random: dict[str, float], version: int = 0, **card) -> TaskSpec:
     profile = BODIES[body]
     layout = profile.layout
+    frame, obstacle_line, obstacle_source = OBSTACLE_OBS[version]
+    protocols = tuple(dataclasses.replace(p, env_kwargs={**p.env_kwargs, "obstacle_frame": frame}) if version else p
+                      for p in PROTOCOLS)
     return TaskSpec(
-        id=f"obstacle-course-{body}-v0",
+        id=f"obstacle-course-{body}-v{version}",
         entry_point=f"benchsuite_tasks.course.env:make_{body}",
         summary=card.pop("summary"),
         context_space=ContextSpace((Parameter("course", -1, train=(0.0, COURSES_PER_SPLIT - 1),
                                               test=(COURSES_PER_SPLIT, 2 * COURSES_PER_SPLIT - 1),
                                               doc="the course's seed; -1 is the thesis's static course"),)),
-        protocols=PROTOCOLS,
+        protocols=protocols,
         budgets=_budgets(eval_episodes=5),
         default_budget="cpu",
         metrics=("return", "success_rate", "obstacles_cleared", "cleared_fraction", "distance"),
@@ -87,32 +103,49 @@ def _spec(body: str, random: dict[str, float], **card) -> TaskSpec:
         traces=("success", "cleared", "cleared_fraction", "distance"),
         regimes=("proprioceptive", "no-obstacle-obs"),
         observations={"no-obstacle-obs": {"obstacle_obs": False}},
-        references=Reference.per_protocol("low", "random", "random: mean return of 3 seeds at `cpu` (leaderboard/results)",
-                                          random),
+        references=Reference.per_protocol("low", "random", f"random: mean return of 3 seeds at `cpu` on "
+                                          f"obstacle-course-{body}-v0 (random ignores what it observes)", random),
         main_protocol="randomized",
         published=card.pop("published", ()),
+        claims=card.pop("claims", ()),
+        reported=card.pop("reported", True),
         source="001_0ced9115f97385f7.txt",
-        card=CARD.format(final_x=layout.final_x, goal_x=layout.goal_x, low=layout.low, high=layout.high,
+        card=CARD.format(obstacle_line=obstacle_line, obstacle_source=obstacle_source, final_x=layout.final_x, goal_x=layout.goal_x, low=layout.low, high=layout.high,
                          width=layout.width, final_height=layout.final[1], target_speed=profile.target_speed,
                          episode_steps=profile.episode_steps,
                          eval_line="5 episodes per evaluation course (5 static, 100 randomized per run)", **card),
     )
 
 
-HUMANOID_SPEC = _spec(
-    "humanoid", random={"static": 0.17, "randomized": 0.09}, summary="Humanoid-v5 on a randomized obstacle course: jump the low ones, pass under the bars (001)",
-    body_line="gymnasium `Humanoid-v5` (17 actuators; the thesis's Unity humanoid has 39 actions and 26 DOFs)",
-    body_source="001 Sec. 4.1.2",
-    speed_source="001 Sec. 4.3.1 (5 m/s)",
-    fall="torso z outside (0.7, 2.5) m (Humanoid-v5: below 1.0 m, which forbids crouching; the thesis's humanoid moved on its knees)",
-    published=(Published("static", "ppo", 500, None, None, SOURCE,
-                         note="~500 after 5M steps with obstacle observations (13M without); Unity's humanoid"),),
-)
+def _humanoid(version: int, reported: bool) -> TaskSpec:
+    return _spec(
+        "humanoid", random={"static": 0.17, "randomized": 0.09}, version=version,
+        summary="Humanoid-v5 on a randomized obstacle course: jump the low ones, pass under the bars (001)"
+                + (", the thesis's obstacle observation" if version else ""),
+        body_line="gymnasium `Humanoid-v5` (17 actuators; the thesis's Unity humanoid has 39 actions and 26 DOFs)",
+        body_source="001 Sec. 4.1.2",
+        speed_source="001 Sec. 4.3.1 (5 m/s)",
+        fall="torso z outside (0.7, 2.5) m (Humanoid-v5: below 1.0 m, which forbids crouching; the thesis's humanoid moved on its knees)",
+        published=(Published("static", "ppo", 500, None, None, SOURCE,
+                             note="~500 after 5M steps with obstacle observations (13M without); Unity's humanoid"),),
+        claims=(Claim("this level of proficiency can be achieved after only 5 million steps ..., whereas without these "
+                      "improvements, it required approximately 13 million steps", "001 Sec. 4.4.2", "better",
+                      Side("ppo", "static"), Side("ppo", "static", regime="no-obstacle-obs")),),
+        reported=reported,
+    )
 
-WALKER_SPEC = _spec(
-    "walker", random={"static": 0.01, "randomized": 0.01}, summary="Walker2d-v5 on the same obstacle course: CPU-trainable (ours, after 001)",
-    body_line="gymnasium `Walker2d-v5` (planar, 6 actuators): the course scaled to its reach",
-    body_source="ours: a body this machine's CPUs can train",
-    speed_source="ours (Walker2d's PPO gaits run at 2-4 m/s)",
-    fall="Walker2d-v5's own: torso z outside (0.8, 2.0) m or pitch outside (-1, 1) rad",
-)
+
+def _walker(version: int) -> TaskSpec:
+    return _spec(
+        "walker", random={"static": 0.01, "randomized": 0.01}, version=version,
+        summary="Walker2d-v5 on the same obstacle course: CPU-trainable (ours, after 001)"
+                + (", the thesis's obstacle observation" if version else ""),
+        body_line="gymnasium `Walker2d-v5` (planar, 6 actuators): the course scaled to its reach",
+        body_source="ours: a body this machine's CPUs can train",
+        speed_source="ours (Walker2d's PPO gaits run at 2-4 m/s)",
+        fall="Walker2d-v5's own: torso z outside (0.8, 2.0) m or pitch outside (-1, 1) rad",
+    )
+
+
+HUMANOID_SPEC, HUMANOID_SPEC_V1 = _humanoid(0, reported=False), _humanoid(1, reported=True)  # v1 reports 001
+WALKER_SPEC, WALKER_SPEC_V1 = _walker(0), _walker(1)

@@ -17,9 +17,12 @@ Reward (001 Sec. 4.3.1), the product of three terms in [0, 1], from MuJoCo quant
 * ``distance_traveled`` = min(1, sqrt(progress / goal_distance + 0.01)), with progress the
   torso's distance along the track, clipped to [0, goal_distance].
 
-Observation: the body env's own observation, then the distance to the goal (1), then the next
-uncleared obstacle's position along and across the track relative to the torso and its height (3;
-the goal with height 0 once all are cleared). ``obstacle_obs=False`` (the task's
+Observation: the body env's own observation, then the distance to the goal (1), then 3 values of the
+next uncleared obstacle (the goal, as a flat obstacle, once all are cleared). ``obstacle_frame``:
+``"track"`` (the v0 tasks): its position along and across the track relative to the torso, and its
+height (a low box's top, a bar's clearance); ``"thesis"`` (v1, 001 Sec. 4.4.1: "its coordinates on the
+y and z axes, as well as its height", Unity's y up and z forward): its distance ahead of the torso, the
+height of its centre, and its own vertical extent. ``obstacle_obs=False`` (the task's
 ``no-obstacle-obs`` regime) drops those 3.
 """
 
@@ -94,9 +97,13 @@ class ObstacleCourseEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, context: dict | None = None, *, body: str = "walker", obstacle_obs: bool = True,
-                 target_speed: float | None = None, render_mode: str | None = None, **body_kwargs):
+                 obstacle_frame: str = "track", target_speed: float | None = None, render_mode: str | None = None,
+                 **body_kwargs):
         if body not in BODIES:
             raise ValueError(f"obstacle courses have the bodies {sorted(BODIES)}, not {body!r}")
+        if obstacle_frame not in ("track", "thesis"):
+            raise ValueError(f"obstacle_frame is 'track' or 'thesis', not {obstacle_frame!r}")
+        self.obstacle_frame = obstacle_frame
         self.profile = BODIES[body]
         self.layout = self.profile.layout
         self.target_speed = float(target_speed or self.profile.target_speed)
@@ -126,8 +133,9 @@ class ObstacleCourseEnv(gym.Env):
         self.context = {"course": float(context["course"])}
         self.course: Course = generate(self.layout, int(np.floor(context["course"])))
         self._far_edges = self.course.far_edge().tolist()  # ascending: slots keep their order
-        self._obstacles = list(zip(self.course.x.tolist(), self.course.height.tolist()))
         centres, half = self.course.boxes()
+        self._obstacles = list(zip(self.course.x.tolist(), self.course.height.tolist()))  # the track frame's
+        self._extents = list(zip(self.course.x.tolist(), centres[:, 2].tolist(), (2 * half[:, 2]).tolist()))
         model, g = self.body.model, self._geoms
         model.geom_pos[g] = centres
         model.geom_size[g] = half
@@ -147,7 +155,10 @@ class ObstacleCourseEnv(gym.Env):
 
     def _observe(self, body_obs: np.ndarray, x: float, y: float, cleared: int) -> np.ndarray:
         extra = [math.hypot(self._goal_x - x, y)]
-        if self.obstacle_obs:
+        if self.obstacle_obs and self.obstacle_frame == "thesis":
+            ox, centre, extent = self._extents[cleared] if cleared < N_OBSTACLES else (self._goal_x, 0.0, 0.0)
+            extra += [ox - x, centre, extent]
+        elif self.obstacle_obs:
             ox, height = self._obstacles[cleared] if cleared < N_OBSTACLES else (self._goal_x, 0.0)
             extra += [ox - x, -y, height]
         return np.concatenate((body_obs, extra))

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from benchsuite.metrics import final_trace
-from benchsuite.specs import Budget, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference, TaskSpec
+from benchsuite.specs import Budget, ContextSpace, Claim, MetricSpec, Parameter, Protocol, Published, Reference, Side, TaskSpec
 
 SOURCE = "002 (Online Informative Path Planning), Sec. V-C"
 MAPS_PER_SPLIT = 1e9  # training maps have seeds in [0, 1e9), evaluation maps in [1e9, 2e9)
@@ -38,6 +38,8 @@ Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planni
 | budgets | 002's per agent: PPO 300k, DQN 100k, TD3 300k, model-based 400k (40 x 10k random steps), BC 50k expert steps, DAgger 10k | 002 Sec. V-A |
 | DAgger's mixture | 002: "rollouts of step size 2000 were collected by the expert", with the imitation library's DAgger. Ours: in round k (from 0) the expert acts with probability beta = max(0, 1 - k/15), the library's default LinearBetaSchedule(15), else the learner; the expert labels every state. So 002's 5 rounds of 2000 steps run at beta 1, 14/15, ..., 11/15. Rows recorded before this (the learner acting from round 0) keep their own fingerprint; `beta_rampdown_rounds: 0` runs that variant | 002 Sec. V-A; imitation's `DAggerTrainer` |
 
+### Why 002's map errors compare only in order
+
 002's scale: it reports final map errors of 36.7 (model-based, discrete) and 38.3 (continuous)
 without saying how dense X is; with our X the prior's error L_0 is about 44 and a random agent
 ends near 36, so the two are comparable only in order, not in value.
@@ -49,6 +51,38 @@ METRICS = (
                summary="the map error L after the episode's last step, mean over evaluation episodes"),
     MetricSpec("reward_per_step", lambda eps: float(np.mean([e.ret / e.length for e in eps])),
                summary="episode return over episode length, mean over evaluation episodes"),
+)
+
+SCALE = "Why 002's map errors compare only in order"  # the card's heading
+HELD_OUT = "held-out-maps"
+
+
+def _better(text: str, where: str, pairs, kind: str = "better") -> tuple[Claim, ...]:
+    """One claim of 002's per (a, b) pair of "algorithm" or "algorithm@interface" on the held-out maps."""
+    def side(name: str) -> Side:
+        algorithm, _, interface = name.partition("@")
+        return Side(algorithm, HELD_OUT, interface)
+    return tuple(Claim(text, where, kind, side(a), side(b)) for a, b in pairs)
+
+
+CLAIMS = (
+    *_better("All three of our learned agents outperform the random agent in terms of both average reward and "
+             "average map error", "002 V-C1", [("ppo", "random"), ("dqn", "random"), ("model-based", "random")]),
+    *_better("The DQN agent performs the best", "002 V-C1", [("dqn", "ppo"), ("dqn", "model-based")]),
+    *_better("our PPO and model-based agents perform quite similarly", "002 V-C1", [("ppo", "model-based")], "tie"),
+    *_better("the Behavioural Cloning is unable to effectively learn and performs as well as the random agent",
+             "002 V-C2", [("bc", "random")], "tie"),
+    *_better("DAgger, on the other hand, is able to outperform the random agent", "002 V-C2", [("dagger", "random")]),
+    *_better("The DAgger agent does not perform as well as the agents in V-C1", "002 V-C2",
+             [("ppo", "dagger"), ("dqn", "dagger"), ("model-based", "dagger")]),
+    *_better("Our model-based agent and TD3 agent both outperform the random agent", "002 V-C3",
+             [("model-based@continuous", "random@continuous"), ("td3", "random@continuous")]),
+    *_better("the model-based agent achieves a higher final map error with a continuous action space compared to a "
+             "discretized one", "002 V-C3", [("model-based@discrete", "model-based@continuous")]),
+    *_better("TD3 had higher final map errors compared to the PPO, DQN, and DAgger experiments", "002 V-C3",
+             [("ppo", "td3"), ("dqn", "td3"), ("dagger", "td3")]),
+    *_better("As expected, the perfect agent has the lowest mean ... final map error", "002 V-C2",
+             [("expert", "dqn")]),
 )
 
 RECORDED = "{}: mean final map error of 3 seeds at `paper` (leaderboard/results)"
@@ -84,10 +118,11 @@ SPEC = TaskSpec(
     threshold=33.0,  # steps to a final map error of 33 (between random's ~35.5 and the expert's ~29.1): ours
     published=(
         Published("held-out-maps", "model-based", 36.7, None, None, SOURCE, metric="final_map_error",
-                  episodes=100, interface="discrete"),
+                  episodes=100, interface="discrete", why=SCALE),
         Published("held-out-maps", "model-based", 38.3, None, None, SOURCE, metric="final_map_error",
-                  episodes=100, interface="continuous"),
+                  episodes=100, interface="continuous", why=SCALE),
     ),
+    claims=CLAIMS,
     source="002_1bddc946b4d0b0ae.txt",
     card=CARD,
 )
@@ -116,6 +151,7 @@ MULTI_SPEC = dataclasses.replace(
     capabilities={"expert": "benchsuite_tasks.drone.multi:team_expert",
                   "team": "benchsuite_tasks.drone.multi:MultiDroneMappingEnv"},  # a team task: ParallelEnv inside
     published=(),
+    claims=(),
     references=(Reference("low", 23.54, RECORDED.format("random"), "random"),
                 Reference("high", 2.84, RECORDED.format("expert"), "expert")),
     card=MULTI_CARD,

@@ -541,6 +541,14 @@
   warning: "unknown protocol 'q' for task 'reference-protocol-v0' (reference 'random'): did you mean 'p'?"
   error: "unknown task 'reference-protocol-v0'"
   why: a task plugin whose normalization reference names a protocol it does not have (the plugin is disabled)
+- args: [evaluate, --plugin, random, --task, claim-why-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "unknown card heading 'Why our differs' for task 'claim-why-v0' (a claim's why): did you mean 'Why ours differs'?"
+  error: "unknown task 'claim-why-v0'"
+  why: a task plugin whose claim points its explanation at a heading its card does not have (the plugin is disabled)
+- args: [reproduce, --source, "04"]
+  error: "unknown source '04' for the reproduction report: did you mean '003'?"
+  why: a reproduction report of a source no task reports
 - args: [new-plugin, my-algo, --task, my-pendulum, --dir, "{tmp}"]
   error: "new-plugin scaffolds an algorithm (`new-plugin NAME`) or a task (`new-plugin --task NAME`): give one of them"
   why: scaffolding an algorithm and a task at once

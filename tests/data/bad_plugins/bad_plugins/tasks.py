@@ -1,7 +1,7 @@
 """Task plugins, each wrong in one way, that `benchsuite plugins` once listed as loaded (the mistake surfaced as
 a traceback or a failed cell): each is now disabled as it registers, with the reason."""
 
-from benchsuite import Budget, ContextSpace, Parameter, Protocol, Reference, TaskSpec, hookimpl
+from benchsuite import Budget, Claim, ContextSpace, Parameter, Protocol, Reference, Side, TaskSpec, hookimpl
 
 
 class _TaskPlugin:
@@ -34,3 +34,6 @@ budget = _TaskPlugin(lambda: _task("no-default-budget-v0", default_budget="defau
 references = _TaskPlugin(lambda: _task("reference-dict-v0", references={"low": "random"}))  # before fixed scores
 reference_protocol = _TaskPlugin(lambda: _task("reference-protocol-v0", references=(
     Reference("low", 0.0, "random: mean of 3 seeds", "random", protocol="q"),)))
+claim_why = _TaskPlugin(lambda: _task("claim-why-v0", card="### Why ours differs\n", claims=(
+    Claim("a beats b", "a source", "better", Side("ppo", "p"), Side("random", "p"), budget="smoke",
+          why="Why our differs"),)))

@@ -1,0 +1,98 @@
+"""The reproduction report: verdicts computed from records against the sources' numbers and claims."""
+
+import copy
+import re
+from pathlib import Path
+
+import pytest
+
+from benchsuite import leaderboard, runner
+from benchsuite.cli import main
+from benchsuite.leaderboard import reproduction
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def base():
+    return runner.run_cell(runner.Cell("noisy-cartpole-v1", "noisy", "lqr", "smoke", 0))
+
+
+def _runs(base, task, protocol, algorithm, interface, scores, budget="paper", curve=None):
+    """Records of ``algorithm`` with these seed scores (and curve points (step, value) for every seed)."""
+    out = []
+    for seed, score in enumerate(scores):
+        r = copy.deepcopy(base)
+        r.update(task=task, protocol=protocol, algorithm=algorithm, interface=interface, budget=budget, seed=seed,
+                 key=f"{task}/{protocol}/{algorithm}/{budget}/{r['fingerprint']}/seed{seed}")
+        r["metrics"] = {**r["metrics"], "return": score}
+        r["curve"] = [{"step": s, "value": v} for s, v in (curve or [])]
+        out.append(r)
+    return out
+
+
+def _report(records):
+    return reproduction.lines(leaderboard.build_rows(records), records)
+
+
+def _line(report, start: str):
+    (line,) = [line for line in report if line.claim.startswith(start)]
+    return line
+
+
+def test_numbers_and_claims_get_verdicts_from_the_records(base):
+    records = (_runs(base, "noisy-cartpole-v1", "noisy", "sac", "direct", [25, 30, 35, 28, 32])
+               + _runs(base, "noisy-cartpole-v1", "noisy", "pd-sac", "pd", [160, 170, 150, 180, 165])
+               + _runs(base, "noisy-cartpole-v1", "noiseless", "sac", "direct", [196, 197, 198, 196, 197],
+                       curve=[(10, 100), (20, 196)])
+               + _runs(base, "noisy-cartpole-v1", "noiseless", "pd-sac", "pd", [196, 197, 195, 196, 196],
+                       curve=[(10, 100), (20, 120), (30, 196)]))
+    report = _report(records)
+    assert _line(report, "sac on noisy").verdict == "reproduced"  # 30.0 inside our interval
+    assert _line(report, "pd-sac on noisy").verdict == "reproduced"
+    assert _line(report, "lqr on noisy").verdict == "not run" and _line(report, "lqr on noisy").ours == "no paper row"
+    steady = _line(report, "The direct RL with SAC performed poorly")
+    assert steady.verdict == "reproduced" and "P(a better) 1.00" in steady.ours and not steady.why
+    faster = _line(report, "The direct RL with SAC showed more efficient convergence")
+    assert faster.verdict == "reproduced" and "mean 20 steps to 195" in faster.ours  # sac reaches 195 at 20, pd-sac 30
+    lqr = [line for line in report if line.claim.startswith("The optimal LQR")]
+    assert len(lqr) == 4 and {line.verdict for line in lqr} == {"not run"}
+    assert reproduction.counts(report)["not run"] == len([line for line in report if line.verdict == "not run"])
+
+    behind = [r for r in records if r["algorithm"] != "pd-sac" or r["protocol"] != "noisy"] + _runs(
+        base, "noisy-cartpole-v1", "noisy", "pd-sac", "pd", [20, 22, 24, 21, 23])
+    report = _report(behind)
+    steady = _line(report, "The direct RL with SAC performed poorly")
+    assert steady.verdict == "not reproduced"  # and the line links to the card's explanation
+    assert steady.why == "docs/tasks/noisy-cartpole-v1.md#why-the-noisy-rows-do-not-reproduce-003"
+    assert "### Why the noisy rows do not reproduce 003\n" in (ROOT / "docs/tasks/noisy-cartpole-v1.md").read_text()
+
+
+def test_a_ratio_outside_our_interval_but_on_its_side_of_one_is_ordering_only(base):
+    records = (_runs(base, "cheetah-v0", "train-to-test", "rma", "direct", [2900, 3000, 3100, 2950, 3050])
+               + _runs(base, "cheetah-v0", "train-to-test", "ppo", "direct", [1000, 990, 1010, 1005, 995]))
+    for r in records:
+        r["regime"] = "privileged-training" if r["algorithm"] == "rma" else "proprioceptive"
+    report = _report(records)
+    ratio = _line(report, "a final score 2.0x higher")
+    assert ratio.published == "2.0x" and ratio.verdict == "ordering only" and "a over b 3.00" in ratio.ours
+    assert _line(report, "ppo on train-to-test").verdict == "reproduced"  # 1000 inside [995.., 1005..]
+    assert _line(report, "rma on train-to-test").verdict == "not reproduced"  # 2000 outside, intrinsic not run
+    few = [r for r in records if r["seed"] < 3]
+    assert "(under 5 seeds: provisional)" in _line(_report(few), "ppo on train-to-test").ours
+
+
+def test_the_reproduce_command_filters_by_source_and_counts(tmp_path, capsys):
+    assert main(["reproduce", "--source", "003"]) == 0
+    printed = capsys.readouterr().out
+    sources = {line.split()[0] for line in printed.splitlines()[1:-1] if re.match(r"^\d{3} ", line)}
+    assert sources == {"003"} and re.search(r"\d+ reproduced, \d+ ordering only", printed)
+    assert main(["reproduce", "--source", "004"]) == 2
+    assert "did you mean" in capsys.readouterr().err
+
+
+def test_the_readme_quotes_the_committed_reports_counts():
+    report = (ROOT / "leaderboard/REPRODUCTION.md").read_text()
+    counts = re.search(r"\*\*(\d+) lines:\*\* (.*)\.", report)
+    assert counts, "REPRODUCTION.md states its counts"
+    assert f"{counts.group(1)} lines: {counts.group(2)}" in (ROOT / "README.md").read_text()
