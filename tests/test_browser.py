@@ -59,7 +59,9 @@ def test_tables_render_the_expected_rows_without_console_errors(page):
     names = _algorithms(tab)
     assert names[:3] == ["lqr", "slow", HOSTILE]  # ours, best first
     assert {"lqr", "sac", "pd-sac"} <= set(names[3:])  # then the published rows of 003
-    assert tab.locator("h2").first.text_content() == "noisy-cartpole-v0"
+    assert tab.locator("h2").all_text_contents() == ["Across tasks", "noisy-cartpole-v0"]
+    assert "provenance" not in tab.locator("#aggregate th").all_text_contents()  # rows have it, an aggregate has none
+    assert "provenance" in tab.locator("table[data-protocol=noisy] th").all_text_contents()
     assert errors == []
 
 

@@ -78,6 +78,9 @@ def test_a_ratio_outside_our_interval_but_on_its_side_of_one_is_ordering_only(ba
     assert ratio.published == "2.0x" and ratio.verdict == "ordering only" and "a over b 3.00" in ratio.ours
     assert _line(report, "ppo on train-to-test").verdict == "reproduced"  # 1000 inside [995.., 1005..]
     assert _line(report, "rma on train-to-test").verdict == "not reproduced"  # 2000 outside, intrinsic not run
+    files = leaderboard.render(records)
+    assert "| a final score 2.0x higher than standard RL algorithms |" in files["REPRODUCTION.md"]
+    assert '"verdict":"ordering only"' in files["index.html"] and '"reproduction":{' in files["index.html"]
     few = [r for r in records if r["seed"] < 3]
     assert "(under 5 seeds: provisional)" in _line(_report(few), "ppo on train-to-test").ours
 

@@ -43,6 +43,27 @@ Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planni
 002's scale: it reports final map errors of 36.7 (model-based, discrete) and 38.3 (continuous)
 without saying how dense X is; with our X the prior's error L_0 is about 44 and a random agent
 ends near 36, so the two are comparable only in order, not in value.
+
+### Why DAgger and TD3 lose to random
+
+The per-step rewards of the recorded evaluation episodes (100 maps a seed) show where their steps
+go: a step whose reward is 0 measured a cell already measured. DAgger with the beta schedule (5
+seeds) spends 47.4% of its steps so, random 17.7% (discrete), BC 10.3%, PPO 4.8%, DQN 0.4%, the
+model-based agent 0.3%. With 002's 5 rounds of 2000 steps the learner is trained on 10k labelled
+states; it learns to go where the expert goes, not to avoid where it has been. TD3 (3 seeds) spends
+74.1% of its steps re-measuring: seeds 0 and 1 return 0.40 and 0.38 (random 8.1), staying on one
+cell after their first move; seed 2 returns 3.89. `scripts/td3_drone_probe.py` reproduces that
+collapse, onto a corner, in minutes.
+
+### Why the model-based agent, not DQN, does best here
+
+002 puts DQN first, and says "a lot more effort went in to tuning the DQN hyperparameters". We run
+DQN with the modifications 002 lists (Sec. V-A) and PPO with SB3's defaults, as 002 does; the
+model-based agent plans one step on the pseudo-reward after 002's 40 x 10k random steps. It ends at
+31.34 (3 seeds, range 31.28-31.41) against DQN's 32.24 (32.08-32.35) and PPO's 33.93, and it
+re-measures 0.3% of its steps. What 002's tuning changed beyond the listed values it does not say. BC, which 002
+finds no better than random, clones 50k expert steps here and ends at 33.42 ± 0.14 (5 seeds), below
+random's 35.54 but far above the expert's 29.11: it re-measures 10.3% of its steps.
 """
 
 
@@ -53,30 +74,36 @@ METRICS = (
                summary="episode return over episode length, mean over evaluation episodes"),
 )
 
-SCALE = "Why 002's map errors compare only in order"  # the card's heading
+SCALE = "Why 002's map errors compare only in order"  # the card's headings
+LOSERS = "Why DAgger and TD3 lose to random"
+BEST = "Why the model-based agent, not DQN, does best here"
 HELD_OUT = "held-out-maps"
 
 
-def _better(text: str, where: str, pairs, kind: str = "better") -> tuple[Claim, ...]:
+def _better(text: str, where: str, pairs, kind: str = "better", why: str = "") -> tuple[Claim, ...]:
     """One claim of 002's per (a, b) pair of "algorithm" or "algorithm@interface" on the held-out maps."""
     def side(name: str) -> Side:
         algorithm, _, interface = name.partition("@")
         return Side(algorithm, HELD_OUT, interface)
-    return tuple(Claim(text, where, kind, side(a), side(b)) for a, b in pairs)
+    return tuple(Claim(text, where, kind, side(a), side(b), why=why) for a, b in pairs)
 
 
 CLAIMS = (
     *_better("All three of our learned agents outperform the random agent in terms of both average reward and "
              "average map error", "002 V-C1", [("ppo", "random"), ("dqn", "random"), ("model-based", "random")]),
-    *_better("The DQN agent performs the best", "002 V-C1", [("dqn", "ppo"), ("dqn", "model-based")]),
-    *_better("our PPO and model-based agents perform quite similarly", "002 V-C1", [("ppo", "model-based")], "tie"),
+    *_better("The DQN agent performs the best", "002 V-C1", [("dqn", "ppo"), ("dqn", "model-based")], why=BEST),
+    *_better("our PPO and model-based agents perform quite similarly", "002 V-C1", [("ppo", "model-based")], "tie",
+             BEST),
     *_better("the Behavioural Cloning is unable to effectively learn and performs as well as the random agent",
-             "002 V-C2", [("bc", "random")], "tie"),
-    *_better("DAgger, on the other hand, is able to outperform the random agent", "002 V-C2", [("dagger", "random")]),
+             "002 V-C2", [("bc", "random")], "tie", BEST),
+    *_better("DAgger, on the other hand, is able to outperform the random agent", "002 V-C2", [("dagger", "random")],
+             why=LOSERS),
     *_better("The DAgger agent does not perform as well as the agents in V-C1", "002 V-C2",
              [("ppo", "dagger"), ("dqn", "dagger"), ("model-based", "dagger")]),
     *_better("Our model-based agent and TD3 agent both outperform the random agent", "002 V-C3",
-             [("model-based@continuous", "random@continuous"), ("td3", "random@continuous")]),
+             [("model-based@continuous", "random@continuous")]),
+    *_better("Our model-based agent and TD3 agent both outperform the random agent", "002 V-C3",
+             [("td3", "random@continuous")], why=LOSERS),
     *_better("the model-based agent achieves a higher final map error with a continuous action space compared to a "
              "discretized one", "002 V-C3", [("model-based@discrete", "model-based@continuous")]),
     *_better("TD3 had higher final map errors compared to the PPO, DQN, and DAgger experiments", "002 V-C3",
