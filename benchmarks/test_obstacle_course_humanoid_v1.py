@@ -1,12 +1,5 @@
-"""Speed of obstacle-course-humanoid-v1 against plain Humanoid-v5 (`make bench TASK=obstacle-course-humanoid-v1`).
-
-Pairs (``[bare]`` / ``[suite]``, `speed.pair`): stepping, where the suite's body carries the course's
-overhead (11 obstacle geoms in the world, the reward, the obstacle observation, a new course written
-in place before every reset; target: at least 0.9x the plain body's step rate), and PPO with 001's
-table through the suite against plain stable-baselines3 on Humanoid-v5 (target: >= 0.95x the rate;
-one rollout of 10 envs x 2048 steps). Both bodies take the same random actions, so they meet the
-same contacts until the suite's body reaches its first obstacle, 2 m ahead.
-"""
+"""Speed of obstacle-course-humanoid-v1 against plain Humanoid-v5 (`make bench TASK=obstacle-course-humanoid-v1`): the
+v0 task's pairs (test_obstacle_course_humanoid_v0.py) with the thesis's obstacle observation."""
 
 import gymnasium
 from speed import pair

@@ -1,5 +1,5 @@
-"""Speed of obstacle-course-walker-v1 against plain Walker2d-v5 (`make bench TASK=obstacle-course-walker-v1`):
-the humanoid course's pairs (see test_obstacle_course_humanoid_v1.py) for the Walker2d body."""
+"""Speed of obstacle-course-walker-v1 against plain Walker2d-v5 (`make bench TASK=obstacle-course-walker-v1`): the
+v0 task's pairs (test_obstacle_course_walker_v0.py) with the thesis's obstacle observation."""
 
 import gymnasium
 from speed import pair
