@@ -118,10 +118,8 @@ def _claim_line(task, source: str, finder: _Finder, c) -> Line:
     (x, x_bound), (y, y_bound) = finder.values(a, c.measure), finder.values(b, c.measure)
     if x is None or y is None:
         return Line(source, task.id, c.text, c.source, published, "a row it needs has no learning curve", "not run")
-    higher = a.higher_is_better if c.measure == "score" else False
-    sign = 1.0 if higher else -1.0
     if c.kind == "better":
-        p = stats.probability_of_improvement([[sign * v for v in x]], [[sign * v for v in y]], reps=PAIR_REPS)
+        p = _p_better(x, y, a.higher_is_better if c.measure == "score" else False)  # steps: fewer is better
         decides, verdict = f"P(a better) {_iv(p)}", "reproduced" if p.point >= SURE else "not reproduced"
     elif c.kind == "tie":
         d = stats.difference(x, y, reps=PAIR_REPS)
@@ -164,10 +162,13 @@ def _iv(i: stats.Interval) -> str:
 
 def _holds(better: Row, worse: Row) -> bool:
     """Whether our rows say ``better`` beats ``worse`` with P(improvement) >= SURE."""
-    sign = 1.0 if better.higher_is_better else -1.0
-    p = stats.probability_of_improvement([[sign * v for v in better.scores]], [[sign * v for v in worse.scores]],
-                                         reps=PAIR_REPS)
-    return p.point >= SURE
+    return _p_better(better.scores, worse.scores, better.higher_is_better).point >= SURE
+
+
+def _p_better(x: Sequence[float], y: Sequence[float], higher_is_better: bool) -> stats.Interval:
+    """rliable's P(a run of x beats a run of y), in the direction of the measure."""
+    sign = 1.0 if higher_is_better else -1.0
+    return stats.probability_of_improvement([[sign * v for v in x]], [[sign * v for v in y]], reps=PAIR_REPS)
 
 
 def _ordered(p, q) -> bool:
