@@ -1,5 +1,7 @@
 """The noisy cart-pole against its source (003) and against gymnasium's CartPole physics."""
 
+import dataclasses
+
 import gymnasium
 import numpy as np
 import pytest
@@ -56,7 +58,9 @@ def test_v1_is_v0_with_termination_in_both_protocols():
         assert p1.env_kwargs == {**p0.env_kwargs, "terminate_on_failure": True}
         assert v1.make_env(protocol=p1).unwrapped.terminate_on_failure
         assert not v0.make_env(protocol=p0).unwrapped.terminate_on_failure
-    assert (v1.budgets, v1.published, v1.interfaces) == (v0.budgets, v0.published, v0.interfaces)
+    assert (v1.budgets, v1.interfaces) == (v0.budgets, v0.interfaces)
+    unexplained = [dataclasses.replace(p, why="") for p in v1.published]  # v1's card explains its noisy rows
+    assert unexplained == list(v0.published) and v1.reported and not v0.reported
 
 
 def test_force_is_clipped_to_ten():
