@@ -286,6 +286,19 @@ def _episode_scores(task_spec, records: Sequence[dict]) -> dict[str, tuple[float
     return {identity(r): tuple(_live_scores(task_spec.primary_metric, r)) for r in records if r["episodes"]}
 
 
+def reporting_relatives(task_ids) -> set[str]:
+    """The installed tasks of the same families (ids but for their version) as ``task_ids`` that report a
+    source's numbers or claims: the reproduction report has their lines before they have runs."""
+    from .. import plugins
+
+    def family(task_id: str) -> str:
+        return task_id.rsplit("-v", 1)[0]
+
+    tasks, families = plugins.suite().tasks, {family(t) for t in task_ids}
+    return {t for t in tasks.ids() if family(t) in families
+            and (spec := tasks.get(t)).reported and (spec.published or spec.claims)}
+
+
 def _fresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> Iterator[tuple[str, str]]:
     """(task, its snapshot's text made for the runs in ``results_dir``) for each installed task with results
     there, and each new version of one of those that reports a source's numbers (so that the reproduction
@@ -293,14 +306,9 @@ def _fresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> Iterator
     from .. import plugins
     from ..results import read_jsonl
 
-    def family(task_id: str) -> str:  # a task id without its version
-        return task_id.rsplit("-v", 1)[0]
-
     tasks = plugins.suite().tasks
     with_results = {p.name[:-len(".jsonl")] for p in Path(results_dir).glob("*.jsonl")}
-    families = set(map(family, with_results))
-    reporting = {t for t in tasks.ids() if family(t) in families
-                 and (spec := tasks.get(t)).reported and (spec.published or spec.claims)}
+    reporting = reporting_relatives(with_results)
     for task_id in task_ids or sorted(with_results | reporting):
         results = Path(results_dir) / f"{task_id}.jsonl"
         if task_id in tasks and (results.exists() or task_id in reporting):
@@ -326,13 +334,14 @@ def stale(results_dir: Path) -> list[str]:
 
 
 def for_records(records: Sequence[dict], results_dir: Path | None) -> dict[str, TaskSnapshot]:
-    """The snapshot of each task among ``records``: the committed one in ``results_dir``, else one made from
-    the installed task (a task neither describes gets none)."""
+    """The snapshot of each task among ``records`` (and of each reporting relative, `reporting_relatives`): the
+    committed one in ``results_dir``, else one made from the installed task (a task neither describes gets none)."""
     from .. import plugins
     from ..errors import UnknownIdError
 
     snapshots = committed(results_dir)
-    for task_id in sorted({r["task"] for r in records} - set(snapshots)):
+    tasks = {r["task"] for r in records}
+    for task_id in sorted((tasks | reporting_relatives(tasks)) - set(snapshots)):
         try:
             spec = plugins.get_task(task_id)
         except UnknownIdError:
