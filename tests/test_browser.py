@@ -59,7 +59,9 @@ def test_tables_render_the_expected_rows_without_console_errors(page):
     names = _algorithms(tab)
     assert names[:3] == ["lqr", "slow", HOSTILE]  # ours, best first
     assert {"lqr", "sac", "pd-sac"} <= set(names[3:])  # then the published rows of 003
-    assert tab.locator("h2").all_text_contents() == ["Across tasks", "noisy-cartpole-v0"]
+    assert tab.locator("h2").all_text_contents() == ["Across tasks", "Reproduction", "noisy-cartpole-v0"]  # 003's
+    # report comes from noisy-cartpole-v1, v0's relative that reports it (its lines here: not run)
+    assert tab.locator("#reproduction tbody tr").count() == 12
     assert "provenance" not in tab.locator("#aggregate th").all_text_contents()  # rows have it, an aggregate has none
     assert "provenance" in tab.locator("table[data-protocol=noisy] th").all_text_contents()
     assert errors == []
