@@ -138,7 +138,7 @@ def cmd_evaluate(args) -> int:
               f"results -> {escape(str(store.location))}")
     reporter = RichReporter(len(plan.cells), err)
     options = dict(workers=workers, timeout=args.timeout, memory_mb=args.memory_limit, reporter=reporter,
-                   media_dir=store.media_dir if args.render else None,
+                   media_dir=store.media_dir if args.render else None, policy_dir=store.policy_dir,
                    checkpoints=CheckpointSettings(store.checkpoint_dir.resolve(), args.checkpoint_every * 60)
                    if args.checkpoint_every else None)
     try:
@@ -158,12 +158,64 @@ def cmd_evaluate(args) -> int:
     return 0 if summary.all_ok else 1
 
 
+def cmd_rescore(args) -> int:
+    from . import runner
+    from .reporting import RichReporter
+    from .results import read_jsonl
+    from .store import Store
+
+    protocols = _names("--protocol", args.protocol)
+    store = Store(args.store)
+    filters = {"task": args.task, "algorithm": args.algorithm, "budget": args.budget}
+    sources = [(r, store.policy_dir) for r in store.runs(status="ok", **filters)]
+    if args.results:  # committed runs: their policies lie in policies/ beside the results folder
+        folder = Path(args.results)
+        for path in sorted(folder.glob("*.jsonl")) if folder.is_dir() else ():
+            sources += [(r, folder.parent / "policies") for r in read_jsonl(path)
+                        if all(v is None or r[k] == v for k, v in filters.items())]
+    if args.seed is not None:
+        sources = [(r, f) for r, f in sources if r["seed"] in args.seed]
+    if args.task is not None:
+        plugins.get_task(args.task)  # an unknown id: did you mean
+    if args.algorithm is not None:
+        plugins.get_algorithm(args.algorithm)
+    if args.workers is not None and not 1 <= args.workers <= MAX_WORKERS:
+        raise BenchsuiteError(f"--workers must be at least 1 and at most {MAX_WORKERS} (got {args.workers})")
+    plan = runner.plan_rescore(sources, protocols, done=store.done_keys())
+    for algorithm, task, reason in plan.incompatible:
+        err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
+    if not plan.cells and not plan.recorded:
+        raise BenchsuiteError("nothing to rescore: no successful run with a stored policy matches (runs store their "
+                              "policy since benchsuite records `policy`; --results adds committed runs)")
+    if plan.recorded:
+        err.print(f"{len(plan.recorded)} rescored run(s) already in {escape(str(store.location))}: skipped")
+    unique = list({c.key: c for c in plan.cells}.values())  # a run both in the store and committed: once
+    if args.dry_run:
+        for cell in unique:
+            out.print(escape(cell.key))
+        out.print(f"{len(unique)} stored polic(ies) to evaluate; nothing was run (--dry-run)")
+        return 0
+    err.print(f"rescoring {len(unique)} stored polic(ies) with {args.workers or 1} worker(s); results -> "
+              f"{escape(str(store.location))}")
+    reporter = RichReporter(len(unique), err)
+    try:
+        summary = runner.execute(unique, store.put, workers=args.workers or 1, reporter=reporter)
+    except KeyboardInterrupt:
+        return 130
+    finally:
+        reporter.close()
+    err.print(f"{summary.ok} ok, {len(summary.failed)} failed" +
+              (f": {escape(', '.join(summary.failed))} (see `benchsuite runs show KEY`)" if summary.failed else ""))
+    return 0 if summary.all_ok else 1
+
+
 def _recorded(store, tasks: list[str]) -> list[dict]:
     """The store's successful runs of ``tasks``, and the committed leaderboard's when run in a checkout."""
     from .results import load_records
 
     runs = [r for r in store.runs(status="ok") if r["task"] in tasks]
-    return load_records(RESULTS_DIR, runs, tasks) if RESULTS_DIR.is_dir() else runs
+    records = load_records(RESULTS_DIR, runs, tasks) if RESULTS_DIR.is_dir() else runs
+    return [r for r in records if not r.get("rescored_from")]  # a rescore's time says nothing of training
 
 
 def _print_plan(cells, records: list[dict], workers: int | None) -> None:
@@ -274,6 +326,7 @@ def cmd_export(args) -> int:
     for task, new in sorted(by_task.items()):
         path = Path(args.out) / f"{task}.jsonl"
         _copy_media(new, store.media_dir, Path(args.out).parent / "media")
+        _copy_policies(new, store.policy_dir, Path(args.out).parent / "policies")
         merged = {identity(r): r for r in (read_jsonl(path) if path.exists() else [])}
         merged.update((identity(r), r) for r in new)
         write_jsonl(path, merged.values())
@@ -295,6 +348,21 @@ def _copy_media(records: list[dict], source: Path, target: Path) -> None:
             shutil.copyfile(source / name, target / name)
         else:
             err.print(f"[yellow]warning[/] {escape(name)} is not in {source}: the leaderboard will link a missing file")
+
+
+def _copy_policies(records: list[dict], source: Path, target: Path) -> None:
+    """The records' stored policies (both files, hash-checked), from the store's policy folder to the leaderboard's."""
+    from .artifacts import ArtifactError, read
+
+    for policy in {r["policy"]["name"]: r["policy"] for r in records if r.get("policy")}.values():
+        try:
+            read(source, policy)
+        except ArtifactError as exc:
+            err.print(f"[yellow]warning[/] {escape(str(exc))}: the committed run cannot be rescored")
+            continue
+        target.mkdir(parents=True, exist_ok=True)
+        for suffix in (".safetensors", ".json"):
+            shutil.copyfile(source / f"{policy['name']}{suffix}", target / f"{policy['name']}{suffix}")
 
 
 def cmd_import(args) -> int:
@@ -532,6 +600,19 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--eval-secret", metavar="FILE", help="score on a private evaluation split: the secret in FILE "
                    f"(or ${splits.VARIABLE}) is mixed into every protocol's evaluation contexts and episode seeds; "
                    "records name the split by a hash of it (see docs/security.md)")
+    store_option(c)
+
+    c = command("rescore", cmd_rescore, "evaluate recorded runs' stored policies on another protocol of their task, "
+                                        "without retraining; the new records name the run they rescored")
+    c.add_argument("--protocol", required=True, help="protocol name(s) to evaluate on, comma-separated")
+    c.add_argument("--task", "-t", help="only runs of this task")
+    c.add_argument("--algorithm", "--plugin", "-p", dest="algorithm", help="only runs of this algorithm")
+    c.add_argument("--budget", "-b", help="only runs at this budget")
+    c.add_argument("--seed", type=int, action="append", help="only runs of this seed (repeatable)")
+    c.add_argument("--results", help="also rescore the committed runs in this folder of JSON lines (their policies "
+                                     "in policies/ beside it), e.g. leaderboard/results")
+    c.add_argument("--workers", "-w", type=int, help="policies evaluated in parallel, one process each (default 1)")
+    c.add_argument("--dry-run", action="store_true", help="list the runs that would be rescored; run nothing")
     store_option(c)
 
     c = command("runs", cmd_runs, "list recorded runs, or show one in full")

@@ -27,6 +27,7 @@ from multiprocessing import Pipe
 
 import numpy as np
 
+from .artifacts import checked
 from .policies import Policy
 
 MESSAGE_LIMIT = 256 * 2**20  # bytes in one message (a batch of image observations fits)
@@ -222,6 +223,7 @@ class RemotePolicy(Policy):
 def serve(channel: Channel, policy: Policy, make_env: Callable[[dict], object] | None = None) -> dict:
     """Answer the evaluator's requests with ``policy`` until it says ``continue`` (returned: its header)."""
     mirrors: list = []
+    stored = None  # the policy's artifact, while the evaluator reads its arrays
     while True:
         header, array = channel.recv()
         op = header.get("op")
@@ -238,6 +240,13 @@ def serve(channel: Channel, policy: Policy, make_env: Callable[[dict], object] |
                                     "(bool, int or float)")
                 _step(mirrors, actions)
                 channel.send({"kind": "actions"}, actions)
+            elif op == "artifact":
+                stored = policy.artifact()
+                stored = None if stored is None else checked(stored)  # the plugin's error, in its own words
+                channel.send({"kind": "artifact", "meta": None if stored is None else stored.meta,
+                              "arrays": [] if stored is None else list(stored.arrays)})
+            elif op == "array":
+                channel.send({"kind": "array"}, np.asarray(stored.arrays[header["name"]]))
             elif op == "mirror":
                 mirrors = _mirrors(make_env, header["contexts"], header["seeds"])
                 policy.attach([env for env, _ in mirrors])

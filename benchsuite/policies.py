@@ -23,19 +23,29 @@ class Policy:
         """Oracles only: the envs of the next episodes, in the order of ``act``'s rows."""
         raise TypeError(f"{type(self).__name__} is not an oracle: it cannot be attached to environments")
 
+    def artifact(self):
+        """The policy as an `artifacts.Artifact` (arrays and JSON) to store with its run and evaluate again
+        without training (`benchsuite rescore`); None: this policy is not stored."""
+        return None
+
 
 class SB3Policy(Policy):
     """A stable-baselines3 model (or a bare SB3 policy) as a suite policy; observations pass
     through the model's VecNormalize statistics, if it trained behind one."""
 
-    def __init__(self, model, deterministic: bool = True):
+    def __init__(self, model, deterministic: bool = True, normalizer=None):
         self.model, self.deterministic = model, deterministic
-        self.normalizer = model.get_vec_normalize_env() if hasattr(model, "get_vec_normalize_env") else None
+        self.normalizer = model.get_vec_normalize_env() if hasattr(model, "get_vec_normalize_env") else normalizer
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         if self.normalizer is not None:
             obs = self.normalizer.normalize_obs(obs)
         return self.model.predict(obs, deterministic=self.deterministic)[0]
+
+    def artifact(self):
+        from .artifacts import from_sb3
+
+        return from_sb3(getattr(self.model, "policy", self.model), self.normalizer, self.deterministic)
 
 
 class LinearPolicy(Policy):
@@ -46,6 +56,11 @@ class LinearPolicy(Policy):
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         return np.clip(-obs @ self.gain.T, self.low, self.high)
+
+    def artifact(self):
+        from .artifacts import Artifact
+
+        return Artifact({"gain": self.gain, "low": np.asarray(self.low), "high": np.asarray(self.high)}, {"kind": "linear"})
 
 
 class RandomPolicy(Policy):

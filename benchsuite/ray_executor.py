@@ -78,18 +78,20 @@ class _Running:  # what the reporter sees: .cell, .steps, .bar, .t0, as runner._
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: str | None = None,
             workers: int | None = None, timeout: float | None = None, retries: int = 1, reporter=None,
             media_dir: Path | None = None, memory_mb: float | None = None, run: Callable = runner.run_cell,
-            checkpoints: CheckpointSettings | None = None) -> Summary:
+            checkpoints: CheckpointSettings | None = None, policy_dir: Path | None = None) -> Summary:
     """Run ``cells`` as Ray tasks, at most ``workers`` at once (None: as many as Ray's CPUs allow);
     ``record`` gets each result as it arrives. ``address``: None starts a local Ray instance with
     ``workers`` CPUs (unless this process is already connected to one), else the cluster to join
     ("auto", "HOST:6379", "ray://HOST:10001"). ``memory_mb`` (default: the budget's) is reserved for
     each cell when Ray schedules it, not enforced: Ray's memory monitor kills a task when its node runs
     short, and that is recorded as the cell's failure. ``run`` is what a worker calls (tests inject faults).
-    ``checkpoints`` (see `runner.run_cell`) must be on a filesystem that every node shares."""
+    ``checkpoints`` and ``policy_dir`` (see `runner.run_cell`) must be on a filesystem that every node shares."""
     ray = _ray()
     runner.check_limits(workers, memory_mb)
     if checkpoints is not None:
         run = functools.partial(run, checkpoints=checkpoints)
+    if policy_dir is not None:  # like checkpoints: on a filesystem every node shares
+        run = functools.partial(run, policy_dir=Path(policy_dir).resolve())
     if retries < 0:
         raise BenchsuiteError(f"--retries must be at least 0 (got {retries})")
     _check_visible(cells)

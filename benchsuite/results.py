@@ -63,6 +63,27 @@ class Provenance(_Strict):
     # included): the curve against wall time. None in records made before they kept it
 
 
+SHA256 = r"^[0-9a-f]{64}$"
+
+
+class PolicyFile(_Strict):
+    """The run's stored final policy (`artifacts`): ``name``.safetensors and ``name``.json in the policy folder."""
+    name: MediaName
+    weights_sha256: str = Field(pattern=SHA256)
+    meta_sha256: str = Field(pattern=SHA256)
+    bytes: int = Field(ge=0)
+
+
+class RescoredFrom(_Strict):
+    """The run whose stored policy a rescored record evaluated (`benchsuite rescore`): its key, the protocol
+    it trained on, and its training provenance."""
+    key: str
+    protocol: Name
+    git_sha: str | None
+    started_at: str
+    wall_time_s: float = Field(ge=0)
+
+
 class RunResult(_Strict):
     schema_version: Literal[1] = SCHEMA_VERSION
     key: str
@@ -92,6 +113,8 @@ class RunResult(_Strict):
     eval_split: str | None = Field(None, pattern=r"^private-[0-9a-f]{12}$")  # the private evaluation split the
     # run was scored on (`splits`: a hash of its secret); None: the public one
     media: dict[str, MediaName] = {}  # e.g. {"rollout": file name of a GIF in the media folder beside the results}
+    policy: PolicyFile | None = None  # the stored final policy; None: not stored (older records, fixed controllers)
+    rescored_from: RescoredFrom | None = None  # a rescored record: the run it evaluated again, without training
     error: str | None = None
     provenance: Provenance
 
@@ -130,7 +153,7 @@ def unfingerprinted(key: str) -> str:
 
 def _without_new_nones(record: dict) -> dict:
     """Older records as they were: the fields added later stay out of them while unset."""
-    for name in ("table", "fingerprint", "eval_split"):
+    for name in ("table", "fingerprint", "eval_split", "policy", "rescored_from"):
         if record[name] is None:
             del record[name]
     for name in ("curve_eval_s", "curve_wall_s"):
@@ -217,6 +240,8 @@ def expected_key(record: dict) -> str | None:
     algorithm = parts[2] if len(parts) > 2 and parts[2] in algorithms else record["algorithm"]
     expected = run_key(record["task"], record["protocol"], algorithm, record["budget"], record.get("fingerprint"),
                        record["seed"], record.get("eval_split", ""))
+    if record.get("rescored_from"):
+        expected += f"/from-{record['rescored_from']['protocol']}"
     return None if record["key"] == expected else expected
 
 

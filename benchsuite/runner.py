@@ -38,13 +38,15 @@ from pathlib import Path
 
 import numpy as np
 
-from . import hyperparams, plugins, provenance, splits
+from . import artifacts, hyperparams, plugins, provenance, splits
+from .artifacts import Artifact
 from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved
 from .contexts import ContextSets, context_sets
 from .errors import BenchsuiteError, UnknownIdError
 from .envs import evaluation_regime
 from .evaluation import Evaluator
 from .hyperparams import hyperparameters, plain
+from .media import flat_name
 from .isolation import (MESSAGE_LIMIT, PLUGIN_DIED, Channel, PluginFailed, PluginProcess, RemotePolicy,
                         die_with_parent, last_line, serve)
 from .policies import Policy
@@ -87,6 +89,72 @@ class Cell:
         algorithm = self.algorithm + (f"@{self.interface}" if self.interface else "") + (
             f"+{self.regime}" if self.regime else "")
         return run_key(self.task, self.protocol, algorithm, self.budget, self.fingerprint, self.seed, self.split)
+
+
+TRAINING_FIELDS = ("task_version", "train_steps", "n_train_contexts", "train_contexts_hash", "hyperparameters", "table",
+                   "fingerprint", "policy")
+
+
+@dataclass(frozen=True, order=True)
+class RescoreCell(Cell):
+    """A run's stored policy evaluated on ``protocol`` of its task, without training (`benchsuite rescore`). Its
+    record keeps the source run's training fields and names the source; its key is the source's configuration on
+    ``protocol``, then ``/from-<the protocol it trained on>``."""
+    source: str = ""  # the source record's training fields, key and provenance, as JSON (`rescore_source`)
+    policies: str = ""  # the folder that holds the source's stored policy
+
+    @cached_property
+    def trained(self) -> dict:
+        return json.loads(self.source)
+
+    def hyperparameters(self) -> dict:
+        return json.loads(json.dumps(self.trained["fields"]["hyperparameters"]))
+
+    @cached_property
+    def fingerprint(self) -> str:
+        return self.trained["fields"]["fingerprint"]
+
+    @property
+    def key(self) -> str:
+        return f"{super().key}/from-{self.trained['from']['protocol']}"
+
+    def policy(self, algorithm: AlgorithmSpec) -> Policy:
+        """The stored policy, rebuilt (`artifacts.policy_from`; through the algorithm's ``load_policy`` for a
+        policy of kind ``plugin``)."""
+        stored = artifacts.read(Path(self.policies), self.trained["fields"]["policy"])
+        loader = load_object(algorithm.load_policy) if algorithm.load_policy else None
+        return artifacts.policy_from(stored, loader)
+
+
+def rescore_source(record: dict, protocol: str, policies: Path) -> RescoreCell:
+    """The cell that evaluates ``record``'s stored policy on ``protocol`` (of the record's task)."""
+    algorithm = record["key"].split("/")[2]
+    fields = {f: record.get(f) for f in TRAINING_FIELDS}
+    source = {"fields": fields, "from": {"key": record["key"], "protocol": record["protocol"],
+                                         "git_sha": record["provenance"]["git_sha"],
+                                         "started_at": record["provenance"]["started_at"],
+                                         "wall_time_s": record["provenance"]["wall_time_s"]}}
+    return RescoreCell(record["task"], protocol, record["algorithm"], record["budget"], record["seed"],
+                       record["interface"] if "@" in algorithm else "", record["regime"] if "+" in algorithm else "",
+                       record.get("table") or "", "", json.dumps(source, sort_keys=True), str(Path(policies).resolve()))
+
+
+def plan_rescore(sources: Iterable[tuple[dict, Path]], protocols: Sequence[str], done: Iterable[str] = ()) -> Plan:
+    """A `RescoreCell` per source record with a stored policy and per protocol of its task; a protocol its task
+    does not have raises (did you mean), a record of another task version is refused."""
+    done, result = set(done), Plan()
+    for record, folder in sources:
+        if record.get("status") != "ok" or not record.get("policy") or record.get("rescored_from"):
+            continue
+        task = plugins.get_task(record["task"])
+        if record["task_version"] != task.version:
+            result.incompatible.append((record["algorithm"], record["task"], f"{record['key']} trained on version "
+                                        f"{record['task_version']} of the task; this installation has {task.version}"))
+            continue
+        for name in protocols:
+            cell = rescore_source(record, task.protocol(name).name, folder)
+            (result.recorded if cell.key in done else result.cells).append(cell)
+    return result
 
 
 @dataclass
@@ -201,7 +269,13 @@ def _base_record(cell: Cell, resolved: _Resolved) -> dict:
         "eval_contexts_hash": sets.eval_hash, "hyperparameters": cell.hyperparameters(),
         "table": cell.table, "fingerprint": cell.fingerprint, "media": {},
         **({"eval_split": cell.split} if cell.split else {}),
+        **(_rescored(cell) if isinstance(cell, RescoreCell) else {}),
     }
+
+
+def _rescored(cell: RescoreCell) -> dict:
+    """A rescored record's training fields: its source's."""
+    return {**{k: v for k, v in cell.trained["fields"].items() if v is not None}, "rescored_from": cell.trained["from"]}
 
 
 def _provenance(cell: Cell, started_at: str, wall_time: float) -> dict:
@@ -222,7 +296,7 @@ def _failure(cell: Cell, status: str, error: str, started_at: str, wall_time: fl
 
 IDENTITY_FIELDS = ("key", "task", "task_version", "protocol", "algorithm", "budget", "seed", "regime", "interface",
                    "train_steps", "eval_episodes", "n_train_contexts", "n_eval_contexts", "train_contexts_hash",
-                   "eval_contexts_hash", "hyperparameters", "table", "fingerprint", "eval_split")
+                   "eval_contexts_hash", "hyperparameters", "table", "fingerprint", "eval_split", "rescored_from")
 
 
 def accepted_result(cell: Cell, result, started_at: str, wall_time: float) -> dict:
@@ -256,12 +330,13 @@ def _score(metric: str, episodes) -> float:
 
 def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, media_dir: Path | None = None,
              checkpoints: CheckpointSettings | None = None, *, isolated: bool = True, inherited: Sequence = (),
-             receive_split: Callable[[], None] = lambda: None) -> dict:
+             receive_split: Callable[[], None] = lambda: None, policy_dir: Path | None = None) -> dict:
     """Train and evaluate one cell; returns its record (status ok or failed). The algorithm's code runs
     in a child process of its own (`isolation`): this process steps the evaluation envs and scores, and
     nothing the plugin does reaches it. ``isolated=False`` runs the plugin here instead (only to show
     that both give the same records). With ``media_dir``, a task that renders also gets a GIF of one
-    evaluation episode there. With ``checkpoints``, training state is saved as it goes, and a cell
+    evaluation episode there; with ``policy_dir``, its final policy is stored there (`artifacts`), if the
+    policy can be. With ``checkpoints``, training state is saved as it goes, and a cell
     killed earlier continues from its last checkpoint (for plugins that save one; `TrainContext.train_sb3`
     does). ``inherited``: connections the plugin's process must not keep (the worker's pipes to the sweep).
     ``receive_split`` is called once the plugin's process exists: a private split's secret arrives then."""
@@ -291,6 +366,8 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
                       episodes=[vars(e) for e in episodes], curve=curve.points)
         if media_dir is not None and task.renders:
             record["media"] = _rollout(cell, evaluator, policy, Path(media_dir), send)
+        if policy_dir is not None and not isinstance(cell, RescoreCell):
+            record |= _stored_policy(cell, trainer, policy, Path(policy_dir), send)
         trainer.finished()
     except PluginFailed as exc:  # the plugin's own traceback, from its process
         record = {**(record or _base_record(cell, resolved)), "status": "failed", "error": exc.text}
@@ -359,7 +436,11 @@ def _throttled(report: Callable[[int], None]) -> Callable[[int], None]:
 
 def _train(cell: Cell, resolved: _Resolved, saves: Checkpoints | None, resumed: Saved | None,
            on_progress: Callable[[int], None], on_checkpoint: Callable[[int, Policy], None]) -> Policy:
-    """The plugin's train() on the cell's training contexts; the Policy it returns."""
+    """The plugin's train() on the cell's training contexts; the Policy it returns (a rescored cell's: its
+    stored policy)."""
+    if isinstance(cell, RescoreCell):
+        _seed_everything(cell.seed)
+        return cell.policy(resolved.algorithm)
     budget, steps = resolved.budget, _train_steps(resolved)
     n_checkpoints = budget.checkpoints if steps else 0
     ctx = TrainContext(task=resolved.task, protocol=resolved.protocol, algorithm=resolved.algorithm,
@@ -383,6 +464,11 @@ class _Trainer:
     def finished(self) -> None:
         if self.saves is not None:
             self.saves.clear()  # done: a rerun of this cell starts afresh
+
+    def artifact(self, policy: Policy) -> Artifact | None:
+        """The trained policy as it is stored (`Policy.artifact`)."""
+        stored = policy.artifact()
+        return None if stored is None else artifacts.checked(stored)
 
     def close(self) -> None:
         pass
@@ -450,6 +536,17 @@ class _Isolated(_Trainer):
                 return self.policy
             else:
                 raise self._unknown(header)
+
+    def artifact(self, policy: Policy) -> Artifact | None:
+        """The policy's arrays and metadata, read from the plugin's process as plain data and checked."""
+        header, _ = self.process.request({"op": "artifact"})
+        names = header.get("arrays")
+        if header.get("meta") is None:
+            return None
+        if not (isinstance(names, list) and len(names) <= 10_000 and all(isinstance(n, str) for n in names)):
+            raise PluginFailed("the plugin's process described its stored policy without a list of array names")
+        arrays = {name: self.process.request({"op": "array", "name": name})[1] for name in names}
+        return artifacts.checked(Artifact(arrays, header["meta"]))
 
     @staticmethod
     def _unknown(header: dict) -> PluginFailed:
@@ -534,9 +631,20 @@ def _rollout(cell: Cell, evaluator: Evaluator, policy: Policy, media_dir: Path, 
     return {"rollout": name}
 
 
+def _stored_policy(cell: Cell, trainer: _Trainer, policy: Policy, folder: Path, send) -> dict:
+    """{"policy": what the record keeps of the stored files}, or {} (and a warning if storing failed): a
+    policy that cannot be stored never fails its run."""
+    try:
+        artifact = trainer.artifact(policy)
+        return {} if artifact is None else {"policy": artifacts.write(artifact, folder, flat_name(cell.key))}
+    except (PluginFailed, Exception) as exc:
+        send(("warning", f"{cell.key}: its policy was not stored ({type(exc).__name__}: {exc})".splitlines()[0]))
+        return {}
+
+
 # -- many cells, one process each ------------------------------------------------------------
 def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None,
-            checkpoints: CheckpointSettings | None = None, split_conn=None) -> None:
+            checkpoints: CheckpointSettings | None = None, split_conn=None, policy_dir: Path | None = None) -> None:
     os.setsid()  # a process group of the cell's own: whatever the plugin starts is killed with the cell (_kill)
     die_with_parent()  # the sweep's process
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C for the sweep
@@ -556,7 +664,7 @@ def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: 
     try:
         with _scratch_folder(cell):
             result = run_cell(cell, send, media_dir, checkpoints, inherited=tuple(c for c in (conn, split_conn) if c),
-                              receive_split=_split_from(split_conn))
+                              receive_split=_split_from(split_conn), policy_dir=policy_dir)
     except MemoryError:  # out of memory again while recording the first failure
         result = _failure(cell, "failed", "MemoryError", started_at, time.monotonic() - t0)
     if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(last_line(result["error"])):
@@ -712,16 +820,18 @@ def check_limits(workers: int | None, memory_mb: float | None) -> None:
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: int = 1,
             timeout: float | None = None, reporter=None, media_dir: Path | None = None,
             memory_mb: float | None = None, output_limit_mb: float = OUTPUT_LIMIT_MB,
-            checkpoints: CheckpointSettings | None = None) -> Summary:
+            checkpoints: CheckpointSettings | None = None, policy_dir: Path | None = None) -> Summary:
     """Run ``cells`` in at most ``workers`` processes; ``record`` gets each result as it arrives
-    (with ``media_dir``: rollout GIFs of the tasks that render go there; with ``checkpoints``: training
+    (with ``media_dir``: rollout GIFs of the tasks that render go there; with ``policy_dir``: the final
+    policies (`artifacts`); with ``checkpoints``: training
     state is saved as it goes, see `run_cell`). ``timeout`` and ``memory_mb`` override every cell's
     budget's; a cell writing more than ``output_limit_mb`` to stdout/stderr is killed."""
     check_limits(workers, memory_mb)
     if output_limit_mb <= 0:
         raise BenchsuiteError(f"the output limit must be positive MB (got {output_limit_mb:g})")
     provenance.environment()  # gather once here, so forked workers inherit it
-    media_dir = Path(media_dir).resolve() if media_dir is not None else None  # cells run in scratch folders
+    media_dir, policy_dir = (Path(d).resolve() if d is not None else None  # cells run in scratch folders
+                             for d in (media_dir, policy_dir))
     if checkpoints is not None:
         checkpoints = dataclasses.replace(checkpoints, root=Path(checkpoints.root).resolve())
     mp = _context(cells)
@@ -743,7 +853,8 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     try:
         while pending or running:
             while pending and len(running) < workers:
-                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb, checkpoints)
+                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb, checkpoints,
+                             policy_dir)
                 running[run.cell.key] = run
                 reporter.started(run)
             wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()]
@@ -768,7 +879,7 @@ def _context(cells: Sequence[Cell]):
 
 
 def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory_mb: float | None,
-           output_limit_mb: float, checkpoints: CheckpointSettings | None) -> _Running:
+           output_limit_mb: float, checkpoints: CheckpointSettings | None, policy_dir: Path | None = None) -> _Running:
     budget = plugins.get_task(cell.task).budget(cell.budget)
     memory_mb = memory_mb if memory_mb is not None else budget.memory_mb
     parent_end, child_end = mp.Pipe(duplex=False)
@@ -776,7 +887,7 @@ def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory
     os.set_blocking(output.fileno(), False)
     split_end, split_sender = mp.Pipe(duplex=False) if cell.split else (None, None)
     process = mp.Process(target=_worker, name=cell.key, daemon=True,
-                         args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints, split_end))
+                         args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints, split_end, policy_dir))
     process.start()
     child_end.close()
     worker_output.close()

@@ -428,6 +428,8 @@ class AlgorithmSpec:
     # keyword arguments they are (SB3's); checked before any cell runs. None: unchecked
     deterministic_eval: bool = True
     trains: bool = True  # False for fixed controllers (random, LQR): budgets' steps do not apply
+    load_policy: Callable | str | None = None  # rebuilds a stored policy of kind "plugin" (`artifacts`) from its
+    # Artifact; None: the algorithm's policies are stored as sb3 or linear ones, or not at all
     cpus: float = 1.0  # what one cell asks a cluster scheduler for (`--executor ray`)
     gpus: float = 0.0
 

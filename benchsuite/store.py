@@ -150,14 +150,16 @@ class Store:
         """The database at ``location`` (a path or a URL; default $BENCHSUITE_STORE or
         .benchsuite/results.sqlite). Rollout pictures go to ``media_dir``: ``<stem>-media/``
         beside an SQLite file, ``.benchsuite/<database>-media/`` for a server; training checkpoints
-        (`evaluate --checkpoint-every`) to ``checkpoint_dir``, ``<stem>-checkpoints/`` likewise.
+        (`evaluate --checkpoint-every`) to ``checkpoint_dir``, ``<stem>-checkpoints/`` likewise, and the runs' final
+        policies (`artifacts`) to ``policy_dir``, ``<stem>-policies/``.
         ``create=False``: an SQLite file that does not exist is an error (commands that only read)."""
         url, self.location = _url(str(location) if location is not None else default_location())
         if not create and url.drivername == "sqlite" and not Path(url.database).exists():
             raise StoreError(f"no results store at {self.location}: check the path (the --store a sweep wrote to)")
         beside = (Path(url.database).with_name(Path(url.database).stem) if url.drivername == "sqlite"
                   else Path(".benchsuite") / url.database)
-        self.media_dir, self.checkpoint_dir = (beside.with_name(f"{beside.name}-{kind}") for kind in ("media", "checkpoints"))
+        self.media_dir, self.checkpoint_dir, self.policy_dir = (beside.with_name(f"{beside.name}-{kind}")
+                                                                for kind in ("media", "checkpoints", "policies"))
         self.engine = _engine(url)
         if check_schema:
             with self._guard("open"):

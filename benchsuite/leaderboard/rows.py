@@ -121,10 +121,17 @@ def group_of(record: dict) -> tuple:
     return (*(record[f] for f in ROW_FIELDS), record_fingerprint(record), record.get("eval_split", ""))
 
 
+def trained(records: Sequence[dict]) -> list[dict]:
+    """The records of runs that trained: not those that rescored a stored policy on another protocol (their
+    policies trained elsewhere; a row of them would pool unlike runs under one protocol)."""
+    return [r for r in records if not r.get("rescored_from")]
+
+
 def build_rows(records: Sequence[dict]) -> list[Row]:
-    """The rows of ``records``, and the published ones of their tasks (as the snapshots in use say)."""
+    """The rows of ``records`` (rescored ones left out: `trained`), and the published ones of their tasks (as
+    the snapshots in use say)."""
     groups: dict[tuple, list[dict]] = defaultdict(list)
-    for r in records:
+    for r in trained(records):
         groups[group_of(r)].append(r)
     named = names(records)
     rows = [_row(sorted(runs, key=lambda r: r["seed"]), registered_task(runs[0]["task"]), named[identity(runs[0])])

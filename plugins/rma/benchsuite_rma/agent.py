@@ -30,7 +30,7 @@ H(q(z | h_t)), with the closed-form entropy of a diagonal Gaussian, H = sum_i lo
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import torch as th
@@ -41,7 +41,8 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.vec_env import VecEnvWrapper
 from torch import nn
 
-from benchsuite import Policy, sb3_state
+from benchsuite import Policy, artifacts, sb3_state
+from benchsuite.artifacts import Artifact
 from benchsuite.checkpoints import Saved
 
 VARIANTS = ("state-representation", "intrinsic-reward", "policy-change")
@@ -218,19 +219,39 @@ class PrivilegedHistory(VecEnvWrapper):
 # -- the deployed policy --------------------------------------------------------------------------
 class Student(Policy):
     """pi(x, a_prev, phi(h)) keeping its own history: the adaptive policy the suite evaluates.
-    ``gain`` is the information gain of the last observation, per episode."""
+    ``gain`` is the information gain of the last observation, per episode. ``policy`` is the PPO
+    model's policy, ``normalizer`` its VecNormalize (or None)."""
 
-    def __init__(self, model: PPO, phi: AdaptationModule, settings: Settings):
-        self.model, self.phi, self.settings = model, phi, settings
-        self.normalizer = model.get_vec_normalize_env()
-        self.n_a = model.action_space.shape[0]
-        self.n_entry = model.observation_space.shape[0] - model.policy.features_extractor.n_context
-        self.low, self.high = model.action_space.low, model.action_space.high
+    def __init__(self, policy, normalizer, phi: AdaptationModule, settings: Settings):
+        self.policy, self.normalizer, self.phi, self.settings = policy, normalizer, phi, settings
+        self.n_a = policy.action_space.shape[0]
+        self.n_entry = policy.observation_space.shape[0] - policy.features_extractor.n_context
+        self.low, self.high = policy.action_space.low, policy.action_space.high
+
+    def parts(self, prefix: str) -> Artifact:
+        """pi and its statistics (as an sb3 artifact), phi and the settings, array names under ``prefix``."""
+        stored = artifacts.from_sb3(self.policy, self.normalizer, True, prefix)
+        stored.arrays |= {f"{prefix}phi.{k}": v.detach().numpy() for k, v in self.phi.state_dict().items()}
+        stored.meta["settings"] = asdict(self.settings)
+        return stored
+
+    @classmethod
+    def from_parts(cls, stored: Artifact) -> Student:
+        policy, normalizer = artifacts.sb3_policy(stored, classes=(ContextEncoder,))
+        settings = Settings(**stored.meta["settings"])
+        n_entry = policy.observation_space.shape[0] - policy.features_extractor.n_context  # (x, a_prev)
+        phi = AdaptationModule(n_entry, settings.history, settings.z_dim, settings.embedding)
+        head = f"{stored.meta['prefix']}phi."
+        phi.load_state_dict({k[len(head):]: th.as_tensor(v) for k, v in stored.arrays.items() if k.startswith(head)})
+        return cls(policy, normalizer, phi, settings)
+
+    def artifact(self) -> Artifact:
+        return Artifact(self.parts("").arrays, {"kind": "plugin", "agents": {"student": self.parts("").meta}})
 
     @th.no_grad()
     def base_action(self, x: np.ndarray, a_prev: np.ndarray, z: np.ndarray) -> np.ndarray:
         """The base policy's mean action, with z in place of mu(e)."""
-        policy = self.model.policy
+        policy = self.policy
         features = th.as_tensor(np.concatenate([x, a_prev, z], axis=1), dtype=th.float32)
         mean = policy.action_net(policy.mlp_extractor.forward_actor(features))
         return np.clip(mean.numpy(), self.low, self.high)
@@ -268,6 +289,11 @@ class Switching(Policy):
     def reset(self, n: int) -> None:
         self.task.reset(n)
         self.explore.reset(n)
+
+    def artifact(self) -> Artifact:
+        task, explore = self.task.parts("task/"), self.explore.parts("explore/")
+        return Artifact(task.arrays | explore.arrays, {"kind": "plugin", "threshold": self.threshold,
+                                                       "agents": {"task": task.meta, "explore": explore.meta}})
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         task_actions, explore_actions = self.task.propose(obs), self.explore.propose(obs)
@@ -350,7 +376,7 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
                                                    "hidden": tuple(settings.encoder_hidden)}}
     model = ctx.sb3_quiet(PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, policy_kwargs=policy_kwargs,
                               **ppo_kwargs))
-    student = Student(model, phi, settings)
+    student = Student(model.policy, model.get_vec_normalize_env(), phi, settings)
     mu = model.policy.features_extractor.mu
 
     def fit_phi() -> None:
@@ -390,6 +416,14 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
         fit_phi()
     saves.finished[name] = _agent_state(model, phi, optimizer)
     return student
+
+
+def load_policy(stored: Artifact) -> Policy:
+    """A stored `Student` or `Switching` policy, rebuilt (`benchsuite rescore`)."""
+    agents = {name: Student.from_parts(Artifact(stored.arrays, meta)) for name, meta in stored.meta["agents"].items()}
+    if set(agents) == {"student"}:
+        return agents["student"]
+    return Switching(agents["task"], agents["explore"], float(stored.meta["threshold"]))
 
 
 def train(ctx) -> Policy:

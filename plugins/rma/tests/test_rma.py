@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 import torch as th
-from benchsuite_rma.agent import AdaptationModule, History, PrivilegedHistory, Settings, Student, Switching, fit, train
+from benchsuite_rma.agent import (AdaptationModule, History, PrivilegedHistory, Settings, Student, Switching, fit,
+                                  load_policy, train)
 from helpers import run_cli
 
-from benchsuite import plugins
+from benchsuite import artifacts, plugins
 from benchsuite.store import Store
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
@@ -98,8 +99,10 @@ def test_intrinsic_reward_is_the_scaled_entropy_drop_of_phis_estimate():
 
 def test_student_adapts_from_its_own_history_and_reset_clears_it():
     ctx = cheetah_ctx()
+    steps = []
+    ctx.on_progress = steps.append
     policy = train(ctx)
-    assert isinstance(policy, Student) and policy.model.num_timesteps >= 800
+    assert isinstance(policy, Student) and steps[-1] >= 800
     policy.reset(3)
     obs = np.random.default_rng(0).normal(size=(3, 17))
     actions = policy.act(obs)
@@ -196,3 +199,17 @@ def test_policy_change_resumes_with_its_finished_task_agent_as_it_was(tmp_path):
     assert min(progress) > saved.steps and max(progress) == 2560
     policy.reset(1)
     assert policy.act(np.zeros((1, 17), dtype=np.float32)).shape == (1, 6)
+
+
+@pytest.mark.parametrize("algorithm", ["rma", "rma-policy-change"])
+def test_a_stored_rma_policy_is_rebuilt_through_the_plugin_and_acts_alike(tmp_path, algorithm):
+    policy = train(cheetah_ctx(algorithm, steps=512))
+    ref = artifacts.write(policy.artifact(), tmp_path, "run")
+    stored = artifacts.read(tmp_path, ref)
+    assert stored.meta["kind"] == "plugin"
+    rebuilt = artifacts.policy_from(stored, load_policy)
+    assert type(rebuilt) is type(policy)
+    obs = np.random.default_rng(1).normal(size=(40, 2, 17))
+    policy.reset(2), rebuilt.reset(2)
+    for step in obs:  # the history fills alike, step by step
+        np.testing.assert_array_equal(policy.act(step), rebuilt.act(step))
