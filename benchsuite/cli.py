@@ -350,6 +350,9 @@ def _copy_media(records: list[dict], source: Path, target: Path) -> None:
             err.print(f"[yellow]warning[/] {escape(name)} is not in {source}: the leaderboard will link a missing file")
 
 
+POLICIES_MB = 50  # what the committed policies may take in a repository
+
+
 def _copy_policies(records: list[dict], source: Path, target: Path) -> None:
     """The records' stored policies (both files, hash-checked), from the store's policy folder to the leaderboard's."""
     from .artifacts import ArtifactError, read
@@ -363,6 +366,11 @@ def _copy_policies(records: list[dict], source: Path, target: Path) -> None:
         target.mkdir(parents=True, exist_ok=True)
         for suffix in (".safetensors", ".json"):
             shutil.copyfile(source / f"{policy['name']}{suffix}", target / f"{policy['name']}{suffix}")
+    if target.is_dir():
+        total = sum(f.stat().st_size for f in target.iterdir()) / 2**20
+        colour = "yellow" if total > POLICIES_MB else "dim"
+        err.print(f"[{colour}]{escape(str(target))} holds {total:.1f} MB of stored policies (a repository keeps "
+                  f"under ~{POLICIES_MB} MB: export the main protocols' runs only beyond that)[/]")
 
 
 def cmd_import(args) -> int:

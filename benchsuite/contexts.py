@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -34,6 +35,12 @@ def draw(space: ContextSpace, distribution: str, n: int, rng: np.random.Generato
     return [{p.name: float(rng.uniform(*getattr(p, distribution))) for p in space.parameters} for _ in range(n)]
 
 
+def grid(space: ContextSpace, values: Mapping[str, Sequence[float]]) -> list[Context]:
+    """Every combination of ``values`` (the first parameter varies slowest), the other parameters at their defaults."""
+    names = list(values)
+    return [{**space.default(), **dict(zip(names, point))} for point in itertools.product(*values.values())]
+
+
 def context_hash(contexts: Sequence[Mapping[str, float]], options: Mapping) -> str:
     """A short, stable hash of a context set together with the env options it runs under."""
     blob = json.dumps({"contexts": list(contexts), "options": dict(options)}, sort_keys=True, default=repr)
@@ -61,7 +68,8 @@ def _draw_sets(task: TaskSpec, protocol: Protocol, secret: tuple[int, ...]) -> C
     # private split's come from a stream of its own.
     if secret:
         rng = np.random.Generator(np.random.PCG64([task.version, protocol.context_seed, *secret]))
-    evaluation = draw(task.context_space, protocol.eval, protocol.n_eval, rng)
+    evaluation = (grid(task.context_space, protocol.grid) if protocol.grid
+                  else draw(task.context_space, protocol.eval, protocol.n_eval, rng))
     if protocol.disjoint:
         overlap = [c for c in evaluation if c in train]
         if overlap:

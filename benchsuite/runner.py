@@ -140,9 +140,14 @@ def rescore_source(record: dict, protocol: str, policies: Path) -> RescoreCell:
 
 
 def plan_rescore(sources: Iterable[tuple[dict, Path]], protocols: Sequence[str], done: Iterable[str] = ()) -> Plan:
-    """A `RescoreCell` per source record with a stored policy and per protocol of its task; a protocol its task
-    does not have raises (did you mean), a record of another task version is refused."""
-    done, result = set(done), Plan()
+    """A `RescoreCell` per source record with a stored policy and per protocol its task has; a protocol none of
+    the sources' tasks has raises (did you mean), a record of another task version is refused."""
+    done, result, sources = set(done), Plan(), list(sources)
+    tasks = [plugins.get_task(t) for t in sorted({record["task"] for record, _ in sources})]
+    offered = {p.name for task in tasks for p in task.protocols}
+    for name in protocols:
+        if name not in offered:
+            raise UnknownIdError("protocol", name, offered, ", ".join(t.id for t in tasks) or "the recorded runs")
     for record, folder in sources:
         if record.get("status") != "ok" or not record.get("policy") or record.get("rescored_from"):
             continue
@@ -151,8 +156,8 @@ def plan_rescore(sources: Iterable[tuple[dict, Path]], protocols: Sequence[str],
             result.incompatible.append((record["algorithm"], record["task"], f"{record['key']} trained on version "
                                         f"{record['task_version']} of the task; this installation has {task.version}"))
             continue
-        for name in protocols:
-            cell = rescore_source(record, task.protocol(name).name, folder)
+        for name in (p for p in protocols if p in {q.name for q in task.protocols}):
+            cell = rescore_source(record, name, folder)
             (result.recorded if cell.key in done else result.cells).append(cell)
     return result
 
@@ -185,7 +190,8 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
     for task_id in tasks:
         task = plugins.get_task(task_id)
         chosen = task.budget(budget or task.default_budget)
-        chosen_protocols = [task.protocol(p) for p in protocols] if protocols else list(task.protocols)
+        chosen_protocols = ([task.protocol(p) for p in protocols] if protocols
+                            else [p for p in task.protocols if not p.grid])  # grids: named, or rescored onto
         for protocol in chosen_protocols:
             context_sets(task, protocol, split)  # raises if the protocol breaks its disjointness claim
         for metric in task.metrics:

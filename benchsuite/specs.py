@@ -76,6 +76,11 @@ class Protocol:
     ``n_train`` draws train and the next ``n_eval`` evaluate, so when both come from the same
     distribution the evaluation contexts are *additional* ones. ``disjoint`` claims no evaluation
     context equals a training one; the suite checks the claim.
+
+    ``grid`` makes it an evaluation grid (a generalization map): its evaluation contexts are every
+    combination of the listed parameter values, the other parameters at their defaults, and ``n_eval``
+    follows. Its policies are those of other protocols, evaluated again (`benchsuite rescore`); a sweep
+    runs it only when it is named.
     """
 
     name: str
@@ -88,12 +93,19 @@ class Protocol:
     disjoint: bool = False
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
     nonstationary_period: int | None = None  # re-sample the context every K steps within an episode
+    grid: Mapping[str, Sequence[float]] = field(default_factory=dict)  # parameter -> values: an evaluation grid
 
     def __post_init__(self):
         for split in ("train", "eval"):
             if getattr(self, split) not in DISTRIBUTIONS:
                 raise UnknownIdError(f"{split} distribution", getattr(self, split), DISTRIBUTIONS,
                                      f"protocol {self.name!r}")
+        grid = {name: tuple(float(v) for v in values) for name, values in self.grid.items()}
+        if any(not values or not all(map(math.isfinite, values)) for values in grid.values()):
+            raise ProtocolError(f"protocol {self.name!r}: each grid parameter needs at least one finite value")
+        object.__setattr__(self, "grid", grid)
+        if grid:
+            object.__setattr__(self, "n_eval", math.prod(len(v) for v in grid.values()))
 
     def crosses_ranges(self) -> bool:
         """Whether it trains in one range and evaluates in the other."""
@@ -303,6 +315,11 @@ class TaskSpec:
             raise UnknownIdError("budget", self.default_budget, [b.name for b in self.budgets],
                                  f"task {self.id!r} (its default_budget)")
         self._check_disjoint_ranges()
+        for protocol in self.protocols:
+            for name in protocol.grid:
+                if name not in self.context_space.names:
+                    raise UnknownIdError("context parameter", name, self.context_space.names,
+                                         f"task {self.id!r} (the grid of protocol {protocol.name!r})")
         self._check_references()
         self._check_claims()
 

@@ -18,7 +18,7 @@ def run_smoke(algorithm: str, task: str = "noisy-cartpole-v0", protocols: Sequen
     spec = plugins.get_task(task)
     explicit = "" if interface in (None, plugins.get_algorithm(algorithm).default_interface(spec)) else interface
     records = []
-    for protocol in protocols or [p.name for p in spec.protocols]:
+    for protocol in protocols or [p.name for p in spec.protocols if not p.grid]:  # a sweep runs a grid when named
         record = runner.run_cell(runner.Cell(task, protocol, algorithm, "smoke", 0, explicit, regime))
         assert record["status"] == "ok", record["error"]
         assert record["episodes"] and spec.primary_metric in record["metrics"]

@@ -74,7 +74,7 @@ def test_contexts_change_fields_in_place_and_missing_parameters_are_nominal():
 
 def test_protocols_are_disjoint_fixed_and_in_range(task):
     ranges = {p.name: p for p in task.context_space.parameters}
-    for protocol in task.protocols:
+    for protocol in (p for p in task.protocols if not p.grid):  # grids: test_maps
         sets, again = context_sets(task, protocol), context_sets(task, protocol)
         assert sets == again
         if protocol.name == "normal":
@@ -134,7 +134,7 @@ def test_plain_gymnasium_id_keeps_halfcheetah_episodes_and_passes_check_env(task
 def test_random_policy_records_a_smoke_run_on_every_protocol(task):
     from benchsuite import runner
 
-    for protocol in task.protocols:
+    for protocol in (p for p in task.protocols if not p.grid):  # grids: test_maps
         record = runner.run_cell(runner.Cell("cheetah-v0", protocol.name, "random", "smoke", 0))
         assert record["status"] == "ok", record["error"]
         assert record["n_eval_contexts"] == (1 if protocol.name == "normal" else 5)

@@ -10,7 +10,8 @@ from .rows import (Aggregate, Pair, Row, aggregate, arrow, generalization_pairs,
 
 PLOT_ALT = {"curves": "learning curves", "distribution": "per-episode distribution of the primary metric",
             "traces": "per-step traces", "intervals": "IQM with 95% intervals",
-            "improvement": "probability of improvement", "profiles": "performance profiles"}
+            "improvement": "probability of improvement", "profiles": "performance profiles",
+            "map": "generalization map: the score across the evaluation grids"}
 
 
 PRIVATE_NOTE = (" Rows named `[private-…]` were scored on a private evaluation split (contexts and episode seeds drawn "

@@ -360,10 +360,12 @@ def aggregate(rows: Sequence[Row]) -> list[Aggregate]:
 
 def generalization_pairs(task) -> list[tuple[str, str]]:
     """(in-distribution, out-of-distribution) protocol pairs: the same training contexts (same seed,
-    distribution and count), one evaluated on its training distribution, the other on another."""
+    distribution and count), one evaluated on its training distribution, the other on another (evaluation
+    grids are maps, not pairs)."""
     pairs = []
-    for inside in task.protocols if task else ():
-        for outside in task.protocols:
+    protocols = [p for p in task.protocols if not p.grid] if task else []
+    for inside in protocols:
+        for outside in protocols:
             same_training = (inside.train, inside.context_seed, inside.n_train, inside.nonstationary_period) == (
                 outside.train, outside.context_seed, outside.n_train, outside.nonstationary_period)
             if same_training and inside.eval == inside.train != outside.eval:

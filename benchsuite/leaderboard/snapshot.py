@@ -34,6 +34,15 @@ class _Data(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 
 
+class GridAxis(_Data):
+    """One parameter of an evaluation grid: its values, and its training and testing ranges (to shade)."""
+    parameter: Name
+    values: tuple[float, ...]
+    train: tuple[float, float]
+    test: tuple[float, float]
+    unit: str
+
+
 class ProtocolInfo(_Data):
     name: Name
     summary: str
@@ -44,6 +53,7 @@ class ProtocolInfo(_Data):
     nonstationary_period: int | None
     train_hash: str
     eval_hash: str
+    grid: tuple[GridAxis, ...] = ()  # an evaluation grid's axes, the first varying slowest (`contexts.grid`)
 
 
 class MetricInfo(_Data):
@@ -236,7 +246,8 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         sets = context_sets(task_spec, p)
         protocols.append(ProtocolInfo(name=p.name, summary=p.summary, train=p.train, eval=p.eval, n_train=p.n_train,
                                       context_seed=p.context_seed, nonstationary_period=p.nonstationary_period,
-                                      train_hash=sets.train_hash, eval_hash=sets.eval_hash))
+                                      train_hash=sets.train_hash, eval_hash=sets.eval_hash,
+                                      grid=_grid(task_spec, p)))
     named = dict.fromkeys([*task_spec.metrics, *task_spec.shown, *(p.metric for p in task_spec.published)])
     return TaskSnapshot(
         id=task_spec.id, version=task_spec.version, summary=task_spec.summary, protocols=tuple(protocols),
@@ -252,6 +263,12 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         traces=tuple(task_spec.traces),
         default_interfaces=defaults, tables=_tables(records, algorithms),
         episode_scores=_episode_scores(task_spec, records))
+
+
+def _grid(task_spec, protocol) -> tuple[GridAxis, ...]:
+    parameters = {p.name: p for p in task_spec.context_space.parameters}
+    return tuple(GridAxis(parameter=name, values=values, train=parameters[name].train, test=parameters[name].test,
+                          unit=parameters[name].unit) for name, values in protocol.grid.items())
 
 
 def _published(task_spec, p, defaults: Mapping[str, str]) -> PublishedInfo:

@@ -582,3 +582,12 @@
 - args: [export, --store, "{tmp}/missing.sqlite", --out, "{tmp}/out"]
   error: "no results store at"
   why: exporting a store that does not exist
+- args: [rescore, --protocol, noisless, --store, "{store}"]
+  error: "unknown protocol 'noisless'"
+  why: rescoring onto a protocol the runs' task does not have
+- args: [rescore, --protocol, noiseless, --store, "{store}"]
+  error: "nothing to rescore: no successful run with a stored policy matches"
+  why: rescoring a store whose runs stored no policy
+- args: [rescore, --protocol, noiseless, --task, noisy-cartpol, --store, "{store}"]
+  error: "unknown task 'noisy-cartpol'"
+  why: rescoring the runs of a task that does not exist
