@@ -78,8 +78,8 @@ class Protocol:
     context equals a training one; the suite checks the claim.
 
     ``grid`` makes it an evaluation grid (a generalization map): its evaluation contexts are every
-    combination of the listed parameter values, the other parameters at their defaults, and ``n_eval``
-    follows. Its policies are those of other protocols, evaluated again (`benchsuite rescore`); a sweep
+    combination of the listed parameter values, the other parameters at ``fixed`` values or else their
+    defaults, and ``n_eval`` follows. Its policies are those of other protocols, evaluated again (`benchsuite rescore`); a sweep
     runs it only when it is named.
     """
 
@@ -94,6 +94,7 @@ class Protocol:
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
     nonstationary_period: int | None = None  # re-sample the context every K steps within an episode
     grid: Mapping[str, Sequence[float]] = field(default_factory=dict)  # parameter -> values: an evaluation grid
+    fixed: Mapping[str, float] = field(default_factory=dict)  # a grid's other parameters, where not their defaults
 
     def __post_init__(self):
         for split in ("train", "eval"):
@@ -104,6 +105,9 @@ class Protocol:
         if any(not values or not all(map(math.isfinite, values)) for values in grid.values()):
             raise ProtocolError(f"protocol {self.name!r}: each grid parameter needs at least one finite value")
         object.__setattr__(self, "grid", grid)
+        object.__setattr__(self, "fixed", {name: float(v) for name, v in self.fixed.items()})
+        if self.fixed and not grid:
+            raise ProtocolError(f"protocol {self.name!r}: `fixed` sets the other parameters of a grid; give a grid")
         if grid:
             object.__setattr__(self, "n_eval", math.prod(len(v) for v in grid.values()))
 
@@ -316,7 +320,7 @@ class TaskSpec:
                                  f"task {self.id!r} (its default_budget)")
         self._check_disjoint_ranges()
         for protocol in self.protocols:
-            for name in protocol.grid:
+            for name in (*protocol.grid, *protocol.fixed):
                 if name not in self.context_space.names:
                     raise UnknownIdError("context parameter", name, self.context_space.names,
                                          f"task {self.id!r} (the grid of protocol {protocol.name!r})")

@@ -16,7 +16,8 @@ def test_a_grid_protocols_evaluation_contexts_are_its_grid_the_rest_nominal():
     protocol = task.protocol("map-gravity-friction")
     contexts = context_sets(task, protocol).eval
     assert protocol.n_eval == len(contexts) == 9 * 7
-    assert contexts[0] == {"gravity": -30.0, "friction": 0.1} and contexts[1] == {"gravity": -30.0, "friction": 0.2}
+    assert list(contexts[:2]) == [{"gravity": -30.0, "friction": 0.1, "stiffness": 6.0},  # off the grid: `fixed`
+                                  {"gravity": -30.0, "friction": 0.2, "stiffness": 6.0}]
     sweep = context_sets(task, task.protocol("map-stiffness")).eval
     assert [c["stiffness"] for c in sweep] == [2, 3, 4, 6, 8, 11, 14, 17, 20]
     assert all(c["gravity"] == -9.81 and c["friction"] == 0.4 for c in sweep)
@@ -34,8 +35,12 @@ def test_a_grid_must_name_the_tasks_parameters_and_hold_values():
     space = ContextSpace((Parameter("g", 1.0, train=(0, 1), test=(1, 2)),))
     with pytest.raises(UnknownIdError, match="did you mean 'g'"):
         make_task(context_space=space, protocols=(Protocol("m", "m", grid={"gg": (1, 2)}),))
+    with pytest.raises(UnknownIdError, match="did you mean 'g'"):
+        make_task(context_space=space, protocols=(Protocol("m", "m", grid={"g": (1,)}, fixed={"h": 1}),))
     with pytest.raises(BenchsuiteError, match="at least one finite value"):
         Protocol("m", "m", grid={"g": ()})
+    with pytest.raises(BenchsuiteError, match="give a grid"):
+        Protocol("m", "m", fixed={"g": 1.0})
 
 
 def test_the_leaderboard_draws_a_map_per_row_from_rescored_records(tmp_path):

@@ -68,6 +68,9 @@ def render_maps(records: Sequence[dict]) -> dict[str, str]:
             per_seed = [_per_context(r, n) for r in grids[protocol.name]]
             (_sweep if len(protocol.grid) == 1 else _heatmap)(ax, figure, protocol.grid, per_seed, metric,
                                                                task.higher_is_better(metric))
+            if protocol.fixed:
+                ax.set_title(ax.get_title() + " · " + ", ".join(f"{k} {v:g}" for k, v in protocol.fixed.items()),
+                             fontsize="small")
         out[map_path(task_id, budget, names[source], trained_on)] = _svg(figure)
     return out
 

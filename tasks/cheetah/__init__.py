@@ -11,6 +11,8 @@ GRIDS = (  # the generalization maps' evaluation grids (issue 22): train ranges 
     {"friction": (0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9)},
     {"stiffness": (2, 3, 4, 6, 8, 11, 14, 17, 20)},
 )
+OFF_GRID = {"gravity": -9.81, "friction": 0.4, "stiffness": 6.0}  # a grid's other parameters: nominal, except the
+# stiffness: 6 N m/rad, the boundary of 000's ranges (the XML's 60-240 lies far outside both)
 CARD = """\
 Source: `shared/seeds/000_d4cf2b0ceeeba502.txt` (*Active Information Gathering Agent*).
 
@@ -30,7 +32,7 @@ Source: `shared/seeds/000_d4cf2b0ceeeba502.txt` (*Active Information Gathering A
 | PPO table | 16 envs x 256 steps, minibatches of 1024, 5 epochs, lr 3e-4, GAE 0.95, clip 0.2, log-std -1, 256x256 ReLU, VecNormalize; `--table zoo`: rl-baselines3-zoo's (1 env, minibatches of 64, 20 epochs), the table of the rows recorded before the default changed | ours (000 gives no PPO hyper-parameters): the default learns as well per step at ~10x the speed (the README's study); ppo, privileged-ppo and rma's PPO phase share it |
 | published | PPO baseline ~1000 (8M samples), RMA-like state representation ~2000 (2.5M), intrinsic reward ~1500 (4M); policy change "–" (no number) | 000 Table 2, read as asymptotic returns on train-to-test |
 | published ordering | Normal PPO > Privilege PPO > PPO baseline and PPO in train range; PPO in test range "remarkably high" | 000 Main Results (no numbers given) |
-| evaluation grids | `map-gravity-friction`: gravity (-30, -25, -20, -15, -10, -7, -5, -3, -1) x friction (0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9) at the XML's stiffness; `map-gravity`, `map-friction`, `map-stiffness`: each parameter alone across the union of its two ranges, the others nominal | issue 22 (000 evaluates only its 5 test contexts); the values are ours: both ranges covered, the boundary (-7, 0.3, 6) on the grid. A grid's policies come from `train-to-test` by `benchsuite rescore` |
+| evaluation grids | `map-gravity-friction`: gravity (-30, -25, -20, -15, -10, -7, -5, -3, -1) x friction (0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9); `map-gravity`, `map-friction`, `map-stiffness`: each parameter alone across the union of its two ranges. The parameters off the grid: gravity -9.81 and friction 0.4 (nominal, inside the training ranges) and stiffness 6 N m/rad, the boundary of 000's two ranges (`fixed`) | issue 22 (000 evaluates only its 5 test contexts); the values are ours: both ranges covered, the boundary (-7, 0.3, 6) on the grid. Not the XML's stiffness (60-240), which lies far outside both ranges: a map there shows only that (privileged-ppo's `paper` seed 0 scored 62 on average over a gravity x friction grid at the XML's stiffness, 3921 over the stiffness sweep at nominal gravity and friction). A grid's policies come from `train-to-test` by `benchsuite rescore` |
 | references | low: `random`'s recorded mean on each protocol (5 seeds at `paper`); high, on train-to-test only: 2000, 000's best published number (the RMA-like agent); the other protocols have no published number, so their rows are not normalized | ours, fixed numbers: a row's normalized score does not move as oracle runs arrive |
 
 Note on stiffness: HalfCheetah-v5 does not override the XML's stiffness; its joints are stiff
@@ -75,8 +77,9 @@ SPEC = TaskSpec(
         Protocol("train-to-test-nonstationary", "train-to-test, the context re-drawn every 200 steps",
                  train="train", eval="test", n_train=15, n_eval=5, context_seed=SEED, disjoint=True,
                  nonstationary_period=200),
-        *(Protocol(f"map-{'-'.join(grid)}", f"evaluation grid: {' x '.join(grid)}, the other parameters nominal",
-                   train="train", n_train=15, context_seed=SEED, grid=grid) for grid in GRIDS),
+        *(Protocol(f"map-{'-'.join(grid)}", f"evaluation grid: {' x '.join(grid)}; off it: " + ", ".join(
+            f"{k} {v:g}" for k, v in OFF_GRID.items() if k not in grid), train="train", n_train=15, context_seed=SEED,
+                   grid=grid, fixed={"stiffness": 6.0} if "stiffness" not in grid else {}) for grid in GRIDS),
     ),
     budgets=(
         Budget("smoke", steps=1000, seeds=1, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
