@@ -412,6 +412,8 @@ def cmd_leaderboard(args) -> int:
                            + ([f"the store `{args.store}`"] if args.store else [])) or "nothing"
     files = leaderboard.render(records, sources, snapshot.for_records(records, folder))
     out_dir = Path(args.out)
+    rescored = len(records) - len(leaderboard.trained(records))
+    counted = f"{len(records) - rescored} runs" + (f" and {rescored} rescores of stored policies" if rescored else "")
     if args.check:
         if outdated := snapshot.stale(folder) if folder else []:
             err.print(f"stale task snapshot(s) in {escape(str(folder))}: {escape(', '.join(outdated))} differ from the "
@@ -422,12 +424,12 @@ def cmd_leaderboard(args) -> int:
             for line in leaderboard.diff_summary(files, out_dir, differing):
                 err.print(escape(line), soft_wrap=True, highlight=False)
             err.print(f"stale leaderboard: {escape(', '.join(differing))} in {escape(str(out_dir))} differ from what the "
-                      f"{len(records)} recorded runs produce; run `benchsuite leaderboard` and commit")
+                      f"{counted} produce; run `benchsuite leaderboard` and commit")
             return 1
-        err.print(f"leaderboard in {escape(str(out_dir))} is up to date ({len(records)} runs)")
+        err.print(f"leaderboard in {escape(str(out_dir))} is up to date ({counted})")
         return 0
     leaderboard.write(files, out_dir)
-    err.print(f"leaderboard from {len(records)} run(s) -> {escape(', '.join(str(out_dir / name) for name in files))}")
+    err.print(f"leaderboard from {counted} -> {escape(', '.join(str(out_dir / name) for name in files))}")
     return 0
 
 
