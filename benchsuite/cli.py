@@ -141,14 +141,19 @@ def cmd_evaluate(args) -> int:
                    media_dir=store.media_dir if args.render else None, policy_dir=store.policy_dir,
                    checkpoints=CheckpointSettings(store.checkpoint_dir.resolve(), args.checkpoint_every * 60)
                    if args.checkpoint_every else None)
-    try:
-        if args.executor == "ray":
-            from . import ray_executor
+    if args.executor == "ray":
+        from . import ray_executor
 
-            summary = ray_executor.execute(plan.cells, store.put, address=args.address,
-                                           retries=1 if args.retries is None else args.retries, **options)
-        else:
-            summary = runner.execute(plan.cells, store.put, **options)
+        return _run(lambda: ray_executor.execute(plan.cells, store.put, address=args.address,
+                                                 retries=1 if args.retries is None else args.retries, **options),
+                    reporter)
+    return _run(lambda: runner.execute(plan.cells, store.put, **options), reporter)
+
+
+def _run(execute, reporter) -> int:
+    """Run a sweep (``execute()`` returns its `runner.Summary`); its summary line and exit code (130: interrupted)."""
+    try:
+        summary = execute()
     except KeyboardInterrupt:
         return 130
     finally:
@@ -198,15 +203,7 @@ def cmd_rescore(args) -> int:
     err.print(f"rescoring {len(unique)} stored polic(ies) with {args.workers or 1} worker(s); results -> "
               f"{escape(str(store.location))}")
     reporter = RichReporter(len(unique), err)
-    try:
-        summary = runner.execute(unique, store.put, workers=args.workers or 1, reporter=reporter)
-    except KeyboardInterrupt:
-        return 130
-    finally:
-        reporter.close()
-    err.print(f"{summary.ok} ok, {len(summary.failed)} failed" +
-              (f": {escape(', '.join(summary.failed))} (see `benchsuite runs show KEY`)" if summary.failed else ""))
-    return 0 if summary.all_ok else 1
+    return _run(lambda: runner.execute(unique, store.put, workers=args.workers or 1, reporter=reporter), reporter)
 
 
 def _recorded(store, tasks: list[str]) -> list[dict]:
