@@ -724,16 +724,37 @@ def _scratch_folder(cell: Cell):
 
 
 def _stay_on_this_core() -> None:
-    """Linux: keep the cell on the core the kernel placed its new process on (the idlest, at fork). Its
+    """Linux: keep the cell on one core, the one with the fewest processes already kept on a single core
+    (other cells, of this sweep or of one beside it); on a tie, the core the kernel placed it on. Its
     evaluator and plugin process take turns there: a wake-up across cores costs this VM ~65 us a message,
-    on one core ~10 (`benchmarks/test_isolation.py`). Each sweep's cells, and two sweeps side by side,
-    land where the kernel put them, not all on one fixed core."""
+    on one core ~10 (`benchmarks/test_isolation.py`)."""
     if sys.platform.startswith("linux"):
         import ctypes
 
-        cpu = ctypes.CDLL(None).sched_getcpu()
-        if cpu >= 0 and cpu in os.sched_getaffinity(0):
-            os.sched_setaffinity(0, {cpu})
+        allowed = os.sched_getaffinity(0)
+        here = ctypes.CDLL(None).sched_getcpu()
+        os.sched_setaffinity(0, {idlest_core(allowed, pinned_processes(), here)})
+
+
+def idlest_core(allowed: set[int], pinned: dict[int, int], here: int) -> int:
+    """The allowed core with the fewest pinned processes; `here` wins a tie."""
+    return min(sorted(allowed), key=lambda cpu: (pinned.get(cpu, 0), cpu != here))
+
+
+def pinned_processes() -> dict[int, int]:
+    """{core: how many user processes (not this one, not kernel threads) may run on that core only}."""
+    counts: dict[int, int] = {}
+    for status in Path("/proc").glob("[0-9]*/status"):
+        if status.parent.name == str(os.getpid()):
+            continue
+        try:
+            fields = dict(line.split(":", 1) for line in status.read_text().splitlines() if ":" in line)
+        except OSError:  # the process ended while we looked
+            continue
+        cpus = fields.get("Cpus_allowed_list", "").strip()
+        if "VmSize" in fields and cpus.isdigit():  # kernel threads have no memory of their own
+            counts[int(cpus)] = counts.get(int(cpus), 0) + 1
+    return counts
 
 
 def _limit_memory(memory_mb: float | None) -> None:

@@ -1,6 +1,8 @@
 """Runner-owned evaluation, determinism, and failures that stay inside their own cell."""
 
 import os
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -120,3 +122,22 @@ def test_a_broken_hyperparameter_file_fails_the_plan_not_the_cells(tmp_path):
     add_algorithm("badhp", lambda ctx: ConstantPolicy(0.0), hyperparameters={"default": "not a mapping"})
     with pytest.raises(BenchsuiteError, match="must map task ids"):
         runner.plan(["badhp"], ["noisy-cartpole-v0"])
+
+
+def test_a_cell_goes_to_the_core_with_the_fewest_cells_kept_there():
+    assert runner.idlest_core({0, 1}, {0: 2}, here=0) == 1  # two sweeps side by side: the second takes core 1
+    assert runner.idlest_core({0, 1}, {0: 1, 1: 1}, here=1) == 1  # a tie: where the kernel put it
+    assert runner.idlest_core({2, 3}, {0: 5}, here=0) == 2  # only allowed cores
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_the_scan_counts_a_process_kept_on_one_core():
+    core = min(os.sched_getaffinity(0))
+    before = runner.pinned_processes().get(core, 0)
+    child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    try:
+        os.sched_setaffinity(child.pid, {core})
+        assert runner.pinned_processes().get(core, 0) == before + 1
+    finally:
+        child.kill()
+        child.wait()
