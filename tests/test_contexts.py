@@ -42,5 +42,5 @@ def test_hash_covers_contexts_and_options():
 
 def test_cartpole_protocol_hashes_differ_by_noise():
     task = plugins.get_task("noisy-cartpole-v0")
-    noiseless, noisy = (context_sets(task, p) for p in task.protocols)
+    noiseless, noisy = (context_sets(task, task.protocol(p)) for p in ("noiseless", "noisy"))
     assert noiseless.eval_hash != noisy.eval_hash

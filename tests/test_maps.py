@@ -52,3 +52,20 @@ def test_the_leaderboard_draws_a_map_per_row_from_rescored_records(tmp_path):
     assert path in files and "gravity sweep" in files[path] and "gravity x friction" in files[path]
     assert f"]({path})" in files["README.md"]  # shown with the task's plots
     assert len(leaderboard.build_rows([record, *rescored])) == len(leaderboard.build_rows([record]))
+
+
+def test_cartpoles_noise_sweep_sets_the_level_per_context_and_marks_where_the_policy_trained(tmp_path):
+    task = plugins.get_task("noisy-cartpole-v0")
+    contexts = context_sets(task, task.protocol("map-noise")).eval
+    assert [c["obs_noise_std"] for c in contexts] == [0, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2]
+    noisy = context_sets(task, task.protocol("noisy"))  # its level stays its env option: its contexts, and the
+    assert list(noisy.eval) == [{}] and noisy.eval_hash == "dc319e55e9aae2ea"  # recorded runs' hash, unchanged
+    env = task.make_env(contexts[-1], protocol=task.protocol("noisy"))
+    assert env.unwrapped.obs_noise_std == 0.2
+    env.unwrapped.set_context({})
+    assert env.unwrapped.obs_noise_std == 0.05
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0), policy_dir=tmp_path)
+    rescored = runner.run_cell(runner.rescore_source(record, "map-noise", tmp_path))
+    assert rescored["status"] == "ok" and len(rescored["episodes"]) == 9 * 2
+    svg = leaderboard.render([record, rescored])[map_path("noisy-cartpole-v0", "smoke", "lqr", "noisy")]
+    assert "obs_noise_std sweep" in svg and "trained at 0.05" in svg and "training range" not in svg

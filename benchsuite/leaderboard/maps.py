@@ -4,7 +4,8 @@ Made only of rescored records (`benchsuite rescore`): the stored policies of one
 regime, interface, the protocol they trained on, fingerprint), evaluated on the task's evaluation grids. A row
 gets one figure: a panel per 1-D grid (the seeds' mean score at each value, their range as a band) and a
 heatmap per 2-D grid (the seeds' mean at each point), the training range shaded blue and the testing range
-orange (outlined, on a heatmap). Its SVG is ``plots/<task>-<budget>-<algorithm>-from-<protocol>-map.svg``.
+orange (outlined, on a heatmap); where the policies trained at one value of a swept parameter (cart-pole's noise
+level), a line marks it instead. Its SVG is ``plots/<task>-<budget>-<algorithm>-from-<protocol>-map.svg``.
 """
 
 from __future__ import annotations
@@ -61,13 +62,16 @@ def render_maps(records: Sequence[dict]) -> dict[str, str]:
                  f"{len(seeds)} seed(s): mean" + (", range" if len(seeds) > 1 else ""))
         figure, axes = _figure(1, len(protocols), 4.2, 3.4, title)
         metric = task.primary_metric
+        trained_at = next((p.fixed for p in task.protocols if p.name == trained_on), {})
         for ax, protocol in zip(axes[0], protocols):
             n = 1
             for axis in protocol.grid:
                 n *= len(axis.values)
             per_seed = [_per_context(r, n) for r in grids[protocol.name]]
-            (_sweep if len(protocol.grid) == 1 else _heatmap)(ax, figure, protocol.grid, per_seed, metric,
-                                                               task.higher_is_better(metric))
+            if len(protocol.grid) == 1:
+                _sweep(ax, protocol.grid[0], per_seed, metric, task.higher_is_better(metric), trained_at)
+            else:
+                _heatmap(ax, figure, protocol.grid, per_seed, metric, task.higher_is_better(metric))
             if protocol.fixed:
                 ax.set_title(ax.get_title() + " · " + ", ".join(f"{k} {v:g}" for k, v in protocol.fixed.items()),
                              fontsize="small")
@@ -90,15 +94,18 @@ def _label(axis) -> str:
     return axis.parameter + (f" ({axis.unit})" if axis.unit else "")
 
 
-def _sweep(ax, figure, grid, per_seed: list[list[float]], metric: str, higher: bool) -> None:
-    (axis,) = grid
+def _sweep(ax, axis, per_seed: list[list[float]], metric: str, higher: bool, trained_at: dict) -> None:
     xs = list(axis.values)
     columns = list(zip(*per_seed))
     ax.plot(xs, [statistics.fmean(c) for c in columns], "o-", color="k", markersize=3)
     if len(per_seed) > 1:
         ax.fill_between(xs, [min(c) for c in columns], [max(c) for c in columns], color="k", alpha=0.15, lw=0)
-    for (colour, label), (lo, hi) in ((TRAIN, axis.train), (TEST, axis.test)):
-        ax.axvspan(lo, hi, color=colour, alpha=0.12, label=label)
+    if axis.parameter in trained_at:
+        value = trained_at[axis.parameter]
+        ax.axvline(value, color=TRAIN[0], lw=2, alpha=0.6, label=f"trained at {value:g}")
+    else:
+        for (colour, label), (lo, hi) in ((TRAIN, axis.train), (TEST, axis.test)):
+            ax.axvspan(lo, hi, color=colour, alpha=0.12, label=label)
     ax.set(xlabel=_label(axis), ylabel=f"{metric} {'↑' if higher else '↓'}", title=f"{axis.parameter} sweep")
     ax.legend(fontsize="x-small", loc="best")
 

@@ -54,7 +54,8 @@ class ProtocolInfo(_Data):
     train_hash: str
     eval_hash: str
     grid: tuple[GridAxis, ...] = ()  # an evaluation grid's axes, the first varying slowest (`contexts.grid`)
-    fixed: dict[Name, float] = {}  # the grid's other parameters, where not at their defaults
+    fixed: dict[Name, float] = {}  # parameters held at one value: a grid's others (where not at their defaults), or
+    # set by the protocol's env options (cart-pole's noise level)
 
 
 class MetricInfo(_Data):
@@ -248,7 +249,7 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         protocols.append(ProtocolInfo(name=p.name, summary=p.summary, train=p.train, eval=p.eval, n_train=p.n_train,
                                       context_seed=p.context_seed, nonstationary_period=p.nonstationary_period,
                                       train_hash=sets.train_hash, eval_hash=sets.eval_hash,
-                                      grid=_grid(task_spec, p), fixed=dict(p.fixed)))
+                                      grid=_grid(task_spec, p), fixed=_fixed(task_spec, p)))
     named = dict.fromkeys([*task_spec.metrics, *task_spec.shown, *(p.metric for p in task_spec.published)])
     return TaskSnapshot(
         id=task_spec.id, version=task_spec.version, summary=task_spec.summary, protocols=tuple(protocols),
@@ -264,6 +265,11 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         traces=tuple(task_spec.traces),
         default_interfaces=defaults, tables=_tables(records, algorithms),
         episode_scores=_episode_scores(task_spec, records))
+
+
+def _fixed(task_spec, protocol) -> dict[str, float]:
+    options = {k: float(v) for k, v in protocol.env_kwargs.items() if k in task_spec.context_space.names}
+    return {**options, **protocol.fixed}
 
 
 def _grid(task_spec, protocol) -> tuple[GridAxis, ...]:

@@ -6,11 +6,12 @@ gymnasium's failure termination, which 003's own numbers suggest (see the card).
 
 import dataclasses
 
-from benchsuite.specs import Budget, Claim, Protocol, Published, Reference, Side, TaskSpec
+from benchsuite.specs import Budget, Claim, ContextSpace, Parameter, Protocol, Published, Reference, Side, TaskSpec
 
 SOURCE = "003 (Weng), Table II"
 NOISY_WHY = "Why the noisy rows do not reproduce 003"  # a heading of v1's card, for its noisy learners' lines
 LEARNERS_NOISY = {("noisy", "sac"), ("noisy", "pd-sac")}
+NOISE_LEVELS = (0.0, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2)  # the map's sweep: 003's two levels and beyond
 CARD = """\
 Source: `shared/seeds/003_3c35c13747ffbf41.txt` (Weng, *Efficient learning in noisy environment
 using policy modulated PD controller*).
@@ -25,13 +26,16 @@ using policy modulated PD controller*).
 | initial state | all four states uniform in [-0.1, 0.1] | 003 III-B |
 | observation | [x, x_dot, theta, theta_dot], theta wrapped to [-pi, pi) | wrapping is our choice |
 | noise (`noisy`) | N(0, 0.05^2) added to all four observed states, every step; reward uses the true state | 003 III-B |
+| evaluation grid | `map-noise`: the noise std at 0, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15 and 0.2, the only context parameter (`obs_noise_std`) | issue 22 (003 evaluates each policy at its training level only); the values are ours: 003's 0 and 0.05, between them, and up to 4x beyond. Its policies come from `noiseless` and `noisy` by `benchsuite rescore` |
 | `paper` budget | 100k steps noiseless, 200k noisy, 3 seeds, 10 evaluation episodes | 003 III-B |
 | SAC | stable-baselines3's SAC (two Q networks with Polyak-averaged targets, no V network, alpha tuned to a target entropy), two 64-unit hidden layers for the Qs and pi, otherwise SB3's defaults | 003 III-A: "four neural networks to approximate V, Q [two] and pi", "two 64-neuron fully connected hidden layers", alpha "some scaling constant"; it cites [6], whose SAC is SB3's (no V, tuned alpha); we run that |
 
 Evaluation: each run's policy is scored by the suite on 10 episodes (initial states and noise
 seeded from the protocol seed, run seed and episode index, so every algorithm with the same seed
-meets the same episodes), deterministic actions. There are no context parameters: the only
-context is the nominal one, so training and evaluation share it and differ in initial states.
+meets the same episodes), deterministic actions. The dynamics have no context parameters. The
+noise level is one, but only the `map-noise` grid sets it as a context: `noiseless` and `noisy`
+set it through their env option (0 and 0.05), so their only context is the nominal (empty) one,
+shared by training and evaluation, which differ in initial states.
 
 On termination: 003 does not say what ends an episode. We read its "maximum available reward of
 200" as no early end, which makes a failing policy score far below 0 (the pole swings, the cart
@@ -58,10 +62,17 @@ SPEC = TaskSpec(
     id="noisy-cartpole-v0",
     entry_point="benchsuite_tasks.cartpole.env:make",
     summary="Continuous cart-pole with optional Gaussian observation noise; direct force or PD-gain actions (003)",
+    context_space=ContextSpace((
+        Parameter("obs_noise_std", None, train=(0.0, 0.05), test=(0.0, 0.05),
+                  doc="std of the Gaussian noise on each observed state; the protocols' env option, a context on "
+                      "the map-noise grid only"),
+    )),
     protocols=(
         Protocol("noiseless", "no observation noise", context_seed=3000, env_kwargs={"obs_noise_std": 0.0}),
         Protocol("noisy", "N(0, 0.05^2) noise on all four observed states", context_seed=3001,
                  env_kwargs={"obs_noise_std": 0.05}),
+        Protocol("map-noise", "evaluation grid: the noise std from 0 to 0.2 (9 levels)", context_seed=3002,
+                 grid={"obs_noise_std": NOISE_LEVELS}),
     ),
     budgets=(
         Budget("smoke", steps=300, seeds=1, eval_episodes=2, checkpoints=2, curve_episodes=1, timeout=300,

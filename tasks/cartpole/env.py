@@ -94,8 +94,9 @@ class NoisyCartPoleEnv(gym.Env):
                  max_steps: int = EPISODE_STEPS, terminate_on_failure: bool = False):
         if interface not in ("direct", "pd"):
             raise ValueError(f"interface must be 'direct' or 'pd', not {interface!r}")
+        self.interface, self.max_steps = interface, max_steps
+        self._option_noise_std = float(obs_noise_std)  # the protocol's level; a context may override it
         self.set_context(context or {})
-        self.interface, self.obs_noise_std, self.max_steps = interface, float(obs_noise_std), max_steps
         self.terminate_on_failure = terminate_on_failure
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (4,), np.float32)
         bound, dim = (FORCE_MAX, 1) if interface == "direct" else (GAIN_MAX, 4)
@@ -104,11 +105,17 @@ class NoisyCartPoleEnv(gym.Env):
         self._obs = np.zeros(4, np.float32)
         self._t = 0
 
-    context: dict = {}  # this task randomizes nothing: the only context is the nominal (empty) one
+    @property
+    def context(self) -> dict:
+        return {"obs_noise_std": self.obs_noise_std}
 
     def set_context(self, context: dict) -> None:
-        if context:
-            raise ValueError(f"noisy-cartpole has no context parameters; got {sorted(context)}")
+        """The only context parameter, the noise level, is set by the `map-noise` grid; the other protocols'
+        contexts are empty and keep the level of their env option."""
+        unknown = set(context) - {"obs_noise_std"}
+        if unknown:
+            raise ValueError(f"noisy-cartpole's only context parameter is obs_noise_std; got {sorted(unknown)}")
+        self.obs_noise_std = float(context.get("obs_noise_std", self._option_noise_std))
 
     def _observe(self) -> np.ndarray:
         noise = self.np_random.normal(0.0, self.obs_noise_std, 4) if self.obs_noise_std else 0.0
