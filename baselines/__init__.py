@@ -20,7 +20,7 @@ def benchsuite_register_algorithms(register):
         summary="infinite-horizon discrete LQR on the task's true linear model, fed the observation"))
     register(AlgorithmSpec(
         id="lqg", train="benchsuite_baselines.controllers:lqg", trains=False, requires={"linear_model"},
-        hyperparameters=HYPERPARAMS.format("lqg"),
+        hyperparameters=HYPERPARAMS.format("lqg"), load_policy="benchsuite_baselines.controllers:load_kalman_lqr",
         summary="the LQR gain behind a steady-state Kalman filter of the observation"))
     register(AlgorithmSpec(
         id="expert", train="benchsuite_baselines.controllers:expert", trains=False, requires={"expert"},

@@ -6,6 +6,7 @@ import numpy as np
 from scipy.linalg import solve_discrete_are
 
 from benchsuite import LinearPolicy, Policy, RandomPolicy
+from benchsuite.artifacts import Artifact
 
 
 def random_policy(ctx) -> Policy:
@@ -45,6 +46,18 @@ class KalmanLQR(Policy):
             self.estimate = predicted + (obs - predicted) @ self.kalman.T
         self.u = np.clip(-self.estimate @ self.gain.T, self.low, self.high)
         return self.u
+
+    ARRAYS = ("A", "B", "gain", "kalman", "u_low", "u_high")
+
+    def artifact(self) -> Artifact:
+        values = (self.a, self.b, self.gain, self.kalman, self.low, self.high)
+        return Artifact({k: np.asarray(v, float) for k, v in zip(self.ARRAYS, values)}, {"kind": "plugin"})
+
+
+def load_kalman_lqr(stored: Artifact) -> KalmanLQR:
+    """A stored `KalmanLQR`, rebuilt (`benchsuite rescore`)."""
+    a = stored.arrays
+    return KalmanLQR({k: a[k] for k in ("A", "B", "u_low", "u_high")}, a["gain"], a["kalman"])
 
 
 def lqg(ctx) -> Policy:

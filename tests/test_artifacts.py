@@ -134,3 +134,10 @@ def test_cli_rescore_names_an_unknown_protocol_with_the_fix(tmp_path):
                    "--seeds", "1", "--store", str(store)).returncode == 0
     bad = run_cli("rescore", "--protocol", "noisless", "--store", str(store))
     assert bad.returncode == 2 and "did you mean 'noiseless'" in bad.stderr
+
+
+def test_lqg_stores_its_filter_and_replays_its_noisy_episodes(tmp_path):
+    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqg", "smoke", 0), policy_dir=tmp_path)
+    assert json.loads((tmp_path / f"{record['policy']['name']}.json").read_text())["kind"] == "plugin"
+    again = runner.run_cell(runner.rescore_source(record, "noisy", tmp_path))
+    assert again["status"] == "ok" and again["episodes"] == record["episodes"]
