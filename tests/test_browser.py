@@ -23,8 +23,9 @@ pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="needs Chromium: sudo b
 def page(tmp_path_factory):
     from playwright.sync_api import sync_playwright
 
-    base = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
-    records = []
+    policies = tmp_path_factory.mktemp("policies")
+    base = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0), policy_dir=policies)
+    records = [runner.run_cell(runner.rescore_source(base, "map-noise", policies))]  # lqr's row gets a map
     for algorithm, scores in (("lqr", [190.0, 196.0, 199.0]), (HOSTILE, [10.0, 20.0]), ("slow", [50.0, 60.0])):
         for seed, score in enumerate(scores):
             r = copy.deepcopy(base)
@@ -91,6 +92,19 @@ def test_plots_load(page):
     tab, _, _ = page
     sizes = tab.eval_on_selector_all(".plots img", "imgs => imgs.map(i => [i.complete, i.naturalWidth])")
     assert sizes and all(done and width > 0 for done, width in sizes)
+
+
+def test_a_rows_map_is_a_thumbnail_in_its_row_linking_to_the_figure(page):
+    tab, _, _ = page
+    maps = tab.eval_on_selector_all("table[data-protocol=noisy] tbody tr", """rows => rows.map(r => {
+        const a = r.querySelector("a img") && r.querySelector("a");
+        return [r.cells[0].textContent + " " + r.cells[1].textContent,
+                a ? [a.getAttribute("href"), a.firstChild.complete, a.firstChild.naturalWidth] : null];
+    })""")
+    href, loaded, width = dict(maps)["lqr smoke"]
+    assert href == "plots/noisy-cartpole-v0-smoke-lqr-from-noisy-map.svg" and loaded and width > 0
+    assert dict(maps)["slow smoke"] is None and dict(maps)["lqr published"] is None
+    assert not tab.eval_on_selector_all(".plots img", "imgs => imgs.filter(i => i.src.endsWith('-map.svg')).length")
 
 
 def test_a_hostile_plugin_name_is_text_and_never_runs(page):

@@ -50,7 +50,8 @@ def test_the_leaderboard_draws_a_map_per_row_from_rescored_records(tmp_path):
     files = leaderboard.render([record, *rescored])
     path = map_path("cheetah-v0", "smoke", "ppo", "train-to-test")
     assert path in files and "gravity sweep" in files[path] and "gravity x friction" in files[path]
-    assert f"]({path})" in files["README.md"]  # shown with the task's plots
+    assert f"![generalization map: the score across the evaluation grids]({path})" in files["README.md"]  # with the
+    assert f"| [map]({path}) |" in files["README.md"]  # task's plots, and linked from its row
     assert len(leaderboard.build_rows([record, *rescored])) == len(leaderboard.build_rows([record]))
 
 

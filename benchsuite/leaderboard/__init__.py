@@ -17,6 +17,7 @@ plugin need be installed), never a task by name. Same records and snapshots in, 
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import shutil
@@ -29,7 +30,7 @@ from .markdown import render_markdown
 from .plots import (PLOTS, _by_task_budget, curve_path, distributions, improvement_plots, interval_plots, plot_path,
                     profile_plot, step_means)
 from . import reproduction, snapshot
-from .maps import render_maps
+from .maps import render_maps, source_of
 from .rows import Aggregate, Row, aggregate, build_rows, generalization_pairs, load_records, pairs, trained
 from .snapshot import TaskSnapshot
 from .tables import json_schema, render_csv, render_json
@@ -43,9 +44,9 @@ def render(records: Sequence[dict], sources: str = "`leaderboard/results`",
     """Every file of the leaderboard of ``records``, their tasks described by ``snapshots`` (default: made
     from the installed tasks, `snapshot.for_records`)."""
     with snapshot.using(snapshot.for_records(records, None) if snapshots is None else snapshots):
-        maps = render_maps(records)
+        maps, map_paths = render_maps(records)
         records = trained(records)  # rescored records (`benchsuite rescore`) are no rows: maps are made of them
-        rows = build_rows(records)
+        rows = [dataclasses.replace(r, map=map_paths.get(source_of(r), "")) for r in build_rows(records)]
         plots = {plot_path(task_id, budget, kind): draw(task_id, budget, runs)
                  for (task_id, budget), runs in _by_task_budget(records).items()
                  for kind, (wanted, draw) in PLOTS.items() if wanted(task_id, runs)}

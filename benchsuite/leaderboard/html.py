@@ -42,7 +42,8 @@ def render_html(rows: Sequence[Row], plots: Sequence[str], n_records: int, sourc
     for task_id in dict.fromkeys(r.task for r in rows):
         task = registered_task(task_id)
         tasks[task_id] = {"summary": task.summary if task else "", "shown": list(task.shown) if task else [],
-                          "plots": [p.removeprefix("plots/") for p in plots if p.startswith(f"plots/{task_id}-")],
+                          "plots": [p.removeprefix("plots/") for p in plots  # maps: in their rows' tables
+                                    if p.startswith(f"plots/{task_id}-") and not p.endswith("-map.svg")],
                           "pairs": [_pair(p) for p in compared.get(task_id, ())]}
     data = {"summary": SUMMARY.format(n=n_records, sources=sources.replace("`", "")), "rows": row_dicts(rows),
             "tasks": tasks, "aggregate": [dataclasses.asdict(a) for a in aggregate(rows)],

@@ -23,8 +23,13 @@ def map_path(task_id: str, budget: str, name: str, trained_on: str) -> str:
     return f"plots/{task_id}-{budget}-{name}-from-{trained_on}-map.svg"
 
 
+def source_of(row) -> tuple:
+    """What identifies a leaderboard row's runs as the source of rescored records (`_rows`)."""
+    return (row.task, row.budget, row.algorithm, row.regime, row.interface, row.protocol, row.fingerprint)
+
+
 def _rows(records: Sequence[dict]) -> dict[tuple, dict[str, list[dict]]]:
-    """Source row -> grid protocol -> its rescored records (sorted by seed)."""
+    """Source row (`source_of`) -> grid protocol -> its rescored records (sorted by seed)."""
     rows: dict[tuple, dict[str, list[dict]]] = defaultdict(lambda: defaultdict(list))
     for r in sorted(records, key=lambda r: (r["key"], r["seed"])):
         task = snapshot.task(r["task"])
@@ -45,11 +50,11 @@ def _per_context(record: dict, n: int) -> list[float]:
     return [statistics.fmean(s) if s else float("nan") for s in by_context]
 
 
-def render_maps(records: Sequence[dict]) -> dict[str, str]:
-    """Every source row's map figure, by path."""
+def render_maps(records: Sequence[dict]) -> tuple[dict[str, str], dict[tuple, str]]:
+    """Every source row's map figure, by path; and each source row's path."""
     from .plots import _figure, _svg
 
-    out = {}
+    out, paths = {}, {}
     rows = _rows(records)
     names = _names(rows)
     for source, grids in sorted(rows.items()):
@@ -75,8 +80,9 @@ def render_maps(records: Sequence[dict]) -> dict[str, str]:
             if protocol.fixed:
                 ax.set_title(ax.get_title() + " · " + ", ".join(f"{k} {v:g}" for k, v in protocol.fixed.items()),
                              fontsize="small")
-        out[map_path(task_id, budget, names[source], trained_on)] = _svg(figure)
-    return out
+        paths[source] = map_path(task_id, budget, names[source], trained_on)
+        out[paths[source]] = _svg(figure)
+    return out, paths
 
 
 def _names(rows) -> dict[tuple, str]:

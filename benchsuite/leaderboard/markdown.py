@@ -54,15 +54,15 @@ def render_markdown(rows: Sequence[Row], n_records: int, plots: Sequence[str] = 
                          + (f", private evaluation split `{cell(split)}`" if split else ""))
                 shown = "".join(f" {cell(m)} {arrow(higher_is_better(task, m))} |" for m in task.shown) if task else ""
                 threshold = f" steps to {task.threshold:g} |" if task and task.threshold is not None else ""
-                rollouts = any(r.rollout for r in group)
+                extras = [name for name in ("rollout", "map") if any(getattr(r, name) for r in group)]
                 out += [title, "",
                         f"| algorithm | budget | regime | {cell(metric)} {direction} IQM [95% CI] | mean [95% CI] | median | "
                         f"mean ± SD | normalized IQM [95% CI] | curve AUC |{threshold}{shown} seeds | contexts | "
-                        "episodes/seed | train steps | source |" + (" rollout |" if rollouts else ""),
+                        "episodes/seed | train steps | source |" + "".join(f" {name} |" for name in extras),
                         "|---|---|---|---:|---:|---:|---:|---:|---:|" + "---:|" * (len(task.shown if task else ())
                                                                              + bool(threshold))
-                        + "---:|---:|---:|---:|---|" + ("---|" if rollouts else "")]
-                out += [_markdown_row(r, rollouts) for r in group if interface_of(r, interface) and r.split == split] + [""]
+                        + "---:|---:|---:|---:|---|" + "---|" * len(extras)]
+                out += [_markdown_row(r, extras) for r in group if interface_of(r, interface) and r.split == split] + [""]
                 out += _references_line(task, protocol, interface or group[0].interface)
         out += _gap_table(task, [r for r in rows if r.task == task_id])
         out += _pairs_table(compared.get(task_id, ()))
@@ -147,13 +147,15 @@ def cell(text) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace("|", "\\|")
 
 
-def _markdown_row(r: Row, rollouts: bool = False) -> str:
+def _markdown_row(r: Row, extras: Sequence[str] = ()) -> str:
+    """The row's line; ``extras``: the optional columns its table has ("rollout", "map")."""
     regime = "privileged (oracle)" if r.regime == "privileged" else r.regime
     task = registered_task(r.task)
     values = dict((m, (mean, sd)) for m, mean, sd in r.shown)
     shown = "".join(f" {_mean_pm_sd(*values[m]) if m in values else ''} |" for m in (task.shown if task else ()))
     budget = "**published**" if r.published else cell(r.budget)
-    rollout = f"![{cell(r.name)} rollout](media/{r.rollout})" if r.rollout else ""
+    linked = {"rollout": f"![{cell(r.name)} rollout](media/{r.rollout})" if r.rollout else "",
+              "map": f"[map]({r.map})" if r.map else ""}
     threshold = ""
     if task and task.threshold is not None:
         reached = r.steps_to_threshold if r.steps_to_threshold is not None else ("not reached" if r.curve else "")
@@ -163,7 +165,7 @@ def _markdown_row(r: Row, rollouts: bool = False) -> str:
             f"{_interval(r.mean_ci, r.mean, r.interval)} | {number(r.median)} | {_mean_pm_sd(r.mean, r.sd)} | "
             f"{_interval(r.normalized, None, r.interval)} | {number(r.auc)} |{threshold}{shown} {seeds} | "
             f"{r.contexts or ''} | {r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | "
-            f"{cell(r.source)} |" + (f" {rollout} |" if rollouts else ""))
+            f"{cell(r.source)} |" + "".join(f" {linked[name]} |" for name in extras))
 
 
 def _plot_alt(path: str) -> str:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import statistics
+import textwrap
 from collections import defaultdict
 from collections.abc import Sequence
 
@@ -37,8 +38,8 @@ def _figure(rows: int, cols: int, width: float, height: float, title: str | None
     matplotlib.rcParams.update({"svg.hashsalt": "benchsuite", "svg.fonttype": "none",
                                 "text.parse_math": False})  # names from records are text, never mathtext
     figure = Figure(figsize=(width * cols, height * rows), layout="constrained")
-    if title:
-        figure.suptitle(title)
+    if title:  # wrapped to the figure's width (about 11 characters an inch at the default size)
+        figure.suptitle("\n".join(textwrap.fill(line, max(40, int(11 * width * cols))) for line in title.splitlines()))
     return figure, figure.subplots(rows, cols, squeeze=False)
 
 

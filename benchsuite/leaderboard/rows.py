@@ -43,6 +43,7 @@ class Row:
     source: str = ""  # of a published row: the document and its note
     shown: tuple[tuple[str, float, float | None], ...] = ()  # (metric, mean, sd) of the task's shown metrics
     rollout: str = ""  # the GIF of the lowest seed that has one, in the media folder beside the results
+    map: str = ""  # its stored policies' generalization map (`maps`), in the plots folder; "": none rescored
     iqm: stats.Interval | None = None  # across seeds, with its stratified-bootstrap 95% interval (CI_SEEDS+
     # seeds; from 2 seeds on, the seeds' range: `spread`, `interval`)
     mean_ci: stats.Interval | None = None
