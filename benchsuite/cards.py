@@ -22,10 +22,12 @@ def task_card(task: TaskSpec) -> str:
         steps = b.steps if isinstance(b.steps, int) else ", ".join(f"{k}: {v}" for k, v in b.steps.items())
         lines.append(f"| `{b.name}` | {steps} | {b.seeds} | {b.eval_episodes} | {b.checkpoints} | {b.timeout:g} | {b.summary} |")
     if task.context_space.parameters:
-        lines += ["", "## Context parameters", "", "| parameter | default | train | test | unit |", "|---|---:|---|---|---|"]
+        lines += ["", "## Context parameters", "", "| parameter | default | train | test | unit | drawn |",
+                  "|---|---:|---|---|---|---|"]
         for q in task.context_space.parameters:
             default = "nominal" if q.default is None else f"{q.default:g}"
-            lines.append(f"| {q.name} | {default} | [{q.train[0]:g}, {q.train[1]:g}] | [{q.test[0]:g}, {q.test[1]:g}] | {q.unit} |")
+            lines.append(f"| {q.name} | {default} | [{q.train[0]:g}, {q.train[1]:g}] | [{q.test[0]:g}, {q.test[1]:g}] | "
+                         f"{q.unit} | {'yes' if q.randomized else 'no: evaluation grids only'} |")
     lines += ["", "## Interfaces, regimes, capabilities", "",
               f"- action interfaces: {', '.join(task.interfaces)}; actions: {task.actions}",
               f"- observation regimes: {', '.join(task.regimes)}",

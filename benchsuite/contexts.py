@@ -30,9 +30,9 @@ class ContextSets:
 
 def draw(space: ContextSpace, distribution: str, n: int, rng: np.random.Generator) -> list[Context]:
     """``n`` contexts uniform in the ``train`` or ``test`` ranges, or ``n`` copies of the default."""
-    if distribution == "default" or not space.parameters:
+    if distribution == "default" or not space.randomized:
         return [space.default() for _ in range(n)]
-    return [{p.name: float(rng.uniform(*getattr(p, distribution))) for p in space.parameters} for _ in range(n)]
+    return [{p.name: float(rng.uniform(*getattr(p, distribution))) for p in space.randomized} for _ in range(n)]
 
 
 def grid(space: ContextSpace, values: Mapping[str, Sequence[float]], fixed: Mapping[str, float] = {}) -> list[Context]:
@@ -85,7 +85,7 @@ def _draw_sets(task: TaskSpec, protocol: Protocol, secret: tuple[int, ...]) -> C
 def normalize(space: ContextSpace, context: Context) -> np.ndarray:
     """Each parameter mapped to [0, 1] over the union of its training and testing ranges."""
     values = []
-    for p in space.parameters:
+    for p in space.randomized:
         lo, hi = min(p.train[0], p.test[0]), max(p.train[1], p.test[1])
         values.append((context[p.name] - lo) / (hi - lo) if hi > lo else 0.0)
     return np.asarray(values, dtype=np.float32)

@@ -40,7 +40,7 @@ class PrivilegedObservation(gym.ObservationWrapper):
         super().__init__(env)
         self.space = space
         base = env.observation_space
-        n = len(space.parameters)
+        n = len(space.randomized)
         self.observation_space = gym.spaces.Box(np.concatenate([base.low, np.full(n, -np.inf)]),
                                                 np.concatenate([base.high, np.full(n, np.inf)]), dtype=base.dtype)
 

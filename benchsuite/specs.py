@@ -41,8 +41,12 @@ class Parameter:
     test: tuple[float, float]
     unit: str = ""
     doc: str = ""
+    randomized: bool = True  # False: never drawn, nor shown to oracles; only an evaluation grid sets it (its
+    # default must then be None: the other protocols' contexts leave it to the env)
 
     def __post_init__(self):
+        if not self.randomized and self.default is not None:
+            raise BenchsuiteError(f"parameter {self.name!r}: a parameter only grids set has no default (None)")
         for label, (lo, hi) in (("train", self.train), ("test", self.test)):
             if lo > hi:
                 raise BenchsuiteError(f"parameter {self.name!r}: {label} range [{lo}, {hi}] is empty")
@@ -58,6 +62,11 @@ class ContextSpace:
     def names(self) -> tuple[str, ...]:
         return tuple(p.name for p in self.parameters)
 
+    @property
+    def randomized(self) -> tuple[Parameter, ...]:
+        """The parameters protocols draw (and oracles see); the others only evaluation grids set."""
+        return tuple(p for p in self.parameters if p.randomized)
+
     def default(self) -> dict[str, float]:
         return {p.name: float(p.default) for p in self.parameters if p.default is not None}
 
@@ -65,7 +74,7 @@ class ContextSpace:
         """Whether a context can lie in both the training and the testing ranges: every parameter's two ranges
         share more than an end point (with no parameters, both hold only the nominal context)."""
         return all(max(p.train[0], p.test[0]) < min(p.train[1], p.test[1]) or p.train == p.test
-                   for p in self.parameters)
+                   for p in self.randomized)
 
 
 @dataclass(frozen=True)

@@ -1,11 +1,15 @@
 import dataclasses
+from pathlib import Path
 
 import pytest
 
 from benchsuite import ContextSpace, Parameter, Protocol, plugins
 from benchsuite.contexts import context_hash, context_sets
 from benchsuite.errors import ProtocolError
+from benchsuite.results import load_records
 from helpers import make_task
+
+RESULTS = Path(__file__).parents[1] / "leaderboard" / "results"
 
 SPACE = ContextSpace((Parameter("g", -9.8, train=(-30, -7), test=(-7, -1)),
                       Parameter("mu", 0.4, train=(0.3, 0.9), test=(0.1, 0.3))))
@@ -44,3 +48,13 @@ def test_cartpole_protocol_hashes_differ_by_noise():
     task = plugins.get_task("noisy-cartpole-v0")
     noiseless, noisy = (context_sets(task, task.protocol(p)) for p in ("noiseless", "noisy"))
     assert noiseless.eval_hash != noisy.eval_hash
+
+
+def test_every_committed_runs_contexts_are_its_protocols_today():
+    """A task's new parameters or grids must leave its protocols' contexts, so its recorded runs' hashes, as they were."""
+    seen = {(r["task"], r["protocol"], r["train_contexts_hash"], r["eval_contexts_hash"])
+            for r in load_records(RESULTS) if not r.get("rescored_from") and not r.get("eval_split")}
+    for task_id, protocol, train_hash, eval_hash in sorted(seen):
+        task = plugins.get_task(task_id)
+        sets = context_sets(task, task.protocol(protocol))
+        assert (sets.train_hash, sets.eval_hash) == (train_hash, eval_hash), (task_id, protocol)

@@ -160,6 +160,21 @@ def test_set_context_moves_geoms_without_recompiling():
         env.set_context({"gravity": 1.0})
 
 
+def test_the_heights_grid_sets_every_low_top_and_bar_clearance_but_the_final_bar():
+    task = plugins.get_task("obstacle-course-walker-v0")
+    contexts = context_sets(task, task.protocol("map-heights")).eval
+    assert len(contexts) == 16 and contexts[-1] == {"course": STATIC, "low_height": 0.3, "bar_clearance": 1.4}
+    env = task.make_env(contexts[1])
+    course, static = env.unwrapped.course, generate(env.unwrapped.layout, STATIC)
+    np.testing.assert_array_equal(course.x, static.x)
+    assert set(course.height[:-1][course.kind[:-1] == LOW]) == {0.05}
+    assert set(course.height[:-1][course.kind[:-1] == HIGH]) == {1.2} and course.height[-1] == static.height[-1]
+    env.unwrapped.set_context({"course": STATIC})  # the other protocols' contexts: the course's own heights
+    np.testing.assert_array_equal(env.unwrapped.course.height, static.height)
+    with pytest.raises(ValueError, match="outside this body's range"):
+        env.unwrapped.set_context({"course": STATIC, "low_height": 0.6})
+
+
 @pytest.mark.parametrize("task", TASKS)
 def test_each_variant_passes_gymnasiums_checker_and_is_a_gymnasium_id(task):
     import gymnasium

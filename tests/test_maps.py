@@ -41,6 +41,13 @@ def test_a_grid_must_name_the_tasks_parameters_and_hold_values():
         Protocol("m", "m", grid={"g": ()})
     with pytest.raises(BenchsuiteError, match="give a grid"):
         Protocol("m", "m", fixed={"g": 1.0})
+    with pytest.raises(BenchsuiteError, match="only grids set has no default"):
+        Parameter("h", 1.0, train=(0, 1), test=(0, 1), randomized=False)
+    grid_only = ContextSpace((*space.parameters, Parameter("h", None, train=(0, 1), test=(0, 1), randomized=False)))
+    task = make_task(context_space=grid_only, protocols=(Protocol("r", "r", train="train", eval="test", n_train=3),
+                                                         Protocol("m", "m", grid={"h": (0.5,)})))
+    assert all(set(c) == {"g"} for c in context_sets(task, task.protocol("r")).train)  # never drawn
+    assert list(context_sets(task, task.protocol("m")).eval) == [{"g": 1.0, "h": 0.5}]
 
 
 def test_the_leaderboard_draws_a_map_per_row_from_rescored_records(tmp_path):

@@ -63,7 +63,7 @@ SPEC = TaskSpec(
     entry_point="benchsuite_tasks.cartpole.env:make",
     summary="Continuous cart-pole with optional Gaussian observation noise; direct force or PD-gain actions (003)",
     context_space=ContextSpace((
-        Parameter("obs_noise_std", None, train=(0.0, 0.05), test=(0.0, 0.05),
+        Parameter("obs_noise_std", None, train=(0.0, 0.05), test=(0.0, 0.05), randomized=False,
                   doc="std of the Gaussian noise on each observed state; the protocols' env option, a context on "
                       "the map-noise grid only"),
     )),

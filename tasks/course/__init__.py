@@ -32,6 +32,7 @@ obstacle course with PPO). We rebuild its course in MuJoCo around a gymnasium bo
 | target speed | {target_speed} m/s (env option `target_speed`) | {speed_source} |
 | observation | the body env's observation, distance to the goal (1), {obstacle_line} | {obstacle_source} |
 | regime `no-obstacle-obs` | drops the 3 obstacle values (env option `obstacle_obs=False`) | 001 Sec. 4.4.2's ablation |
+| evaluation grid | `map-heights`: the static course's 11 slots, every low box's top at 4 values across {low[0]}-{low[1]} m and every bar's clearance at 4 across {high[0]}-{high[1]} m (16 courses, the final bar unchanged) | issue 22 (001 evaluates one course at a time); the values are ours, within the ranges the boxes are compiled for. Its policies come from `static` or `randomized` by `benchsuite rescore` |
 | termination | fall: {fall}; goal reached (torso x >= goal); {episode_steps} steps | ours, chosen with the bar heights |
 | metrics | return (primary), success_rate (goal reached), obstacles_cleared (count of 11), cleared_fraction, distance (torso x at the end) | the issue |
 | protocols | `static`: one fixed course; `randomized`: each training episode draws one of 20 000 courses (nearly every episode new at our budgets), evaluation on 20 held-out courses from disjoint seeds | 001 Sec. 4.4, 4.5 |
@@ -81,19 +82,33 @@ OBSTACLE_OBS = {  # per task version: the obstacle observation (env option obsta
 }
 
 
+def _heights_grid(layout) -> Protocol:
+    """The obstacle-heights map: the static course's slots, every low box's top and every bar's clearance
+    at 4 values across their ranges (16 courses; the final bar unchanged)."""
+    values = {name: tuple(round(lo + i * (hi - lo) / 3, 3) for i in range(4))
+              for name, (lo, hi) in (("low_height", layout.low), ("bar_clearance", layout.high))}
+    return Protocol("map-heights", "evaluation grid: the static course with every low box's top and every bar's "
+                    "clearance at 4 values each (16 courses)", context_seed=4002, grid=values)
+
+
 def _spec(body: str, random: dict[str, float], version: int = 0, **card) -> TaskSpec:
     profile = BODIES[body]
     layout = profile.layout
     frame, obstacle_line, obstacle_source = OBSTACLE_OBS[version]
     protocols = tuple(dataclasses.replace(p, env_kwargs={**p.env_kwargs, "obstacle_frame": frame}) if version else p
-                      for p in PROTOCOLS)
+                      for p in (*PROTOCOLS, _heights_grid(layout)))
     return TaskSpec(
         id=f"obstacle-course-{body}-v{version}",
         entry_point=f"benchsuite_tasks.course.env:make_{body}",
         summary=card.pop("summary"),
-        context_space=ContextSpace((Parameter("course", -1, train=(0.0, COURSES_PER_SPLIT - 1),
-                                              test=(COURSES_PER_SPLIT, 2 * COURSES_PER_SPLIT - 1),
-                                              doc="the course's seed; -1 is the thesis's static course"),)),
+        context_space=ContextSpace((
+            Parameter("course", -1, train=(0.0, COURSES_PER_SPLIT - 1), test=(COURSES_PER_SPLIT, 2 * COURSES_PER_SPLIT - 1),
+                      doc="the course's seed; -1 is the thesis's static course"),
+            Parameter("low_height", None, train=layout.low, test=layout.low, unit="m", randomized=False,
+                      doc="every low box's top (the course's own heights when unset)"),
+            Parameter("bar_clearance", None, train=layout.high, test=layout.high, unit="m", randomized=False,
+                      doc="every bar's clearance but the final one's (the course's own when unset)"),
+        )),
         protocols=protocols,
         budgets=_budgets(eval_episodes=5),
         default_budget="cpu",

@@ -111,11 +111,12 @@ BODIES = {
 }
 
 
-def generate(layout: Layout, seed: int) -> Course:
+def generate(layout: Layout, seed: int, low_height: float | None = None, bar_clearance: float | None = None) -> Course:
     """The course of ``seed``: per slot a kind (even odds), a height uniform in its kind's range and
     a centre uniform in the slot less ``margin`` at both ends. ``STATIC`` gives the thesis's
     static course instead: low and high alternating at the slot centres, the low ones rising and
-    the high ones dropping from easiest to hardest."""
+    the high ones dropping from easiest to hardest. ``low_height`` and ``bar_clearance`` (evaluation
+    grids) set every low box's top and every bar's clearance but the final obstacle's."""
     n = layout.n_random
     starts = layout.first_slot + layout.slot_length * np.arange(n)
     if seed == STATIC:
@@ -133,5 +134,16 @@ def generate(layout: Layout, seed: int) -> Course:
                           layout.high[0] + fraction * (layout.high[1] - layout.high[0]))
         x = starts + layout.margin + rng.random(n) * (layout.slot_length - 2 * layout.margin)
     final_kind, final_height = layout.final
+    if low_height is not None:
+        height = np.where(kind == LOW, _within(low_height, layout.low, "low_height"), height)
+    if bar_clearance is not None:
+        height = np.where(kind == HIGH, _within(bar_clearance, layout.high, "bar_clearance"), height)
     return Course(np.append(kind, final_kind).astype(np.int64), np.append(x, layout.final_x),
                   np.append(height, final_height), layout)
+
+
+def _within(value: float, bounds: tuple[float, float], name: str) -> float:
+    """``value`` if inside its kind's range (the boxes' compiled envelopes hold no more)."""
+    if not bounds[0] <= value <= bounds[1]:
+        raise ValueError(f"{name} {value:g} m lies outside this body's range [{bounds[0]:g}, {bounds[1]:g}] m")
+    return float(value)

@@ -44,6 +44,8 @@ from benchsuite.specs import load_object
 
 from .course import BODIES, STATIC, Body, Course, generate
 
+HEIGHTS = ("low_height", "bar_clearance")  # context parameters only evaluation grids set
+
 N_OBSTACLES = 11
 # The picture's camera: from the side, 6 m away, 1.5 m ahead and 10 degrees down, the obstacles ahead in
 # view. In the world body with mode "trackcom" it keeps that offset from the centre of mass of all that
@@ -128,10 +130,12 @@ class ObstacleCourseEnv(gym.Env):
 
     # -- the course as a context ----------------------------------------------------------------
     def set_context(self, context: dict) -> None:
-        if set(context) != {"course"}:
-            raise ValueError(f"an obstacle-course context is {{'course': seed}}; got {sorted(context)}")
-        self.context = {"course": float(context["course"])}
-        self.course: Course = generate(self.layout, int(np.floor(context["course"])))
+        if "course" not in context or not set(context) <= {"course", *HEIGHTS}:
+            raise ValueError("an obstacle-course context is {'course': seed} (and, on a grid, low_height and "
+                             f"bar_clearance); got {sorted(context)}")
+        self.context = {k: float(v) for k, v in context.items()}
+        self.course: Course = generate(self.layout, int(np.floor(context["course"])),
+                                       **{k: context[k] for k in HEIGHTS if k in context})
         self._far_edges = self.course.far_edge().tolist()  # ascending: slots keep their order
         centres, half = self.course.boxes()
         self._obstacles = list(zip(self.course.x.tolist(), self.course.height.tolist()))  # the track frame's

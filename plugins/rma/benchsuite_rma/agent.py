@@ -366,7 +366,7 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
     ``name`` and ``offset`` (the cell's steps before this agent's) place it in the cell's checkpoints."""
     n_envs, normalize = ppo_kwargs.pop("n_envs", 1), ppo_kwargs.pop("normalize", False)
     venv = ctx.make_vec_env(n_envs, normalize=normalize, gamma=ppo_kwargs.get("gamma", 0.99))
-    n_context = len(ctx.task.context_space.parameters)
+    n_context = len(ctx.task.context_space.randomized)
     phi = AdaptationModule(venv.observation_space.shape[0] + venv.action_space.shape[0], settings.history,
                            settings.z_dim, settings.embedding)
     optimizer = th.optim.Adam(phi.parameters(), lr=settings.adaptation_lr)
