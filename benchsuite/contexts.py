@@ -35,11 +35,12 @@ def draw(space: ContextSpace, distribution: str, n: int, rng: np.random.Generato
     return [{p.name: float(rng.uniform(*getattr(p, distribution))) for p in space.randomized} for _ in range(n)]
 
 
-def grid(space: ContextSpace, values: Mapping[str, Sequence[float]], fixed: Mapping[str, float] = {}) -> list[Context]:
-    """Every combination of ``values`` (the first parameter varies slowest), the other parameters at ``fixed`` or
-    else their defaults."""
-    names, base = list(values), {**space.default(), **fixed}
-    return [{**base, **dict(zip(names, point))} for point in itertools.product(*values.values())]
+def grid(space: ContextSpace, values: Mapping[str, Sequence[float]], fixed: Mapping[str, float] = {},
+         pool: Mapping[str, Sequence[float]] = {}) -> list[Context]:
+    """Every combination of ``values`` (the first parameter varies slowest), each at every combination of
+    ``pool`` (fastest), the other parameters at ``fixed`` or else their defaults."""
+    axes, base = {**values, **pool}, {**space.default(), **fixed}
+    return [{**base, **dict(zip(axes, point))} for point in itertools.product(*axes.values())]
 
 
 def context_hash(contexts: Sequence[Mapping[str, float]], options: Mapping) -> str:
@@ -69,7 +70,7 @@ def _draw_sets(task: TaskSpec, protocol: Protocol, secret: tuple[int, ...]) -> C
     # private split's come from a stream of its own.
     if secret:
         rng = np.random.Generator(np.random.PCG64([task.version, protocol.context_seed, *secret]))
-    evaluation = (grid(task.context_space, protocol.grid, protocol.fixed) if protocol.grid
+    evaluation = (grid(task.context_space, protocol.grid, protocol.fixed, protocol.pool) if protocol.grid
                   else draw(task.context_space, protocol.eval, protocol.n_eval, rng))
     if protocol.disjoint:
         overlap = [c for c in evaluation if c in train]

@@ -104,21 +104,31 @@ class Protocol:
     nonstationary_period: int | None = None  # re-sample the context every K steps within an episode
     grid: Mapping[str, Sequence[float]] = field(default_factory=dict)  # parameter -> values: an evaluation grid
     fixed: Mapping[str, float] = field(default_factory=dict)  # a grid's other parameters, where not their defaults
+    pool: Mapping[str, Sequence[float]] = field(default_factory=dict)  # parameter -> values every grid point is
+    # evaluated at, and its score pooled over (the drone's maps of one family)
 
     def __post_init__(self):
         for split in ("train", "eval"):
             if getattr(self, split) not in DISTRIBUTIONS:
                 raise UnknownIdError(f"{split} distribution", getattr(self, split), DISTRIBUTIONS,
                                      f"protocol {self.name!r}")
-        grid = {name: tuple(float(v) for v in values) for name, values in self.grid.items()}
-        if any(not values or not all(map(math.isfinite, values)) for values in grid.values()):
+        grid, pool = ({name: tuple(float(v) for v in values) for name, values in axes.items()}
+                      for axes in (self.grid, self.pool))
+        if any(not values or not all(map(math.isfinite, values)) for values in (*grid.values(), *pool.values())):
             raise ProtocolError(f"protocol {self.name!r}: each grid parameter needs at least one finite value")
         object.__setattr__(self, "grid", grid)
+        object.__setattr__(self, "pool", pool)
         object.__setattr__(self, "fixed", {name: float(v) for name, v in self.fixed.items()})
-        if self.fixed and not grid:
-            raise ProtocolError(f"protocol {self.name!r}: `fixed` sets the other parameters of a grid; give a grid")
+        if (self.fixed or pool) and not grid:
+            raise ProtocolError(f"protocol {self.name!r}: `fixed` and `pool` set the other parameters of a grid; "
+                                "give a grid")
         if grid:
-            object.__setattr__(self, "n_eval", math.prod(len(v) for v in grid.values()))
+            object.__setattr__(self, "n_eval", math.prod(len(v) for v in (*grid.values(), *pool.values())))
+
+    @property
+    def pooled(self) -> int:
+        """Evaluation contexts per grid point (`pool`)."""
+        return math.prod(len(v) for v in self.pool.values())
 
     def crosses_ranges(self) -> bool:
         """Whether it trains in one range and evaluates in the other."""
@@ -329,7 +339,7 @@ class TaskSpec:
                                  f"task {self.id!r} (its default_budget)")
         self._check_disjoint_ranges()
         for protocol in self.protocols:
-            for name in (*protocol.grid, *protocol.fixed):
+            for name in (*protocol.grid, *protocol.fixed, *protocol.pool):
                 if name not in self.context_space.names:
                     raise UnknownIdError("context parameter", name, self.context_space.names,
                                          f"task {self.id!r} (the grid of protocol {protocol.name!r})")

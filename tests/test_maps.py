@@ -41,6 +41,10 @@ def test_a_grid_must_name_the_tasks_parameters_and_hold_values():
         Protocol("m", "m", grid={"g": ()})
     with pytest.raises(BenchsuiteError, match="give a grid"):
         Protocol("m", "m", fixed={"g": 1.0})
+    with pytest.raises(BenchsuiteError, match="give a grid"):
+        Protocol("m", "m", pool={"g": (1.0, 2.0)})
+    with pytest.raises(UnknownIdError, match="did you mean 'g'"):
+        make_task(context_space=space, protocols=(Protocol("m", "m", grid={"g": (1,)}, pool={"gx": (1, 2)}),))
     with pytest.raises(BenchsuiteError, match="only grids set has no default"):
         Parameter("h", 1.0, train=(0, 1), test=(0, 1), randomized=False)
     grid_only = ContextSpace((*space.parameters, Parameter("h", None, train=(0, 1), test=(0, 1), randomized=False)))
@@ -77,3 +81,22 @@ def test_cartpoles_noise_sweep_sets_the_level_per_context_and_marks_where_the_po
     assert rescored["status"] == "ok" and len(rescored["episodes"]) == 9 * 2
     svg = leaderboard.render([record, rescored])[map_path("noisy-cartpole-v0", "smoke", "lqr", "noisy")]
     assert "obs_noise_std sweep" in svg and "trained at 0.05" in svg and "training range" not in svg
+
+
+def test_a_drone_family_point_pools_its_maps_and_the_maps_variances_are_the_familys(tmp_path):
+    task = plugins.get_task("drone-mapping-v0")
+    protocol = task.protocol("map-families")
+    contexts = context_sets(task, protocol).eval
+    assert protocol.n_eval == len(contexts) == 8 * 10 and protocol.pooled == 10
+    assert [c["peak_variance"] for c in contexts[9:11]] == [1.5, 3.0] and contexts[0]["map"] == contexts[10]["map"]
+    env = task.make_env(contexts[10], interface="discrete")
+    env.reset(seed=0)
+    assert (env.unwrapped.drones.variances == 3.0).all()
+    env.unwrapped.set_context({"map": contexts[10]["map"]})  # held-out-maps' contexts: the seed's own variances
+    env.reset(seed=0)
+    assert len(set(env.unwrapped.drones.variances.ravel())) > 1
+    record = runner.run_cell(runner.Cell("drone-mapping-v0", "held-out-maps", "ppo", "smoke", 0), policy_dir=tmp_path)
+    rescored = runner.run_cell(runner.rescore_source(record, "map-families", tmp_path))
+    assert rescored["status"] == "ok" and len(rescored["episodes"]) == 80
+    svg = leaderboard.render([record, rescored])[map_path("drone-mapping-v0", "smoke", "ppo", "held-out-maps")]
+    assert "peak_variance sweep" in svg and "each point pools 10 contexts" in svg

@@ -41,12 +41,13 @@ def _rows(records: Sequence[dict]) -> dict[tuple, dict[str, list[dict]]]:
     return rows
 
 
-def _per_context(record: dict, n: int) -> list[float]:
-    """The record's mean score in each of its ``n`` evaluation contexts."""
+def _per_point(record: dict, n: int, pooled: int) -> list[float]:
+    """The record's mean score at each of its grid's ``n`` points (``pooled`` contexts each, in a row)."""
     scores = snapshot.episode_scores(record) or [e["ret"] for e in record["episodes"]]
     by_context: list[list[float]] = [[] for _ in range(n)]
     for episode, score in zip(record["episodes"], scores):
-        by_context[episode["context"]].append(score)
+        if 0 <= episode["context"] < n * pooled:  # a record of another grid's size draws nothing there
+            by_context[episode["context"] // pooled].append(score)
     return [statistics.fmean(s) if s else float("nan") for s in by_context]
 
 
@@ -72,14 +73,15 @@ def render_maps(records: Sequence[dict]) -> tuple[dict[str, str], dict[tuple, st
             n = 1
             for axis in protocol.grid:
                 n *= len(axis.values)
-            per_seed = [_per_context(r, n) for r in grids[protocol.name]]
+            per_seed = [_per_point(r, n, protocol.pooled) for r in grids[protocol.name]]
             if len(protocol.grid) == 1:
                 _sweep(ax, protocol.grid[0], per_seed, metric, task.higher_is_better(metric), trained_at)
             else:
                 _heatmap(ax, figure, protocol.grid, per_seed, metric, task.higher_is_better(metric))
-            if protocol.fixed:
-                ax.set_title(ax.get_title() + " · " + ", ".join(f"{k} {v:g}" for k, v in protocol.fixed.items()),
-                             fontsize="small")
+            notes = [f"{k} {v:g}" for k, v in protocol.fixed.items()] + (
+                [f"each point pools {protocol.pooled} contexts"] if protocol.pooled > 1 else [])
+            if notes:
+                ax.set_title(ax.get_title() + " · " + ", ".join(notes), fontsize="small")
         paths[source] = map_path(task_id, budget, names[source], trained_on)
         out[paths[source]] = _svg(figure)
     return out, paths

@@ -56,6 +56,7 @@ class ProtocolInfo(_Data):
     grid: tuple[GridAxis, ...] = ()  # an evaluation grid's axes, the first varying slowest (`contexts.grid`)
     fixed: dict[Name, float] = {}  # parameters held at one value: a grid's others (where not at their defaults), or
     # set by the protocol's env options (cart-pole's noise level)
+    pooled: int = 1  # a grid's evaluation contexts per point, its score pooled over them (`Protocol.pool`)
 
 
 class MetricInfo(_Data):
@@ -249,7 +250,7 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         protocols.append(ProtocolInfo(name=p.name, summary=p.summary, train=p.train, eval=p.eval, n_train=p.n_train,
                                       context_seed=p.context_seed, nonstationary_period=p.nonstationary_period,
                                       train_hash=sets.train_hash, eval_hash=sets.eval_hash,
-                                      grid=_grid(task_spec, p), fixed=_fixed(task_spec, p)))
+                                      grid=_grid(task_spec, p), fixed=_fixed(task_spec, p), pooled=p.pooled))
     named = dict.fromkeys([*task_spec.metrics, *task_spec.shown, *(p.metric for p in task_spec.published)])
     return TaskSnapshot(
         id=task_spec.id, version=task_spec.version, summary=task_spec.summary, protocols=tuple(protocols),

@@ -11,6 +11,8 @@ from benchsuite.specs import Budget, ContextSpace, Claim, MetricSpec, Parameter,
 
 SOURCE = "002 (Online Informative Path Planning), Sec. V-C"
 MAPS_PER_SPLIT = 1e9  # training maps have seeds in [0, 1e9), evaluation maps in [1e9, 2e9)
+VARIANCE_RANGE = (3.0, 15.0)  # the Gaussians' axis variances (world.VARIANCE_RANGE; this module imports no simulation)
+PEAK_VARIANCES = (1.5, 3, 5, 8, 11, 15, 25, 40)  # the map-families grid: sharper and smoother than 002's maps
 CARD = """\
 Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planning for Drone Mapping*).
 
@@ -19,6 +21,7 @@ Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planni
 | world | 20 x 20 units | 002 Sec. V-B |
 | ground truth | sum of 4 Gaussian PDFs, means uniform in the world, axis variances uniform in [3, 15]; min-max normalized over X, mapped to [0.5, 1] | 002 Sec. II-A |
 | map | a function of its seed alone; a context is `{"map": seed}` (floats floored to integers) | ours |
+| evaluation grid | `map-families`: 8 families of maps, every Gaussian's axis variance at 1.5, 3, 5, 8, 11, 15, 25 or 40 (002's maps mix variances in [3, 15]), each family on the same 10 held-out maps' means; a point's score pools its 10 maps | issue 22 (002 evaluates 100 held-out maps); the values are ours: inside 002's range and sharper and smoother beyond it. Its policies come from `held-out-maps` by `benchsuite rescore` |
 | actions | `discrete`: the 7 x 7 grid of cells, the drone flies to the cell's centre; `continuous`: a point in [-1, 1]^2 scaled to the world | 002 Sec. II-B, IV-E, V-B |
 | belief | 7 x 7 cells of (mean, variance), prior (0, 1); a visit sets its cell's mean to the measurement and its variance to 0; a revisit replaces the mean | 002 Sec. II-D |
 | observation | the (mean, variance) grid as a 2 x 7 x 7 image, scaled by 2v - 1 and clipped to [-1, 1] | 002 Sec. II-D |
@@ -117,10 +120,17 @@ SPEC = TaskSpec(
     id="drone-mapping-v0",
     entry_point="benchsuite_tasks.drone.env:make",
     summary="A drone maps a 20 x 20 scalar field (4 Gaussians) in 20 measurements; discrete or continuous moves (002)",
-    context_space=ContextSpace((Parameter("map", 0, train=(0.0, MAPS_PER_SPLIT - 1), test=(MAPS_PER_SPLIT, 2 * MAPS_PER_SPLIT - 1),
-                                          doc="the map's seed"),)),
+    context_space=ContextSpace((
+        Parameter("map", 0, train=(0.0, MAPS_PER_SPLIT - 1), test=(MAPS_PER_SPLIT, 2 * MAPS_PER_SPLIT - 1),
+                  doc="the map's seed"),
+        Parameter("peak_variance", None, train=VARIANCE_RANGE, test=VARIANCE_RANGE, unit="world units^2",
+                  randomized=False, doc="every Gaussian's axis variance (the seed's own, in [3, 15], when unset)"),
+    )),
     protocols=(Protocol("held-out-maps", "train on maps from the training seeds; evaluate on 100 held-out maps",
-                        train="train", eval="test", n_train=20_000, n_eval=100, context_seed=2000, disjoint=True),),
+                        train="train", eval="test", n_train=20_000, n_eval=100, context_seed=2000, disjoint=True),
+               Protocol("map-families", "evaluation grid: families of maps, every peak of variance 1.5 to 40 (8 "
+                        "families), each on 10 held-out maps", context_seed=2001, grid={"peak_variance": PEAK_VARIANCES},
+                        pool={"map": tuple(MAPS_PER_SPLIT + i for i in range(10))})),
     budgets=(
         Budget("smoke", steps=200, seeds=1, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
                summary="seconds; exercises every code path"),

@@ -17,7 +17,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from .world import WORLD, Drones, Geometry
+from .world import WORLD, Drones, Geometry, map_context
 
 EPISODE_STEPS = 20
 
@@ -71,11 +71,11 @@ class DroneMappingEnv(gym.Env):
 
     def set_context(self, context: dict) -> None:
         """Takes effect at the next reset (a new map starts a new episode)."""
-        self.context = {"map": float(int(context["map"]))}
+        self.context = map_context(context)
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
-        self.drones.load_maps(np.array([0]), [int(self.context["map"])])
+        self.drones.load_maps(np.array([0]), [int(self.context["map"])], self.context.get("peak_variance"))
         if self.options.view == "centered":  # where the drone starts matters to this view only
             self.drones.position[0] = self.np_random.integers(self.options.geometry.cells, size=2)
         self.t = 0

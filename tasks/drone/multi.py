@@ -20,7 +20,7 @@ from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 
 from .env import _Interface, _Options
-from .world import WORLD, Drones
+from .world import WORLD, Drones, map_context
 
 
 class MultiDroneMappingEnv(ParallelEnv):
@@ -54,12 +54,12 @@ class MultiDroneMappingEnv(ParallelEnv):
 
     def set_context(self, context: dict) -> None:
         """Takes effect at the next reset (a new map starts a new episode)."""
-        self.context = {"map": float(int(context["map"]))}
+        self.context = map_context(context)
 
     def reset(self, seed=None, options=None):
         if seed is not None or self.np_random is None:
             self.np_random, _ = seeding.np_random(seed)  # as gymnasium's Env.reset: seeds the noise
-        self.drones.load_maps(np.array([0]), [int(self.context["map"])])
+        self.drones.load_maps(np.array([0]), [int(self.context["map"])], self.context.get("peak_variance"))
         self.agents, self.t = list(self.possible_agents), 0
         return self._obs(), self._infos()
 

@@ -58,11 +58,20 @@ def _uniforms(seeds: np.ndarray, k: int) -> np.ndarray:
     return (z >> np.uint64(11)).astype(np.float64) / 2.0**53
 
 
-def mixture_parameters(seeds) -> tuple[np.ndarray, np.ndarray]:
-    """The maps' Gaussian means (B, 4, 2) and axis variances (B, 4, 2), from their seeds alone."""
+def mixture_parameters(seeds, peak_variance: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The maps' Gaussian means (B, 4, 2) and axis variances (B, 4, 2), from their seeds alone; with
+    ``peak_variance`` (a family of maps: an evaluation grid), every variance is that instead."""
     u = _uniforms(np.atleast_1d(np.asarray(seeds, dtype=np.int64)), 4 * N_GAUSSIANS).reshape(-1, 2, N_GAUSSIANS, 2)
     low, high = VARIANCE_RANGE
-    return u[:, 0] * WORLD, low + (high - low) * u[:, 1]
+    variances = low + (high - low) * u[:, 1]
+    return u[:, 0] * WORLD, variances if peak_variance is None else np.full_like(variances, peak_variance)
+
+
+def map_context(context: dict) -> dict[str, float]:
+    """A drone context: the map's seed, and on the map-families grid its peak variance."""
+    if "map" not in context or not set(context) <= {"map", "peak_variance"}:
+        raise ValueError(f"a drone-mapping context is {{'map': seed}} (and, on a grid, peak_variance); got {sorted(context)}")
+    return {"map": float(int(context["map"])), **{k: float(context[k]) for k in ("peak_variance",) if k in context}}
 
 
 def _pdf_1d(coords: np.ndarray, mean: np.ndarray, var: np.ndarray) -> np.ndarray:
@@ -95,10 +104,10 @@ class Drones:
         self.position = np.zeros((n, 2), dtype=np.int64)  # the drone's belief cell (row, column)
 
     # -- maps -------------------------------------------------------------------------------
-    def load_maps(self, rows: np.ndarray, seeds: Sequence[int]) -> None:
-        """Generate the maps of ``seeds`` into ``rows`` and reset their beliefs to the prior."""
+    def load_maps(self, rows: np.ndarray, seeds: Sequence[int], peak_variance: float | None = None) -> None:
+        """Generate the maps of ``seeds`` (`mixture_parameters`) into ``rows`` and reset their beliefs to the prior."""
         g = self.geometry
-        means, variances = mixture_parameters(seeds)
+        means, variances = mixture_parameters(seeds, peak_variance)
         axis = g.axis()
         gx = _pdf_1d(axis, means[..., 0], variances[..., 0])  # (B, G, P): the mixture is separable
         gy = _pdf_1d(axis, means[..., 1], variances[..., 1])
