@@ -44,16 +44,19 @@ normalized to [0, 1] over the union of each parameter's training and testing ran
 
 ### Why the 8M PPO seeds spread
 
-At the `paper` budget (8M steps), PPO's five train-to-test seeds score 2515.60, 2997.94, 312.82,
-625.54 and 1765.24 (seeds 0 to 4): mean 1643.43, 95% interval [728.39, 2558.46], which holds 000's
-~1000, with a wide spread. The records say where the spread comes from. The two low seeds are low
+At the `paper` budget (8M steps), PPO's six train-to-test seeds score 2515.60, 2997.94, 312.82,
+625.54, 1765.24 and 2904.80 (seeds 0 to 5): mean 1853.66, 95% interval [1026.26, 2660.86], just
+above 000's ~1000 (the first five seeds' [728.39, 2558.46] held it), with a wide spread. The
+records say where the spread comes from. The two low seeds are low
 on every one of the five test contexts (seed 2: 242 to 383 per context; seed 3: 233 to 788), so no
 single context explains them. Their learning curves, measured on those contexts, peaked and fell:
 seed 2's at 971 at 4.6M steps, ending near 380; seed 3's at 1945 at 4M, falling to -128 at 7.2M and
 ending at 481. Seed 4's curve swings between 1008 and 1996 over its last five points. The best
 seeds' curves stay near 2500-3150. So the seeds differ in how stable late training is, not in which
 contexts they meet. An evaluation at the curve's best point would score them higher; the suite scores the
-final policy, as 000's "asymptotic" numbers suggest.
+final policy, as 000's "asymptotic" numbers suggest. Seed 0 run again on another CPU model (AMD
+EPYC; its record is from an Intel Xeon) scored 2553.71: a run repeats bit for bit on one machine,
+not across CPU models (floating-point rounding differs), and the first record stays.
 """
 
 SPEC = TaskSpec(
