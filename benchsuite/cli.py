@@ -407,8 +407,10 @@ def cmd_leaderboard(args) -> int:
         records = [r for r in records if r["task"] in wanted]
     sources = " and ".join(([f"`{args.results}`"] if folder else [])
                            + ([f"the store `{args.store}`"] if args.store else [])) or "nothing"
-    files = leaderboard.render(records, sources, snapshot.for_records(records, folder))
     out_dir = Path(args.out)
+    if not args.check:
+        out_dir.mkdir(parents=True, exist_ok=True)  # a folder that cannot be made fails now, not after the render
+    files = leaderboard.render(records, sources, snapshot.for_records(records, folder))
     rescored = len(records) - len(leaderboard.trained(records))
     counted = f"{len(records) - rescored} runs" + (f" and {rescored} rescores of stored policies" if rescored else "")
     if args.check:
