@@ -11,7 +11,7 @@ from benchsuite.specs import Budget, ContextSpace, Claim, MetricSpec, Parameter,
 
 SOURCE = "002 (Online Informative Path Planning), Sec. V-C"
 MAPS_PER_SPLIT = 1e9  # training maps have seeds in [0, 1e9), evaluation maps in [1e9, 2e9)
-VARIANCE_RANGE = (3.0, 15.0)  # the Gaussians' axis variances (world.VARIANCE_RANGE; this module imports no simulation)
+VARIANCE_RANGE = (3.0, 15.0)  # the Gaussians' axis variances, 002 Sec. II-A (`world` reads it from here)
 PEAK_VARIANCES = (1.5, 3, 5, 8, 11, 15, 25, 40)  # the map-families grid: sharper and smoother than 002's maps
 CARD = """\
 Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planning for Drone Mapping*).

@@ -21,9 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import VARIANCE_RANGE  # the spec's (the package's __init__, already imported)
+
 WORLD = 20.0
 N_GAUSSIANS = 4
-VARIANCE_RANGE = (3.0, 15.0)
 VALUE_RANGE = (0.5, 1.0)
 
 
