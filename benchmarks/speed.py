@@ -110,9 +110,11 @@ def bench_training(benchmark, task_id: str, algorithm: str, variant: str, bare: 
 
 
 def pair(task_id: str, algorithm: str, bare: Callable[[], gymnasium.Env], train_steps: int, *,
-         protocol: str | None = None, step_steps: int = 1000, step_rounds: int = 10, train_rounds: int = 3, **training):
+         protocol: str | None = None, step_steps: int = 1000, step_rounds: int = 10, train_rounds: int = 3,
+         train_bare: Callable[[], gymnasium.Env] | None = None, **training):
     """A task file's two benchmark pairs, as test functions: `bench_step` and `bench_training` of
-    ``algorithm`` (``training``: `bench_training`'s other options). Usage, in benchmarks/test_<task>.py:
+    ``algorithm`` (``training``: `bench_training`'s other options; ``train_bare``: the training pair's
+    base env, where it is not ``bare``). Usage, in benchmarks/test_<task>.py:
     ``test_step, test_training = pair("my-task-v0", "ppo", lambda: gymnasium.make("Base-v5"), 4096)``."""
     import pytest
 
@@ -124,7 +126,14 @@ def pair(task_id: str, algorithm: str, bare: Callable[[], gymnasium.Env], train_
 
     @variants
     def test_training(benchmark, variant):
-        bench_training(benchmark, task_id, algorithm, variant, bare, train_steps, protocol=protocol,
+        bench_training(benchmark, task_id, algorithm, variant, train_bare or bare, train_steps, protocol=protocol,
                        rounds=train_rounds, **training)
 
     return test_step, test_training
+
+
+def course_pairs(task_id: str, body: str):
+    """An obstacle course's pairs: stepping against the gymnasium ``body`` it builds on, training against
+    the task's own env on its randomized protocol."""
+    return pair(task_id, "ppo", lambda: gymnasium.make(body), 20480, protocol="randomized", step_steps=300,
+                step_rounds=30, train_rounds=2, train_bare=lambda: raw_env(task_id, "randomized"))

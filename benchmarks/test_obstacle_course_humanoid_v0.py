@@ -1,15 +1,16 @@
-"""Speed of obstacle-course-humanoid-v0 against plain Humanoid-v5 (`make bench TASK=obstacle-course-humanoid-v0`).
+"""Speed of obstacle-course-humanoid-v0 (`make bench TASK=obstacle-course-humanoid-v0`).
 
-Pairs (``[bare]`` / ``[suite]``, `speed.pair`): stepping, where the suite's body carries the course's
-overhead (11 obstacle geoms in the world, the reward, the obstacle observation, a new course written
-in place before every reset; target: at least 0.9x the plain body's step rate), and PPO with 001's
-table through the suite against plain stable-baselines3 on Humanoid-v5 (target: >= 0.95x the rate;
-one rollout of 10 envs x 2048 steps). Both bodies take the same random actions, so they meet the
-same contacts until the suite's body reaches its first obstacle, 2 m ahead.
+Pairs (``[bare]`` / ``[suite]``, `speed.pair`):
+- stepping, against plain Humanoid-v5: what the course costs over the body it builds on (11 obstacle
+  geoms in the world, the reward, the obstacle observation, a new course written in place before every
+  reset) and its fall test. The course lets the torso sink to 0.7 m, to pass under bars, where
+  Humanoid-v5 ends an episode at 1.0 m; so a falling body takes more steps, in contact with the floor,
+  before its episode ends. Both bodies take the same random actions.
+- PPO with 001's table (one rollout of 10 envs x 2048 steps) through the suite, against plain
+  stable-baselines3 on the task's own env (the same course and physics, none of the suite's
+  wrappers): the suite's own cost (target: >= 0.95x the rate).
 """
 
-import gymnasium
-from speed import pair
+from speed import course_pairs
 
-test_step, test_ppo_training = pair("obstacle-course-humanoid-v0", "ppo", lambda: gymnasium.make("Humanoid-v5"), 20480,
-                                    protocol="randomized", step_steps=300, step_rounds=30, train_rounds=2)
+test_step, test_ppo_training = course_pairs("obstacle-course-humanoid-v0", "Humanoid-v5")

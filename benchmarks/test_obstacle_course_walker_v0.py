@@ -1,8 +1,6 @@
-"""Speed of obstacle-course-walker-v0 against plain Walker2d-v5 (`make bench TASK=obstacle-course-walker-v0`):
+"""Speed of obstacle-course-walker-v0 (`make bench TASK=obstacle-course-walker-v0`):
 the humanoid course's pairs (see test_obstacle_course_humanoid_v0.py) for the Walker2d body."""
 
-import gymnasium
-from speed import pair
+from speed import course_pairs
 
-test_step, test_ppo_training = pair("obstacle-course-walker-v0", "ppo", lambda: gymnasium.make("Walker2d-v5"), 20480,
-                                    protocol="randomized", step_steps=300, step_rounds=30, train_rounds=2)
+test_step, test_ppo_training = course_pairs("obstacle-course-walker-v0", "Walker2d-v5")

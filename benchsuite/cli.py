@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import errno
+import importlib
 import json
 import math
 import shutil
@@ -45,6 +46,11 @@ def _names(flag: str, value: str | None) -> list[str] | None:
 
 def _table(*columns: str) -> Table:
     return Table(*columns, box=None, header_style="bold", pad_edge=False)
+
+
+PRELOAD = {"evaluate": ("runner", "store"), "rescore": ("runner", "store"), "runs": ("store",),
+           "export": ("store",), "import": ("store",), "store": ("store",), "compare": ("store",),
+           "leaderboard": ("store", "leaderboard")}  # the slow imports of each command
 
 
 def _warn_problems() -> None:
@@ -689,6 +695,10 @@ def main(argv: list[str] | None = None) -> int:
         err.print("error: `benchsuite runs show` needs a KEY; `benchsuite runs` lists them")
         return 2
     try:
+        if args.command != "new-plugin":
+            plugins.start()  # the plugins load in a process of their own, on another core, while
+            for module in PRELOAD.get(args.command, ()):  # this one imports what its command needs
+                importlib.import_module(f"benchsuite.{module}")
         if args.command not in ("plugins", "new-plugin"):
             _warn_problems()
         with plugins.sealed_while():  # no plugin's code runs in the process that writes the store

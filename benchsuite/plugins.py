@@ -23,7 +23,7 @@ from typing import Any
 
 import pluggy
 
-from . import hookspecs
+from . import hookspecs, registration
 from .errors import BenchsuiteError, UnknownIdError
 from .registry import Registry
 from .specs import AlgorithmSpec, MetricSpec, TaskSpec
@@ -82,8 +82,6 @@ class Suite:
     def add_described(self, entry: Any) -> None:
         """A plugin as the registration process describes it (`registration.describe`); one whose
         description does not hold together is disabled, with the reason."""
-        from . import registration
-
         if not (isinstance(entry, dict) and all(isinstance(entry.get(k), str) for k in ("name", "distribution", "version"))
                 and isinstance(entry.get("items"), dict) and entry["name"] not in self.plugins):
             raise BenchsuiteError(f"the process that loads the plugins described one in an unknown shape ({str(entry)[:100]})")
@@ -169,14 +167,14 @@ def _pinned() -> set[str] | None:
     return None if value is None else {v.strip() for v in value.split(",") if v.strip()}
 
 
-def load() -> Suite:
+def load(pending: registration.Pending | None = None) -> Suite:
     """A fresh suite: the core metrics, and every (pinned) entry-point plugin as the registration
-    process describes it. No plugin's code is imported here."""
-    from . import metrics, registration
+    process describes it (``pending``: one started earlier, `start`). No plugin's code is imported here."""
+    from . import metrics
 
     suite = Suite()
     suite.add_plugin(metrics, "benchsuite.metrics", "benchsuite", _version("benchsuite"))
-    for entry in registration.registered()["plugins"]:
+    for entry in (pending or registration.Pending()).result()["plugins"]:
         suite.add_described(entry)
     suite.disable_bad_tasks()
     return suite
@@ -224,8 +222,6 @@ def live(kind: str, item_id: str):
     """The ``kind`` ("tasks", "algorithms", "metrics") spec ``item_id`` with its code: its plugin is imported
     in this process if it registered callables (`registration.Deferred`) rather than "module:attr" names.
     A cell's processes call this where they run a plugin's code, never the sweep's."""
-    from . import registration
-
     registry = getattr(suite(), kind)
     spec = registry.get(item_id)
     if not registration.has_deferred(spec):
@@ -252,6 +248,7 @@ def _version(dist: str) -> str:
 
 
 _suite: Suite | None = None
+_pending: registration.Pending | None = None  # a registration process `start` began
 _sealed = False
 
 
@@ -272,18 +269,28 @@ def sealed() -> bool:
     return _sealed
 
 
+def start() -> None:
+    """Start loading the process-wide suite: its registration process runs while this one goes on."""
+    global _pending
+    if _suite is None and _pending is None:
+        _pending = registration.Pending()
+
+
 def suite() -> Suite:
-    """The process-wide suite, loaded on first use."""
-    global _suite
+    """The process-wide suite, loaded on first use (or as `start` began)."""
+    global _suite, _pending
     if _suite is None:
-        _suite = load()
+        pending, _pending = _pending, None
+        _suite = load(pending)
     return _suite
 
 
 def reset() -> None:
     """Forget the loaded suite (tests; a changed BENCHSUITE_LOAD_PLUGINS)."""
-    global _suite
-    _suite = None
+    global _suite, _pending
+    if _pending is not None:
+        _pending.cancel()
+    _suite = _pending = None
 
 
 def _get(registry, item_id: str):

@@ -130,19 +130,34 @@ def main(out: str) -> None:
 
 
 # -- the parent's side ---------------------------------------------------------------------------
-def registered() -> dict:
-    """The registration process's answer (plugins pinned by ``BENCHSUITE_LOAD_PLUGINS`` as here)."""
-    with tempfile.TemporaryDirectory(prefix="benchsuite-registration-") as folder:
-        out = Path(folder) / "registered.json"
+class Pending:
+    """The registration process, started; `result` waits for its answer. Started early (`plugins.start`),
+    it runs on another core while the parent imports what its command needs."""
+
+    def __init__(self):
+        self._folder = tempfile.TemporaryDirectory(prefix="benchsuite-registration-")
+        self._out = Path(self._folder.name) / "registered.json"
+        self._process = subprocess.Popen([sys.executable, "-m", "benchsuite.registration", str(self._out)],
+                                         stdin=subprocess.DEVNULL, cwd=self._folder.name)
+
+    def result(self) -> dict:
+        """The registration process's answer (plugins pinned by ``BENCHSUITE_LOAD_PLUGINS`` as it started)."""
         try:
-            done = subprocess.run([sys.executable, "-m", "benchsuite.registration", str(out)],
-                                  stdin=subprocess.DEVNULL, timeout=TIMEOUT, cwd=folder)
+            self._process.wait(timeout=TIMEOUT)
         except subprocess.TimeoutExpired:
+            self.cancel()
             raise BenchsuiteError(f"loading the plugins took over {TIMEOUT:g} s; find the slow one with "
                                   "BENCHSUITE_LOAD_PLUGINS=<name> benchsuite plugins") from None
-        if done.returncode != 0 or not out.is_file():
-            raise BenchsuiteError(f"the process that loads the plugins died (exit code {done.returncode}); find the "
-                                  "plugin that ends it with BENCHSUITE_LOAD_PLUGINS=<name> benchsuite plugins")
+        try:
+            return self._read()
+        finally:
+            self._folder.cleanup()
+
+    def _read(self) -> dict:
+        out = self._out
+        if self._process.returncode != 0 or not out.is_file():
+            raise BenchsuiteError(f"the process that loads the plugins died (exit code {self._process.returncode}); "
+                                  "find the plugin that ends it with BENCHSUITE_LOAD_PLUGINS=<name> benchsuite plugins")
         if out.stat().st_size > SIZE_LIMIT:
             raise BenchsuiteError(f"the plugins registered over {SIZE_LIMIT // 2**20} MB of specs; find the plugin "
                                   "with BENCHSUITE_LOAD_PLUGINS=<name> benchsuite plugins")
@@ -151,9 +166,20 @@ def registered() -> dict:
         except (ValueError, RecursionError):
             raise BenchsuiteError("the process that loads the plugins wrote something that is not JSON; a plugin "
                                   "wrote to its output file") from None
-    if not (isinstance(data, dict) and isinstance(data.get("plugins"), list)):
-        raise BenchsuiteError("the process that loads the plugins answered in an unknown shape")
-    return data
+        if not (isinstance(data, dict) and isinstance(data.get("plugins"), list)):
+            raise BenchsuiteError("the process that loads the plugins answered in an unknown shape")
+        return data
+
+    def cancel(self) -> None:
+        """Stop it (an answer no longer wanted: the environment it was started in has changed)."""
+        self._process.kill()
+        self._process.wait()
+        self._folder.cleanup()
+
+
+def registered() -> dict:
+    """The registration process's answer, started now and waited for."""
+    return Pending().result()
 
 
 def decode(value: Any, plugin: str, path: tuple = ()) -> Any:

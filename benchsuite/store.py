@@ -126,9 +126,12 @@ def _alembic(conn):
 LEGACY = "0001"  # the revision of a store benchsuite 0.1.0 wrote, before migrations existed (a `meta` table)
 
 
+HEAD = "0002"  # the schema revision this code writes: migrations/'s head (tests/test_store.py checks they agree)
+
+
 @functools.cache
 def _known() -> tuple[str, frozenset[str]]:
-    """(the code's head revision, every revision it knows), read from migrations/ once."""
+    """(migrations/'s head revision, every revision it knows), read from migrations/ once."""
     from alembic.script import ScriptDirectory
 
     script = ScriptDirectory(str(MIGRATIONS))
@@ -136,13 +139,14 @@ def _known() -> tuple[str, frozenset[str]]:
 
 
 def _revisions(conn) -> tuple[str | None, str]:
-    """(the database's revision, the code's head)."""
-    from alembic.migration import MigrationContext
-
-    current = MigrationContext.configure(conn).get_current_revision()
-    if current is None and {"runs", "meta"} <= set(sa.inspect(conn).get_table_names()):
-        current = LEGACY
-    return current, _known()[0]
+    """(the database's revision, the code's head), read without alembic: it takes longer to import than
+    a dry run takes to plan."""
+    tables = set(sa.inspect(conn).get_table_names())
+    if "alembic_version" in tables:
+        current = conn.execute(sa.text("SELECT version_num FROM alembic_version")).scalar()
+    else:
+        current = LEGACY if {"runs", "meta"} <= tables else None
+    return current, HEAD
 
 
 class Store:
@@ -185,10 +189,8 @@ class Store:
             raise StoreError(f"cannot {doing} results store {self.location}: {why}; {fix}") from None
 
     def _check_schema(self) -> None:
-        from alembic import command
-
         with self.engine.begin() as conn:
-            if _revisions(conn)[0] == _known()[0]:
+            if _revisions(conn)[0] == HEAD:
                 return  # the usual case: read only
         with self._schema_lock() as conn:  # look again, alone: two processes may be creating one new store
             current, head = _revisions(conn)
@@ -198,6 +200,8 @@ class Store:
                 if sa.inspect(conn).get_table_names():
                     raise StoreError(f"{self.location} holds tables but is not a benchsuite results store; "
                                      "pass --store to use another")
+                from alembic import command
+
                 return command.upgrade(_alembic(conn), "head")  # a new, empty database
             known = current in _known()[1]
             raise StoreError(

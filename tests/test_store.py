@@ -192,6 +192,12 @@ CREATE TABLE runs (key TEXT PRIMARY KEY, task TEXT NOT NULL, protocol TEXT NOT N
 """
 
 
+def test_the_schema_revision_the_code_writes_is_the_migrations_head():
+    from benchsuite import store
+
+    assert store.HEAD == store._known()[0]  # a new migration must move HEAD too
+
+
 def test_a_store_from_before_migrations_asks_for_an_upgrade_and_keeps_its_records(store_path, record):
     conn = sqlite3.connect(store_path)
     conn.executescript(LEGACY_SCHEMA)
