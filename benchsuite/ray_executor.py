@@ -1,10 +1,13 @@
 """Run a sweep's cells as Ray tasks: on a local Ray instance, or on a cluster at an address.
 
-The contract of `runner.execute`: one cell is one task (`runner.run_cell` in a Ray worker), and the
-driver is the only writer: it records each result as it arrives, so resume works as with the local
-pool. Workers send progress to a small actor that the driver drains. A task whose worker dies (a
-crash, a lost node, the OOM killer) is retried up to ``retries`` times, then recorded as failed
-with the reason; a cell past its timeout is cancelled and recorded as a timeout.
+The contract of `runner.execute`: one cell is one task, and the driver is the only writer: it records
+each result as it arrives, so resume works as with the local pool. In its Ray worker a task runs its
+cell as the local pool does (`runner.execute`, `_contained`): in a process of its own, started fresh,
+with its own process group (whatever the plugin starts dies with the cell), an empty working folder,
+the memory limit, the output limit and the timeout. Workers send progress to a small actor that the
+driver drains. A task whose Ray worker dies (a crash, a lost node, the OOM killer) is retried up to
+``retries`` times, then recorded as failed with the reason; a cell past its timeout is killed and
+recorded as a timeout.
 """
 
 from __future__ import annotations
@@ -52,6 +55,33 @@ class _Inbox:
         return messages
 
 
+TIMEOUT_GRACE = 10.0  # seconds past a cell's timeout before the driver cancels its task: the contained
+# cell kills its own process group at the timeout, and records that
+
+
+class _Relay(runner.NullReporter):
+    """A contained cell's progress and warnings, passed on to the driver."""
+
+    def __init__(self, send: Callable[[tuple], None]):
+        self.send = send
+
+    def progress(self, run) -> None:
+        self.send(("progress", run.steps))
+
+    def warning(self, run, text: str) -> None:
+        self.send(("warning", text))
+
+
+def _contained(cell: Cell, send: Callable[[tuple], None], media_dir: Path | None, *,
+               timeout: float | None = None, memory_mb: float | None = None,
+               checkpoints: CheckpointSettings | None = None, policy_dir: Path | None = None) -> dict:
+    """One cell, run in this Ray worker as the local pool runs it; its record (ok, failed or timeout)."""
+    results: list[dict] = []
+    runner.execute([cell], results.append, timeout=timeout, memory_mb=memory_mb, reporter=_Relay(send),
+                   media_dir=media_dir, checkpoints=checkpoints, policy_dir=policy_dir, fresh=True)
+    return results[0]
+
+
 def _task(cell: Cell, attempt: int, inbox, media_dir: Path | None, run: Callable) -> dict:
     """One cell in a Ray worker."""
     def send(message):
@@ -77,17 +107,20 @@ class _Running:  # what the reporter sees: .cell, .steps, .bar, .t0, as runner._
 
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: str | None = None,
             workers: int | None = None, timeout: float | None = None, retries: int = 1, reporter=None,
-            media_dir: Path | None = None, memory_mb: float | None = None, run: Callable = runner.run_cell,
+            media_dir: Path | None = None, memory_mb: float | None = None, run: Callable | None = None,
             checkpoints: CheckpointSettings | None = None, policy_dir: Path | None = None) -> Summary:
     """Run ``cells`` as Ray tasks, at most ``workers`` at once (None: as many as Ray's CPUs allow);
     ``record`` gets each result as it arrives. ``address``: None starts a local Ray instance with
     ``workers`` CPUs (unless this process is already connected to one), else the cluster to join
     ("auto", "HOST:6379", "ray://HOST:10001"). ``memory_mb`` (default: the budget's) is reserved for
-    each cell when Ray schedules it, not enforced: Ray's memory monitor kills a task when its node runs
-    short, and that is recorded as the cell's failure. ``run`` is what a worker calls (tests inject faults).
-    ``checkpoints`` and ``policy_dir`` (see `runner.run_cell`) must be on a filesystem that every node shares."""
+    each cell when Ray schedules it, and is the contained cell's address-space limit, as in the local pool;
+    Ray's memory monitor may still kill a task when its node runs short, and that is recorded as the cell's
+    failure. ``run(cell, send, media_dir)`` is what a Ray worker calls (default: `_contained`; tests inject
+    faults). ``checkpoints`` and ``policy_dir`` (see `runner.run_cell`) must be on a filesystem that every
+    node shares."""
     ray = _ray()
     runner.check_limits(workers, memory_mb)
+    run = run or functools.partial(_contained, timeout=timeout, memory_mb=memory_mb)
     if checkpoints is not None:
         run = functools.partial(run, checkpoints=checkpoints)
     if policy_dir is not None:  # like checkpoints: on a filesystem every node shares
@@ -171,7 +204,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
                     result = runner.accepted_result(run_.cell, result, run_.started_at or _now(), _elapsed(run_))
                 finish(run_, result)
             for run_ in list(running.values()):
-                if run_.t0 is not None and _elapsed(run_) > run_.timeout:
+                if run_.t0 is not None and _elapsed(run_) > run_.timeout + TIMEOUT_GRACE:
                     ray.cancel(run_.ref, force=True)
                     finish(run_, runner._failure(run_.cell, "timeout", f"cell exceeded its timeout of "
                                                  f"{run_.timeout:g} s and was cancelled", run_.started_at,

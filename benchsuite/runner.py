@@ -847,12 +847,15 @@ def check_limits(workers: int | None, memory_mb: float | None) -> None:
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: int = 1,
             timeout: float | None = None, reporter=None, media_dir: Path | None = None,
             memory_mb: float | None = None, output_limit_mb: float = OUTPUT_LIMIT_MB,
-            checkpoints: CheckpointSettings | None = None, policy_dir: Path | None = None) -> Summary:
+            checkpoints: CheckpointSettings | None = None, policy_dir: Path | None = None,
+            fresh: bool = False) -> Summary:
     """Run ``cells`` in at most ``workers`` processes; ``record`` gets each result as it arrives
     (with ``media_dir``: rollout GIFs of the tasks that render go there; with ``policy_dir``: the final
     policies (`artifacts`); with ``checkpoints``: training
     state is saved as it goes, see `run_cell`). ``timeout`` and ``memory_mb`` override every cell's
-    budget's; a cell writing more than ``output_limit_mb`` to stdout/stderr is killed."""
+    budget's; a cell writing more than ``output_limit_mb`` to stdout/stderr is killed. ``fresh``: workers
+    start from a fresh interpreter (a fork server), not as forks of this process (a Ray worker: its threads
+    and its address space, gigabytes of it reserved, are not a cell's)."""
     check_limits(workers, memory_mb)
     if output_limit_mb <= 0:
         raise BenchsuiteError(f"the output limit must be positive MB (got {output_limit_mb:g})")
@@ -861,7 +864,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
                              for d in (media_dir, policy_dir))
     if checkpoints is not None:
         checkpoints = dataclasses.replace(checkpoints, root=Path(checkpoints.root).resolve())
-    mp = _context(cells)
+    mp = _context(cells, fresh)
     pending, running, summary = deque(cells), {}, Summary()
     reporter = reporter or NullReporter()
 
@@ -897,12 +900,13 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     return summary
 
 
-def _context(cells: Sequence[Cell]):
+def _context(cells: Sequence[Cell], fresh: bool = False):
     """How workers start: a private split's from a fork server, a fresh interpreter that never held its secret
-    (a fork of this process would copy it into the plugin's process); others as `start_method` says."""
+    (a fork of this process would copy it into the plugin's process), and so do ``fresh`` ones; others as
+    `start_method` says."""
     splits.take_from_environment()  # no child inherits a secret from the environment
     private = any(cell.split for cell in cells)
-    return multiprocessing.get_context("forkserver" if private else start_method())
+    return multiprocessing.get_context("forkserver" if private or fresh else start_method())
 
 
 def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory_mb: float | None,

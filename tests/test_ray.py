@@ -1,15 +1,17 @@
 """The Ray executor: the same records as the local pool, and a dying or hanging worker fails only its cell."""
 
 import os
+import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
 from benchsuite import runner
 from benchsuite.errors import BenchsuiteError
 from benchsuite.store import Store
-from helpers import add_algorithm
+from helpers import BIN, add_algorithm
 
 ray = pytest.importorskip("ray")
 from benchsuite import ray_executor  # noqa: E402
@@ -89,3 +91,33 @@ def test_without_ray_the_executor_names_the_install_command(monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # import ray -> ImportError
     with pytest.raises(BenchsuiteError, match=r"pip install 'benchsuite\[ray\]'"):
         ray_executor.execute([], lambda record: None)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return "\nState:\tZ" not in Path(f"/proc/{pid}/status").read_text()  # a zombie is dead, not yet reaped
+    except FileNotFoundError:
+        return False
+
+
+def test_a_ray_cell_is_contained_as_a_local_one(tmp_path):
+    """tests/data/hostile_plugins' evil-escape starts a process to outlive its cell and deletes its working
+    folder; evil-hog allocates 8 GB. On Ray as in the local pool: the process dies with its cell, the user's
+    folder keeps its files, and the hog fails with the memory limit as its reason."""
+    hostile = Path(__file__).parent / "data" / "hostile_plugins"
+    marker = tmp_path / "marker"
+    env = {**os.environ, "HOSTILE_MARKER": str(marker),
+           "PYTHONPATH": os.pathsep.join(filter(None, [str(hostile), os.environ.get("PYTHONPATH")]))}
+    (tmp_path / "precious.txt").write_text("keep me")
+    sweep = subprocess.run([str(BIN / "benchsuite"), "evaluate", "--executor", "ray", "--workers", "2",
+                            "--plugin", "evil-escape,evil-hog", "--task", "noisy-cartpole-v0", "--protocol",
+                            "noiseless", "--budget", "smoke", "--memory-limit", "3000", "--store", "results.sqlite"],
+                           cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+    assert sweep.returncode == 1, sweep.stderr[-2000:]  # the hog's cell failed
+    records = {r["algorithm"]: r for r in Store(tmp_path / "results.sqlite").runs()}
+    assert records["evil-escape"]["status"] == "ok"
+    assert records["evil-hog"]["status"] == "failed"
+    assert "cell exceeded its memory limit of 3000 MB" in records["evil-hog"]["error"]
+    assert (tmp_path / "precious.txt").read_text() == "keep me"
+    pids = [int(p) for p in Path(f"{marker}.pids").read_text().split()]
+    assert pids and not any(_alive(pid) for pid in pids)
