@@ -41,10 +41,16 @@ CASES = {  # name: (task, protocol, policy factory, episodes per context)
 
 @pytest.fixture
 def one_core():
-    allowed = os.sched_getaffinity(0)
+    """One core and one torch thread, as a cell has (`runner._worker`): a forked plugin process runs torch
+    on one thread whatever it is told, so two threads here would slow only the in-process variant."""
+    import torch
+
+    allowed, threads = os.sched_getaffinity(0), torch.get_num_threads()
     os.sched_setaffinity(0, {min(allowed)})
+    torch.set_num_threads(1)
     yield
     os.sched_setaffinity(0, allowed)
+    torch.set_num_threads(threads)
 
 
 @pytest.mark.parametrize("variant", ["bare", "suite"])
