@@ -16,11 +16,11 @@ def task_card(task: TaskSpec) -> str:
         options = ", ".join(f"{k}={v}" for k, v in sorted(p.env_kwargs.items()))
         lines.append(f"| `{p.name}` | {p.summary} | {p.train} | {p.eval} | {p.n_train} | {p.n_eval} | "
                      f"{p.context_seed} | {options} | `{sets.train_hash}` | `{sets.eval_hash}` |")
-    lines += ["", "## Budgets", "", "| budget | steps | seeds | eval episodes / context | checkpoints | timeout s | summary |",
+    lines += ["", "## Budgets", "", "| budget | steps | seeds | eval episodes / context | curve points | timeout s | summary |",
               "|---|---|---:|---:|---:|---:|---|"]
     for b in task.budgets:
         steps = b.steps if isinstance(b.steps, int) else ", ".join(f"{k}: {v}" for k, v in b.steps.items())
-        lines.append(f"| `{b.name}` | {steps} | {b.seeds} | {b.eval_episodes} | {b.checkpoints} | {b.timeout:g} | {b.summary} |")
+        lines.append(f"| `{b.name}` | {steps} | {b.seeds} | {b.eval_episodes} | {b.curve_points} | {b.timeout:g} | {b.summary} |")
     if task.context_space.parameters:
         lines += ["", "## Context parameters", "", "| parameter | default | train | test | unit | drawn |",
                   "|---|---:|---|---|---|---|"]

@@ -77,7 +77,7 @@ def _checked(actions, shape: tuple[int, ...], step: int) -> np.ndarray:
 
 
 class Evaluator:
-    """Holds the evaluation envs of one run (built once, reused at every checkpoint)."""
+    """Holds the evaluation envs of one run (built once, reused at every curve point)."""
 
     def __init__(self, task: TaskSpec, protocol: Protocol, contexts: Sequence[Context], *,
                  interface: str, regime: str, seed: int, split: str = ""):

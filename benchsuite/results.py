@@ -44,7 +44,7 @@ class EpisodeRecord(_Strict):
 
 class CurvePoint(_Strict):
     step: int = Field(ge=0)
-    value: float  # the task's primary metric at this checkpoint
+    value: float  # the task's primary metric at this curve point
 
 
 class Provenance(_Strict):

@@ -441,19 +441,19 @@ def _throttled(report: Callable[[int], None]) -> Callable[[int], None]:
 
 
 def _train(cell: Cell, resolved: _Resolved, saves: Checkpoints | None, resumed: Saved | None,
-           on_progress: Callable[[int], None], on_checkpoint: Callable[[int, Policy], None]) -> Policy:
+           on_progress: Callable[[int], None], on_curve_point: Callable[[int, Policy], None]) -> Policy:
     """The plugin's train() on the cell's training contexts; the Policy it returns (a rescored cell's: its
     stored policy)."""
     if isinstance(cell, RescoreCell):
         _seed_everything(cell.seed)
         return cell.policy(resolved.algorithm)
     budget, steps = resolved.budget, _train_steps(resolved)
-    n_checkpoints = budget.checkpoints if steps else 0
+    n_points = budget.curve_points if steps else 0
     ctx = TrainContext(task=resolved.task, protocol=resolved.protocol, algorithm=resolved.algorithm,
                        interface=resolved.interface, regime=resolved.regime, budget=budget, seed=cell.seed,
                        steps=steps, contexts=resolved.train_contexts, hyperparameters=cell.hyperparameters(),
-                       on_progress=_throttled(on_progress), on_checkpoint=on_checkpoint,
-                       checkpoint_steps=tuple(steps * (k + 1) // n_checkpoints for k in range(n_checkpoints)),
+                       on_progress=_throttled(on_progress), on_curve_point=on_curve_point,
+                       curve_steps=tuple(steps * (k + 1) // n_points for k in range(n_points)),
                        checkpoints=saves, resumed=resumed)
     _seed_everything(cell.seed)
     policy = _train_function(resolved.algorithm)(ctx)
@@ -583,7 +583,7 @@ def _plugin_main(channel: Channel, cell: Cell, checkpoints: CheckpointSettings |
         channel.send({"kind": "progress", "steps": steps})
         channel.recv()  # the evaluator's "continue": it may stop training at any progress message
 
-    def on_checkpoint(steps: int, policy: Policy) -> None:
+    def on_curve_point(steps: int, policy: Policy) -> None:
         channel.send({"kind": "curve", "steps": int(steps)})
         reply = serve(channel, policy, make_env)
         if saves is not None:
@@ -591,7 +591,7 @@ def _plugin_main(channel: Channel, cell: Cell, checkpoints: CheckpointSettings |
 
     with plugins.sealed_while(False):  # the plugin's own process: its code may call what plugins registered
         try:
-            policy = _train(cell, resolved, saves, resumed, on_progress, on_checkpoint)
+            policy = _train(cell, resolved, saves, resumed, on_progress, on_curve_point)
         except Exception:
             channel.send({"kind": "failed", "error": traceback.format_exc(limit=20)})
             return

@@ -92,7 +92,7 @@ SPEC = TaskSpec(
     )),
     protocols=(Protocol("held-out", "train on 10 training-range pendulums; evaluate on 5 testing-range ones",
                         train="train", eval="test", n_train=10, n_eval=5, context_seed=0, disjoint=True),),
-    budgets=(Budget("smoke", steps=1000, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
+    budgets=(Budget("smoke", steps=1000, eval_episodes=1, curve_points=1, curve_episodes=1, timeout=600,
                     summary="seconds; exercises every code path"),
              Budget("default", steps=100_000, seeds=3, eval_episodes=5, summary="a few minutes per cell")),
     metrics=("return",),

@@ -145,8 +145,9 @@ class Budget:
     # gives each agent its own budget (002: DQN 100k, PPO 300k, ...); wins over ``steps``
     seeds: int = 1
     eval_episodes: int = 10  # per evaluation context, for the final score
-    checkpoints: int = 5  # evaluations during training, for learning curves
-    curve_episodes: int = 3  # per evaluation context, at each checkpoint
+    curve_points: int = 5  # evaluations during training, for learning curves (saved training state is a
+    # checkpoint: `evaluate --checkpoint-every`)
+    curve_episodes: int = 3  # per evaluation context, at each curve point
     timeout: float = 3600.0  # seconds per cell before its worker is killed
     memory_mb: float | None = None  # address-space limit per cell (RLIMIT_AS); None: none. Opt-in: CUDA and
     # JAX reserve far more virtual memory than they use, so no one default suits every plugin
@@ -161,8 +162,8 @@ class Budget:
             bad = [v for v in values if not (isinstance(v, (int, float)) and 0 < v < math.inf)]
             if bad:
                 raise BenchsuiteError(f"budget {self.name!r}: {what} must be positive (got {bad[0]!r}), and finite")
-        if self.checkpoints < 0:
-            raise BenchsuiteError(f"budget {self.name!r}: checkpoints must be 0 or more (got {self.checkpoints})")
+        if self.curve_points < 0:
+            raise BenchsuiteError(f"budget {self.name!r}: curve_points must be 0 or more (got {self.curve_points})")
 
     def steps_for(self, protocol: str, algorithm: str | None = None) -> int:
         if algorithm in self.algorithm_steps:
@@ -292,7 +293,7 @@ class TaskSpec:
     context_space: ContextSpace = ContextSpace()
     metrics: tuple[str, ...] = ("return",)  # the first is the primary score
     shown: tuple[str, ...] = ()  # metrics the leaderboard's tables show beside the primary (success_rate)
-    threshold: float | None = None  # a primary-metric level whose first checkpoint the leaderboard reports
+    threshold: float | None = None  # a primary-metric level whose first curve point the leaderboard reports
     main_protocol: str | None = None  # the protocol the suite-level aggregate takes (default: the first)
     actions: Literal["continuous", "discrete"] | Mapping[str, str] = "continuous"
     interfaces: tuple[str, ...] = ("direct",)

@@ -136,7 +136,7 @@ def area_under_curve(steps: Sequence[int], values: Sequence[float]) -> float:
 
 def steps_to_threshold(steps: Sequence[int], values: Sequence[float], threshold: float,
                        higher_is_better: bool = True) -> int | None:
-    """The first checkpoint at which the curve reaches ``threshold``; None: not reached."""
+    """The first curve point at which the curve reaches ``threshold``; None: not reached."""
     for step, value in zip(steps, values):
         if (value >= threshold) if higher_is_better else (value <= threshold):
             return int(step)

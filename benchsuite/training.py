@@ -1,8 +1,9 @@
 """What a plugin trains through: the protocol's training contexts, the budget, the seed.
 
 A `TrainContext` never holds an evaluation context. The plugin reports progress with
-``ctx.report(steps, policy)``; when a checkpoint is due the suite evaluates that policy on the
-held-out contexts for the learning curve (the plugin never sees the scores).
+``ctx.report(steps, policy)``; when a curve point is due the suite evaluates that policy on the
+held-out contexts for the learning curve (the plugin never sees the scores). A *checkpoint* is saved
+training state (`evaluate --checkpoint-every`), never an evaluation.
 """
 
 from __future__ import annotations
@@ -71,8 +72,8 @@ class TrainContext:
     contexts: tuple[Context, ...]  # the protocol's TRAINING contexts, nothing else
     hyperparameters: dict[str, Any] = field(default_factory=dict)
     on_progress: Callable[[int], None] = lambda steps: None
-    on_checkpoint: Callable[[int, Policy], None] = lambda steps, policy: None
-    checkpoint_steps: tuple[int, ...] = ()
+    on_curve_point: Callable[[int, Policy], None] = lambda steps, policy: None
+    curve_steps: tuple[int, ...] = ()  # the steps at which the learning curve gets a point
     interface: str | None = None  # the action interface this cell drives; None: the algorithm's default
     regime: str | None = None  # the observation regime of this cell; None: the algorithm's own
     checkpoints: Checkpoints | None = None  # with `evaluate --checkpoint-every`: where training state is saved
@@ -80,7 +81,7 @@ class TrainContext:
 
     def __post_init__(self):
         done = self.resumed.steps if self.resumed else -1
-        self._pending = [s for s in self.checkpoint_steps if s > done]  # the curve's points still to come
+        self._pending = [s for s in self.curve_steps if s > done]  # the curve's points still to come
         self.interface = self.interface or self.algorithm.default_interface(self.task)
         self.regime = self.regime or self.algorithm.regime
 
@@ -142,18 +143,18 @@ class TrainContext:
         """A task capability the algorithm declared in ``requires`` (e.g. ``linear_model``)."""
         return self.task.capability(name)
 
-    # -- progress and checkpoints -----------------------------------------------------------
+    # -- progress and curve points ----------------------------------------------------------
     def report(self, steps: int, policy: Policy | Callable[[], Policy] | None = None) -> None:
-        """Training reached ``steps``; give the current policy (or a factory) for due checkpoints."""
+        """Training reached ``steps``; give the current policy (or a factory) for due curve points."""
         self.on_progress(steps)
         if policy is None or not self._pending or steps < self._pending[0]:
             return
         while self._pending and steps >= self._pending[0]:
             self._pending.pop(0)
-        self.on_checkpoint(steps, policy() if callable(policy) and not isinstance(policy, Policy) else policy)
+        self.on_curve_point(steps, policy() if callable(policy) and not isinstance(policy, Policy) else policy)
 
     def sb3_callback(self):
-        """A stable-baselines3 callback that reports progress and checkpoints to the suite."""
+        """A stable-baselines3 callback that reports progress and curve points to the suite, and saves checkpoints."""
         from stable_baselines3.common.callbacks import BaseCallback
 
         ctx = self
@@ -180,7 +181,7 @@ class TrainContext:
     def train_sb3(self, algorithm_class, policy: str = "MlpPolicy") -> SB3Policy:
         """The whole train() of a stable-baselines3 plugin: the hyper-parameters (``n_envs`` and
         ``normalize`` are ours, the rest the algorithm's keyword arguments), ``steps`` of learning
-        with progress and checkpoints reported, the trained model as a suite policy. Resumable:
+        with progress and curve points reported, the trained model as a suite policy. Resumable:
         with checkpoints on, the model's state is saved between rollouts and restored on a rerun."""
         from .sb3_state import restore, state
 

@@ -53,13 +53,13 @@ def main() -> None:
         total = time.perf_counter() - start
         resets = _reset_time(evaluator, budget.curve_episodes)  # a course's reset writes a new course: apart
         per_env_step = (total - resets) / sum(e.length for e in episodes)
-        per_checkpoint = resets + per_env_step * length * len(episodes)  # every episode at full length
-        worst = per_checkpoint * budget.checkpoints
+        per_point = resets + per_env_step * length * len(episodes)  # every episode at full length
+        worst = per_point * budget.curve_points
         walls = [r["provenance"]["wall_time_s"] for r in records if (r["task"], r["protocol"], r["algorithm"],
                                                                      r["budget"]) == (task_id, protocol, algorithm,
                                                                                       budget_name)]
         wall = statistics.fmean(walls) if walls else float("nan")
-        print(f"{cell.key:<58} {per_checkpoint:>8.2f}s {budget.checkpoints:>5} {worst:>8.1f} {wall:>8.0f} "
+        print(f"{cell.key:<58} {per_point:>8.2f}s {budget.curve_points:>5} {worst:>8.1f} {wall:>8.0f} "
               f"{worst / wall:>6.1%}")
         evaluator.close()
 

@@ -121,7 +121,7 @@ def toy_task(**kwargs) -> TaskSpec:
                  Protocol("nonstationary", "x", train="train", eval="test", n_train=3, n_eval=2, context_seed=2,
                           nonstationary_period=10))
     defaults = dict(id="toy-context-v0", entry_point="helpers:ToyContextEnv.make", summary="toy with gravity",
-                    protocols=protocols, budgets=(Budget("smoke", steps=100, eval_episodes=2, checkpoints=1,
+                    protocols=protocols, budgets=(Budget("smoke", steps=100, eval_episodes=2, curve_points=1,
                                                          curve_episodes=1),),
                     context_space=space, regimes=("proprioceptive", "privileged", "privileged-training", "no-velocity"),
                     observations={"no-velocity": {"observe_velocity": False}},

@@ -82,7 +82,7 @@ def test_a_cell_over_its_memory_limit_fails_with_the_reason(hog, store_path):
 
 
 def test_the_memory_limit_comes_from_the_budget(store_path):
-    task = toy_task(budgets=(Budget("smoke", steps=100, eval_episodes=1, checkpoints=1, curve_episodes=1,
+    task = toy_task(budgets=(Budget("smoke", steps=100, eval_episodes=1, curve_points=1, curve_episodes=1,
                                            memory_mb=1536),))
     plugins.suite().add_plugin(ThrowawayPlugin(task), "test-toy")
     add_algorithm("hog", _grow_numpy, trains=False)

@@ -76,7 +76,7 @@ def render_curves(task_id: str, budget: str, records: Sequence[dict]) -> str:
 
 
 def _draw_curve(ax, name: str, runs: Sequence[dict], against: str) -> None:
-    """One row's curve: the seeds' mean at each checkpoint (as far as every seed's goes) and its band."""
+    """One row's curve: the seeds' mean at each curve point (as far as every seed's goes) and its band."""
     curves = [r["curve"] for r in runs]
     length = min(len(c) for c in curves)
     if against == "steps":

@@ -56,7 +56,7 @@ class Row:
     references: tuple[float, float] | None = None
     normalized: stats.Interval | None = None  # IQM of the seeds' normalized scores, with its interval
     auc: float | None = None  # mean height of the normalized learning curve
-    steps_to_threshold: int | None = None  # first checkpoint at the task's threshold (None: not reached)
+    steps_to_threshold: int | None = None  # first curve point at the task's threshold (None: not reached)
     fingerprint: str = ""  # of every run in the row (`results.fingerprint`)
     name: str = ""  # what the tables call the row: the algorithm, its table's name, its fingerprint if needed
 
@@ -192,7 +192,7 @@ def _row(runs: list[dict], task, name: str) -> Row:
 
 
 def _mean_curve(runs: list[dict]) -> tuple[tuple[int, float], ...]:
-    """The seeds' learning curves averaged checkpoint by checkpoint (as far as every seed's goes)."""
+    """The seeds' learning curves averaged point by point (as far as every seed's goes)."""
     curves = [r["curve"] for r in runs if r["curve"]]
     if len(curves) < len(runs):
         return ()

@@ -60,13 +60,13 @@ PROTOCOLS = (
 
 def _budgets(eval_episodes: int) -> tuple[Budget, ...]:
     return (
-        Budget("smoke", steps=300, seeds=1, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
+        Budget("smoke", steps=300, seeds=1, eval_episodes=1, curve_points=1, curve_episodes=1, timeout=600,
                summary="seconds; exercises every code path"),
         Budget("cpu", steps=1_000_000, algorithm_steps={"sac": 200_000}, seeds=3, eval_episodes=eval_episodes,
-               checkpoints=10, curve_episodes=1, timeout=6 * 3600,
+               curve_points=10, curve_episodes=1, timeout=6 * 3600,
                summary="CPU scale: 1M steps (SAC 200k)"),
         Budget("paper", steps={"static": 5_000_000, "randomized": 80_000_000}, seeds=3, eval_episodes=eval_episodes,
-               checkpoints=40, curve_episodes=1, timeout=7 * 24 * 3600,
+               curve_points=40, curve_episodes=1, timeout=7 * 24 * 3600,
                summary="001: 5M steps on the static course (Sec. 4.4.2), 80M its longest run (Sec. 4.3.2)"),
     )
 

@@ -132,9 +132,9 @@ SPEC = TaskSpec(
                         "families), each on 10 held-out maps", context_seed=2001, grid={"peak_variance": PEAK_VARIANCES},
                         pool={"map": tuple(MAPS_PER_SPLIT + i for i in range(10))})),
     budgets=(
-        Budget("smoke", steps=200, seeds=1, eval_episodes=1, checkpoints=1, curve_episodes=1, timeout=600,
+        Budget("smoke", steps=200, seeds=1, eval_episodes=1, curve_points=1, curve_episodes=1, timeout=600,
                summary="seconds; exercises every code path"),
-        Budget("paper", steps=300_000, seeds=3, eval_episodes=1, checkpoints=10, curve_episodes=1, timeout=6 * 3600,
+        Budget("paper", steps=300_000, seeds=3, eval_episodes=1, curve_points=10, curve_episodes=1, timeout=6 * 3600,
                algorithm_steps={"dqn": 100_000, "model-based": 400_000, "bc": 50_000, "dagger": 10_000},
                summary="002's budget per agent (PPO, TD3 300k; DQN 100k; ...)"),
     ),

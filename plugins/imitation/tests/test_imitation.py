@@ -44,11 +44,11 @@ def test_bc_lets_the_expert_act_and_fits_its_actions():
 def test_dagger_mixes_who_acts_by_its_beta_schedule_and_the_expert_labels_every_visited_state(rampdown, pole_dropped):
     ctx, calls = ctx_with_spy("dagger", 300)
     ctx.hyperparameters["beta_rampdown_rounds"] = rampdown
-    checkpoints = []
-    ctx.on_checkpoint = lambda steps, policy: checkpoints.append(steps)
-    ctx.checkpoint_steps, ctx._pending = (100, 200, 300), [100, 200, 300]
+    points = []
+    ctx.on_curve_point = lambda steps, policy: points.append(steps)
+    ctx.curve_steps, ctx._pending = (100, 200, 300), [100, 200, 300]
     train_dagger(ctx)
-    assert len(calls) == 300 and checkpoints == [100, 200, 300]  # three rounds of 100
+    assert len(calls) == 300 and points == [100, 200, 300]  # three rounds of 100
     # round one: the expert acts (beta = 1) and keeps the pole up, or an untrained learner drops it (beta = 0)
     assert (np.abs(np.stack(calls)[:100, 2]).max() > 0.3) == pole_dropped
 

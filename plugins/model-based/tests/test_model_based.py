@@ -107,15 +107,15 @@ def test_training_lowers_the_prediction_error_on_held_out_transitions():
     task, spec = plugins.get_task(TASK), plugins.get_algorithm("model-based")
     protocol = task.protocol("held-out-maps")
     hp = {**hyperparameters(spec, task.id), "iterations": 4, "updates_per_iteration": 150}
-    checkpoints = []
+    points = []
     ctx = TrainContext(task=task, protocol=protocol, algorithm=spec, budget=task.budget("smoke"), seed=0,
                        steps=2000, contexts=context_sets(task, protocol).train, hyperparameters=hp,
-                       interface="discrete", checkpoint_steps=(500, 1000, 1500, 2000),
-                       on_checkpoint=lambda steps, policy: checkpoints.append((steps, policy)))
+                       interface="discrete", curve_steps=(500, 1000, 1500, 2000),
+                       on_curve_point=lambda steps, policy: points.append((steps, policy)))
     untrained = mb.DynamicsModel(ctx.observation_space, ctx.action_space, hp["net_arch"], seed=0)
     planner = spec.train(ctx)
-    assert [s for s, _ in checkpoints] == [500, 1000, 1500, 2000]
-    assert all(p is planner for _, p in checkpoints)
+    assert [s for s, _ in points] == [500, 1000, 1500, 2000]
+    assert all(p is planner for _, p in points)
     obs, actions, delta = held_out(ctx, 1000, seed=12345)
     with th.no_grad():
         errors = {name: float(((m(obs, m.features(actions)) - delta) ** 2).mean())
