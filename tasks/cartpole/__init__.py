@@ -11,6 +11,8 @@ from benchsuite.specs import Budget, Claim, ContextSpace, Parameter, Protocol, P
 SOURCE = "003 (Weng), Table II"
 NOISY_WHY = "Why the noisy rows do not reproduce 003"  # a heading of v1's card, for its noisy learners' lines
 LEARNERS_NOISY = {("noisy", "sac"), ("noisy", "pd-sac")}
+NEAR_MAX_WHY = "Why the near-200 rows miss 003's numbers"  # another, for these published numbers
+NEAR_MAX = {("noiseless", "sac"), ("noiseless", "lqr"), ("noisy", "lqr")}
 NOISE_LEVELS = (0.0, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2)  # the map's sweep: 003's two levels and beyond
 CARD = """\
 Source: `shared/seeds/003_3c35c13747ffbf41.txt` (Weng, *Efficient learning in noisy environment
@@ -132,7 +134,8 @@ SPEC_V1 = dataclasses.replace(
         *SPEC.references[2:],
     ),
     reported=True,
-    published=tuple(dataclasses.replace(p, why=NOISY_WHY) if (p.protocol, p.algorithm) in LEARNERS_NOISY else p
+    published=tuple(dataclasses.replace(p, why=NOISY_WHY) if (p.protocol, p.algorithm) in LEARNERS_NOISY
+                    else dataclasses.replace(p, why=NEAR_MAX_WHY) if (p.protocol, p.algorithm) in NEAR_MAX else p
                     for p in SPEC.published),
     claims=tuple(dataclasses.replace(c, why=NOISY_WHY) if (c.a.protocol, c.a.algorithm) in LEARNERS_NOISY else c
                  for c in SPEC.claims),
@@ -151,5 +154,22 @@ P(pd-sac better) is 0.36 [0.00, 0.76]. The records show how both fall short.
   learners came near 003's PD-SAC level at times and did not hold it.
 - **What the suite scores.** It scores each run's final policy on 10 episodes. 003 does not say
   which policy its numbers are from.
+
+### Why the near-200 rows miss 003's numbers
+
+Noiseless, every row and every 003 number lies within 2% of the maximum return, 200. At that scale
+the verdict rule (003's mean inside our 95% interval of the mean) reads small gaps as misses.
+- **SAC: 198.91 [198.59, 199.22] (seeds 198.38-199.37) against 003's 196.2 +- 3.0.** 003's mean is
+  2.7 below ours: inside its own SD over 3 runs, outside our interval over 5 seeds. Ours is SB3's SAC,
+  which tunes alpha; 003 describes a constant alpha (the SAC row above). We have not run that variant.
+- **LQR: 199.70 [199.67, 199.73] against 003's 199.2 +- 0.08.** Both lose under 0.5% of the maximum, in
+  the first steps, while the gain brings the initial offsets (uniform in [-0.1, 0.1]) back to zero. How
+  much is lost depends on the gain: ours weighs the reward's own quadratic terms, and 003 does not give
+  its MATLAB weights. The LQR still scores above both learners, as in 003: "ordering only".
+- **LQR under noise: 193.01 against 003's 199.2 +- 0.05**, also "ordering only". 3 of its 50 noisy
+  episodes fail early (one seed scores 181.07). The other 47 average 197.67. 003's LQR scores the same
+  with and without noise, which suggests that it acted on the true state. Ours acts on the noisy
+  observation, like every learner. `lqg`, the same gain behind a Kalman filter, fails 1 of 50 noisy
+  episodes, and its other 49 average 199.16, 003's number.
 """
 )
