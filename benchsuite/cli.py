@@ -402,10 +402,12 @@ def cmd_store(args) -> int:
 def cmd_leaderboard(args) -> int:
     from . import leaderboard
     from .leaderboard import snapshot
+    from .results import read_folder
     from .store import Store
 
     folder = _results_folder(args)
-    records = leaderboard.load_records(folder, _stored_runs(args.store))
+    files = read_folder(folder) if folder else {}  # read once: for the rows and for the snapshots' check
+    records = leaderboard.load_records(folder, _stored_runs(args.store), files=files)
     if args.task is not None:
         wanted = _names("--task", args.task)
         for task in wanted:
@@ -420,7 +422,7 @@ def cmd_leaderboard(args) -> int:
     rescored = len(records) - len(leaderboard.trained(records))
     counted = f"{len(records) - rescored} runs" + (f" and {rescored} rescores of stored policies" if rescored else "")
     if args.check:
-        if outdated := snapshot.stale(folder) if folder else []:
+        if outdated := snapshot.stale(folder, files) if folder else []:
             err.print(f"stale task snapshot(s) in {escape(str(folder))}: {escape(', '.join(outdated))} differ from the "
                       "installed tasks; run `benchsuite export` (it refreshes them) and commit")
             return 1

@@ -289,17 +289,26 @@ def read_jsonl(path: Path) -> list[dict]:
     return records
 
 
-def load_records(results_dir: Path | None, extra: Iterable[dict] = (), tasks: Iterable[str] | None = None) -> list[dict]:
-    """Successful runs from every ``*.jsonl`` under ``results_dir`` (None: no folder; with ``tasks``: only
-    those tasks' files, ``<task>.jsonl``), then ``extra`` (which wins), one per `identity`: a run of an older
-    record's cell made again with the same fingerprint replaces it."""
-    if results_dir is not None and not Path(results_dir).is_dir():
+def read_folder(results_dir: Path, tasks: Iterable[str] | None = None) -> dict[Path, list[dict]]:
+    """Every ``*.jsonl`` under ``results_dir`` (with ``tasks``: only those tasks' files, ``<task>.jsonl``),
+    each file's records, as read: for a command that reads them more than once."""
+    if not Path(results_dir).is_dir():
         raise RecordError(f"results folder {results_dir} does not exist; pass --results DIR (the folder of *.jsonl)")
-    by_identity = {}
-    paths = [] if results_dir is None else sorted(Path(results_dir).glob("*.jsonl")) if tasks is None else \
+    paths = sorted(Path(results_dir).glob("*.jsonl")) if tasks is None else \
         [p for p in (Path(results_dir) / f"{t}.jsonl" for t in sorted(set(tasks))) if p.exists()]
-    for path in paths:
-        by_identity.update((identity(r), r) for r in read_jsonl(path))
+    return {path: read_jsonl(path) for path in paths}
+
+
+def load_records(results_dir: Path | None, extra: Iterable[dict] = (), tasks: Iterable[str] | None = None, *,
+                 files: dict[Path, list[dict]] | None = None) -> list[dict]:
+    """Successful runs from every ``*.jsonl`` under ``results_dir`` (None: no folder; with ``tasks``: only
+    those tasks' files; ``files``: those files as `read_folder` read them), then ``extra`` (which wins), one
+    per `identity`: a run of an older record's cell made again with the same fingerprint replaces it."""
+    if files is None:
+        files = {} if results_dir is None else read_folder(results_dir, tasks)
+    by_identity = {}
+    for records in files.values():
+        by_identity.update((identity(r), r) for r in records)
     by_identity.update((identity(r), check_record(r, f"run {r['key']!r}")) for r in extra)
     return [by_identity[k] for k in sorted(by_identity) if by_identity[k]["status"] == "ok"]
 

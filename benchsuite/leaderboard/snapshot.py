@@ -324,10 +324,12 @@ def reporting_relatives(task_ids) -> set[str]:
             and (spec := tasks.get(t)).reported and (spec.published or spec.claims)}
 
 
-def _fresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> Iterator[tuple[str, str]]:
+def _fresh(results_dir: Path, task_ids: Sequence[str] | None = None,
+           files: dict[Path, list[dict]] | None = None) -> Iterator[tuple[str, str]]:
     """(task, its snapshot's text made for the runs in ``results_dir``) for each installed task with results
     there, and each new version of one of those that reports a source's numbers (so that the reproduction
-    report has its lines before it has runs); ``task_ids``: only those."""
+    report has its lines before it has runs); ``task_ids``: only those; ``files``: the results files as
+    `results.read_folder` read them already."""
     from .. import plugins
     from ..results import read_jsonl
 
@@ -337,7 +339,9 @@ def _fresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> Iterator
     for task_id in task_ids or sorted(with_results | reporting):
         results = Path(results_dir) / f"{task_id}.jsonl"
         if task_id in tasks and (results.exists() or task_id in reporting):
-            yield task_id, dumps(of(plugins.get_task(task_id), read_jsonl(results) if results.exists() else []))
+            runs = files[results] if files is not None and results in files else \
+                read_jsonl(results) if results.exists() else []
+            yield task_id, dumps(of(plugins.get_task(task_id), runs))
 
 
 def refresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> list[str]:
@@ -352,9 +356,10 @@ def refresh(results_dir: Path, task_ids: Sequence[str] | None = None) -> list[st
     return written
 
 
-def stale(results_dir: Path) -> list[str]:
-    """The installed tasks whose snapshot in ``results_dir`` is missing or differs from what `refresh` writes."""
-    return [task_id for task_id, text in _fresh(results_dir)
+def stale(results_dir: Path, files: dict[Path, list[dict]] | None = None) -> list[str]:
+    """The installed tasks whose snapshot in ``results_dir`` is missing or differs from what `refresh` writes
+    (``files``: as `_fresh`)."""
+    return [task_id for task_id, text in _fresh(results_dir, files=files)
             if not (file := path(results_dir, task_id)).exists() or file.read_text() != text]
 
 
