@@ -31,7 +31,7 @@ def agents_as_envs(team_envs):
         def __init__(self):
             self.teams = team_envs
             parallel = team_envs[0].unwrapped.parallel
-            self.k, agent = parallel.n_drones, parallel.possible_agents[0]
+            self.k, agent = len(parallel.possible_agents), parallel.possible_agents[0]  # PettingZoo's generic API
             super().__init__(len(team_envs) * self.k, parallel.observation_space(agent), parallel.action_space(agent))
 
         def reset(self):
