@@ -2,9 +2,20 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from . import plugins, runner
+
+
+def run_cli(*args: str, cwd: Path | None = None, env: dict | None = None,
+            timeout: float = 600) -> subprocess.CompletedProcess:
+    """The installed `benchsuite` command in a subprocess (what a user types), its output captured as text."""
+    return subprocess.run([str(Path(sys.executable).parent / "benchsuite"), *args], capture_output=True, text=True,
+                          cwd=cwd, env={**os.environ, **(env or {})}, timeout=timeout)
 
 
 def run_smoke(algorithm: str, task: str = "noisy-cartpole-v0", protocols: Sequence[str] | None = None,

@@ -1,14 +1,13 @@
-"""Helpers the tests import: the CLI in a subprocess, throwaway plugins, a toy task."""
+"""Helpers the tests import: throwaway plugins, a toy task (and `benchsuite.testing.run_cli`, the CLI in a subprocess)."""
 
 from __future__ import annotations
 
-import os
-import subprocess
 import sys
 import textwrap
 from pathlib import Path
 
 from benchsuite import AlgorithmSpec, Budget, Policy, Protocol, TaskSpec, hookimpl, plugins
+from benchsuite.testing import run_cli  # noqa: F401 (the tests' import of it)
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -25,12 +24,6 @@ def plugin_distribution(root: Path, name: str, entry_points: dict[str, str], mod
         (root / path).parent.mkdir(parents=True, exist_ok=True)
         (root / path).write_text(text)
     return root
-
-
-def run_cli(*args: str, cwd: Path | None = None, env: dict | None = None, timeout: float = 600):
-    """The installed `benchsuite` command in a subprocess (what a user types)."""
-    return subprocess.run([str(BIN / "benchsuite"), *args], capture_output=True, text=True, cwd=cwd,
-                          env={**os.environ, **(env or {})}, timeout=timeout)
 
 
 class ConstantPolicy(Policy):

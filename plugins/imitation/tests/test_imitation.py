@@ -5,12 +5,12 @@ import dataclasses
 import numpy as np
 import pytest
 from benchsuite_imitation import beta, train_bc, train_dagger
-from helpers import run_cli
 
 from benchsuite import plugins
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
 from benchsuite.store import Store
+from benchsuite.testing import run_cli
 from benchsuite.training import TrainContext
 
 

@@ -5,13 +5,12 @@ import pytest
 import torch as th
 from benchsuite_rma.agent import (AdaptationModule, History, PrivilegedHistory, Settings, Student, Switching, fit,
                                   load_policy, train)
-from helpers import run_cli
 
 from benchsuite import artifacts, plugins
 from benchsuite.store import Store
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
-from benchsuite.testing import run_smoke
+from benchsuite.testing import run_cli, run_smoke
 from benchsuite.training import TrainContext
 
 
