@@ -177,11 +177,6 @@ class Pending:
         self._folder.cleanup()
 
 
-def registered() -> dict:
-    """The registration process's answer, started now and waited for."""
-    return Pending().result()
-
-
 def decode(value: Any, plugin: str, path: tuple = ()) -> Any:
     """A value `encode` wrote, rebuilt (``path``: where it sits); raises ValueError on anything else."""
     if len(path) > DEPTH_LIMIT:
