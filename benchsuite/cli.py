@@ -406,8 +406,9 @@ def cmd_leaderboard(args) -> int:
     from .store import Store
 
     folder = _results_folder(args)
+    stored = _stored_runs(args.store)  # the store's errors first, as `load_records` gives them
     files = read_folder(folder) if folder else {}  # read once: for the rows and for the snapshots' check
-    records = leaderboard.load_records(folder, _stored_runs(args.store), files=files)
+    records = leaderboard.load_records(folder, stored, files=files)
     if args.task is not None:
         wanted = _names("--task", args.task)
         for task in wanted:
