@@ -1,6 +1,6 @@
 """Reference controllers (random, LQR, LQG, the task's expert), registered as algorithms that do not train.
 
-The hyper-parameter tables of every algorithm x task live beside this file, in ``hyperparams/``.
+Their hyper-parameter tables live beside this file, in ``hyperparams/``; each algorithm plugin owns its own.
 """
 
 from benchsuite import AlgorithmSpec, hookimpl

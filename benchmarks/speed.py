@@ -95,13 +95,15 @@ def bench_training(benchmark, task_id: str, algorithm: str, variant: str, bare: 
         from stable_baselines3.common.monitor import Monitor
         from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-        hp = train_context(task_id, algorithm, steps, protocol, smoke).sb3_hyperparameters()
+        from benchsuite import sb3
+
+        hp = sb3.hyperparameters(train_context(task_id, algorithm, steps, protocol, smoke))
         n_envs, normalize = hp.pop("n_envs", 1), hp.pop("normalize", False)
         envs = [bare() for _ in range(n_envs)]
         venv = bare_venv(envs) if bare_venv else DummyVecEnv([lambda e=e: Monitor(e) for e in envs])
         venv = VecNormalize(venv, gamma=hp.get("gamma", 0.99)) if normalize else venv
         algorithm_class = load_object(sb3_class or spec.accepts)
-        model = TrainContext.sb3_quiet(algorithm_class("MlpPolicy", venv, seed=0, device="cpu", verbose=0, **hp))
+        model = sb3.quiet(algorithm_class("MlpPolicy", venv, seed=0, device="cpu", verbose=0, **hp))
         model.learn(steps * getattr(venv, "k", 1))
 
     note(benchmark, task_id, "training", steps)

@@ -15,7 +15,8 @@ from benchsuite import plugins
 from benchsuite.contexts import context_sets
 from benchsuite.evaluation import Evaluator
 from benchsuite.isolation import PluginProcess, RemotePolicy, serve
-from benchsuite.policies import LinearPolicy, RandomPolicy, SB3Policy
+from benchsuite.policies import LinearPolicy, RandomPolicy
+from benchsuite.sb3 import SB3Policy
 
 
 def _lqr(task):

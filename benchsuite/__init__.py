@@ -5,13 +5,13 @@ What a plugin author needs is importable from here; the rest lives in submodules
 
 from .errors import BenchsuiteError
 from .hookspecs import hookimpl
-from .policies import LinearPolicy, Policy, RandomPolicy, SB3Policy
+from .policies import LinearPolicy, Policy, RandomPolicy
 from .specs import (AlgorithmSpec, Budget, Claim, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference,
                     Side, TaskSpec)
 
 __all__ = [
     "AlgorithmSpec", "BenchsuiteError", "Budget", "Claim", "ContextSpace", "LinearPolicy", "MetricSpec", "Parameter",
-    "Policy", "Protocol", "Published", "RandomPolicy", "Reference", "SB3Policy", "Side", "TaskSpec", "TrainContext", "hookimpl",
+    "Policy", "Protocol", "Published", "RandomPolicy", "Reference", "Side", "TaskSpec", "TrainContext", "hookimpl",
 ]
 
 

@@ -245,12 +245,14 @@ def _decode(encoded: Mapping, arrays: Mapping[str, np.ndarray], allowed: Mapping
 def policy_from(artifact: Artifact, load_policy=None):
     """The `Policy` an artifact stores: ``sb3`` and ``linear`` rebuilt here, ``plugin`` by ``load_policy``
     (the algorithm's function, called with the artifact)."""
-    from .policies import LinearPolicy, SB3Policy
+    from .policies import LinearPolicy
 
     kind = artifact.meta.get("kind")
     if artifact.meta.get("format") != FORMAT:
         raise ArtifactError(f"a stored policy of format {artifact.meta.get('format')!r}; this version reads {FORMAT}")
     if kind == "sb3":
+        from .sb3 import SB3Policy
+
         policy, normalizer = sb3_policy(artifact)
         return SB3Policy(policy, deterministic=bool(artifact.meta["deterministic"]), normalizer=normalizer)
     if kind == "linear":

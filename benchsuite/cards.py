@@ -1,5 +1,7 @@
-"""A task's card: its own prose (the choices made where the source is silent) plus the tables the
-spec implies, generated so the numbers in the card are the numbers the suite runs."""
+"""Task cards: a task's own prose plus the tables its spec implies, generated from the spec.
+
+The prose holds the choices made where the source is silent; the tables are generated so the numbers in
+the card are the numbers the suite runs."""
 
 from __future__ import annotations
 

@@ -1,6 +1,7 @@
-"""Resumable training: a cell's training state saved every few minutes, so that a cell killed
-mid-training (the end of a SLURM job or of a session, a lost node, `kill -9`) continues from its last
-checkpoint when the sweep is rerun, instead of from step 0.
+"""Resumable training: a cell's training state, saved every few minutes and loaded on a rerun.
+
+A cell killed mid-training (the end of a SLURM job or of a session, a lost node, `kill -9`) continues
+from its last checkpoint when the sweep is rerun, instead of from step 0.
 
 Opt-in (`benchsuite evaluate --checkpoint-every MIN`). A resumed cell is a fair run of its algorithm
 but not bit-identical to an uninterrupted one: its environments start new episodes and its random

@@ -612,7 +612,7 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--checkpoint-every", type=float, metavar="MIN",
                    help="save each cell's training state every MIN minutes (beside the store), so that a cell "
                         "killed mid-training continues from there when rerun (plugins that save through their "
-                        "TrainContext: those built on train_sb3, and rma)")
+                        "TrainContext: those built on benchsuite.sb3.train, and rma)")
     c.add_argument("--dry-run", action="store_true", help="print the cells that would run, their training steps "
                                                           "and a time estimate from recorded runs; run nothing")
     c.add_argument("--eval-secret", metavar="FILE", help="score on a private evaluation split: the secret in FILE "

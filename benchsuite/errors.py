@@ -1,5 +1,6 @@
-"""The error hierarchy. Every error a user can cause is a `BenchsuiteError`: the CLI prints its
-one-line message (which names the problem and the fix) and exits with code 2."""
+"""The error hierarchy: every error a user can cause is a `BenchsuiteError`.
+
+The CLI prints its one-line message (which names the problem and the fix) and exits with code 2."""
 
 from __future__ import annotations
 

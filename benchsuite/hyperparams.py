@@ -1,5 +1,7 @@
-"""Hyper-parameters per algorithm x task, from YAML keyed by task family or id, with a ``default``;
-names checked against what the algorithm accepts before any cell runs.
+"""Hyper-parameter tables: an algorithm's YAML resolved per task, and checked before any cell runs.
+
+A table is keyed by task family or id, with a ``default``; its names are checked against what the
+algorithm accepts.
 
 A section keyed ``<family or id>@<name>`` is a named table (``cheetah@zoo``): ``--table zoo`` runs it
 instead of the task's default section, and its rows are labelled ``ppo (zoo)``. A named table
@@ -30,7 +32,7 @@ from .specs import AlgorithmSpec, load_object
 
 SUITE_KEYS = {"n_envs", "normalize", "schedule_horizon"}  # TrainContext's own; the rest are the algorithm's arguments
 NOISE_KEYS = {"noise_type", "noise_std"}  # rl-baselines3-zoo's spelling of an off-policy algorithm's action_noise
-# The names YAML gives for what TrainContext.sb3_hyperparameters turns into objects, and those objects' classes.
+# The names YAML gives for what benchsuite.sb3.hyperparameters turns into objects, and those objects' classes.
 NOISE_TYPES = {"normal": "NormalActionNoise", "ornstein-uhlenbeck": "OrnsteinUhlenbeckActionNoise"}
 ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU"}  # torch.nn's
 SUITE_OWNED = {"self", "policy", "env", "seed", "device", "verbose"}  # the suite passes these itself

@@ -1,6 +1,7 @@
-"""Plugin loading: entry points of group ``benchsuite``, lazily and once, in a process of their own
-(`registration`): this process gets what they registered as plain data, and `live` imports a plugin where
-a cell runs its code.
+"""Plugin loading: the registered tasks, algorithms and metrics, as plain data, lazily and once.
+
+The entry points of group ``benchsuite`` load in a process of their own (`registration`): this process
+gets what they registered as plain data, and `live` imports a plugin where a cell runs its code.
 
 Every plugin, built-in or third-party, goes through `Suite.add_plugin`: pluggy registers its
 module, then each of its hook implementations is called with a ``register`` callback bound to the

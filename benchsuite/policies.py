@@ -29,25 +29,6 @@ class Policy:
         return None
 
 
-class SB3Policy(Policy):
-    """A stable-baselines3 model (or a bare SB3 policy) as a suite policy; observations pass
-    through the model's VecNormalize statistics, if it trained behind one."""
-
-    def __init__(self, model, deterministic: bool = True, normalizer=None):
-        self.model, self.deterministic = model, deterministic
-        self.normalizer = model.get_vec_normalize_env() if hasattr(model, "get_vec_normalize_env") else normalizer
-
-    def act(self, obs: np.ndarray) -> np.ndarray:
-        if self.normalizer is not None:
-            obs = self.normalizer.normalize_obs(obs)
-        return self.model.predict(obs, deterministic=self.deterministic)[0]
-
-    def artifact(self):
-        from .artifacts import from_sb3
-
-        return from_sb3(getattr(self.model, "policy", self.model), self.normalizer, self.deterministic)
-
-
 class LinearPolicy(Policy):
     """u = clip(-K obs): a fixed linear state-feedback controller."""
 

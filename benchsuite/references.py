@@ -1,5 +1,6 @@
-"""Lazy ``"module:attr"`` references (gymnasium-style): resolving one, and judging, without running the
-module, whether one would resolve (the load-time check of task plugins)."""
+"""Lazy ``"module:attr"`` references (gymnasium-style): resolving one, or judging that one would.
+
+The judging runs no module (the load-time check of task plugins)."""
 
 from __future__ import annotations
 

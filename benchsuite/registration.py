@@ -1,6 +1,7 @@
-"""Plugin registration in a process of its own: the process that plans a sweep and writes the store never
-imports a plugin's code, so nothing a plugin does at import time can patch the store, the runner or the
-evaluator there.
+"""Plugin registration in a process of its own, so that the planning process imports no plugin code.
+
+The process that plans a sweep and writes the store never imports a plugin's code, so nothing a plugin
+does at import time can patch the store, the runner or the evaluator there.
 
 `load` starts ``python -m benchsuite.registration``, which imports every (pinned) entry-point plugin, calls
 their hooks, and writes what they registered as plain data: specs as tagged JSON, whitelisted types only,

@@ -1,6 +1,7 @@
-"""The sweep's live display: a rich progress bar for the sweep and one per running cell. When stderr is
-not a terminal (nohup, CI, SLURM logs) the bars are replaced by plain lines: a cell's start, then one
-line each time it passes another tenth of its training steps."""
+"""The sweep's live display: a rich progress bar for the sweep and one per running cell.
+
+When stderr is not a terminal (nohup, CI, SLURM logs) the bars are replaced by plain lines: a cell's
+start, then one line each time it passes another tenth of its training steps."""
 
 from __future__ import annotations
 

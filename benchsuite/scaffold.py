@@ -1,5 +1,6 @@
-"""`benchsuite new-plugin NAME` (an algorithm) and `new-plugin --task NAME` (a task): a third-party plugin package
-that installs and passes its own test."""
+"""`benchsuite new-plugin`: a third-party plugin package that installs and passes its own test.
+
+`new-plugin NAME` scaffolds an algorithm, `new-plugin --task NAME` a task."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Helpers for plugin authors' tests."""
+"""Helpers for plugin authors' tests: smoke cells and the CLI, run as a test would."""
 
 from __future__ import annotations
 

@@ -21,6 +21,7 @@ import numpy as np
 from benchsuite import plugins
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
+from benchsuite import sb3
 from benchsuite.training import TrainContext
 
 
@@ -37,7 +38,7 @@ def main(impl: str, steps: int, seed: int) -> None:
     ctx = TrainContext(task=task, protocol=protocol, algorithm=spec, budget=task.budget("smoke"), seed=seed,
                        steps=steps, contexts=context_sets(task, protocol).train,
                        hyperparameters=hyperparameters(spec, task.id))
-    model = SAC("MlpPolicy", ctx.make_vec_env(), seed=seed, verbose=0, **hyperparameters(spec, task.id))
+    model = SAC("MlpPolicy", sb3.vec_env(ctx), seed=seed, verbose=0, **hyperparameters(spec, task.id))
     start = time.time()
     model.learn(steps)
     rate = steps / (time.time() - start)

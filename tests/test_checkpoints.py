@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 import torch
 
-from benchsuite import plugins, runner, sb3_state
+from benchsuite import plugins, runner, sb3
+from benchsuite.sb3 import state as sb3_state
 from benchsuite.checkpoints import Checkpoints, CheckpointSettings
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
@@ -112,9 +113,9 @@ def test_an_sb3_model_round_trips_through_a_checkpoint(tmp_path, algorithm, hp):
     cls = {"ppo": PPO, "sac": SAC}[algorithm]
 
     def model(ctx):
-        sb3 = ctx.sb3_hyperparameters()
-        env = ctx.make_vec_env(sb3.pop("n_envs", 1), normalize=sb3.pop("normalize", False))
-        return cls("MlpPolicy", env, seed=0, device="cpu", **sb3)
+        hp = sb3.hyperparameters(ctx)
+        env = sb3.vec_env(ctx, hp.pop("n_envs", 1), normalize=hp.pop("normalize", False))
+        return cls("MlpPolicy", env, seed=0, device="cpu", **hp)
 
     trained = model(_context(algorithm, 128, **hp))
     trained.learn(128)

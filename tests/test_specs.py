@@ -111,7 +111,7 @@ def test_a_reference_is_judged_from_its_modules_source_which_does_not_run(tmp_pa
 
 
 def test_a_linear_schedule_falls_over_its_tables_horizon_whatever_the_budget():
-    from benchsuite.training import _schedule
+    from benchsuite.sb3 import _schedule
 
     def at(schedule, done, steps):  # SB3 calls it with the progress remaining
         return schedule(1 - done / steps)

@@ -1,6 +1,8 @@
-"""Render the leaderboard from recorded results only: `README.md`, `REPRODUCTION.md` (the sources' numbers
-and claims with verdicts), `leaderboard.csv`, the records' JSON Schema, `schema.json`, and SVG plots under
-`plots/`, per (task, budget):
+"""Render the leaderboard from recorded results and task snapshots only.
+
+It writes `README.md`, `REPRODUCTION.md` (the sources' numbers and claims with verdicts),
+`leaderboard.csv`, the records' JSON Schema, `schema.json`, and SVG plots under `plots/`, per (task,
+budget):
 
 - `<task>-<budget>-curves.svg`: learning curves, where some run recorded one;
 - `<task>-<budget>-distribution.svg`: the primary metric of every single evaluation episode, one box

@@ -1,6 +1,7 @@
-"""`index.html`: the leaderboard as one static page (no network, no build step): sortable tables,
-filters by task, protocol, regime and budget, the plots, rollout pictures and each row's
-provenance. The rows travel as JSON inside the page and are rendered as text, never as markup."""
+"""`index.html`: the leaderboard as one static page, with no network and no build step.
+
+It has sortable tables, filters by task, protocol, regime and budget, the plots, rollout pictures and
+each row's provenance. The rows travel as JSON inside the page and are rendered as text, never as markup."""
 
 from __future__ import annotations
 

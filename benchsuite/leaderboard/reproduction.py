@@ -1,5 +1,7 @@
-"""The reproduction report: each source's published numbers and claims beside our rows, with a verdict
-computed from the records (`benchsuite reproduce`, `REPRODUCTION.md` and a section of the page).
+"""The reproduction report: each source's published numbers and claims beside our rows, with verdicts.
+
+The verdicts are computed from the records (`benchsuite reproduce`, `REPRODUCTION.md` and a section of
+the page).
 
 A published number is *reproduced* when it lies inside our row's 95% interval (the seeds' range under
 5 seeds: such a line says it is provisional), *ordering only* when it does not but our rows order it against the

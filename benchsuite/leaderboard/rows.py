@@ -1,5 +1,6 @@
-"""Leaderboard rows: one per (task, protocol, regime, budget, algorithm, interface, fingerprint, evaluation
-split), from records only.
+"""Leaderboard rows, from records only: the statistics of each row and the tables across rows.
+
+A row is one (task, protocol, regime, budget, algorithm, interface, fingerprint, evaluation split).
 
 A row pools only runs of one fingerprint (the same resolved hyper-parameters, training steps and
 algorithm plugin major version) on one evaluation split, and is named by its algorithm and, for a

@@ -1,5 +1,7 @@
-"""The leaderboard as data: `leaderboard.csv` and `leaderboard.json`, a row per leaderboard row with
-every statistic and its provenance; `leaderboard.schema.json` describes the JSON."""
+"""The leaderboard as data: `leaderboard.csv` and `leaderboard.json`, with the JSON's schema.
+
+A row per leaderboard row with every statistic and its provenance; `leaderboard.schema.json` describes
+the JSON."""
 
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
-"""The obstacle-course task specs (001, ch. 4) and their metrics. Importing this module imports no
-simulation code."""
+"""The obstacle-course task specs (001, ch. 4) and their metrics.
+
+Importing this module imports no simulation code."""
 
 from __future__ import annotations
 

@@ -1,5 +1,7 @@
-"""Obstacle courses (001, ch. 4): 10 randomized obstacles in slots along a straight track, then a
-fixed final obstacle, then the goal. Pure numpy; a course is a function of its seed and layout.
+"""Obstacle courses (001, ch. 4): a course's obstacles and goal, drawn from its seed and layout.
+
+10 randomized obstacles sit in slots along a straight track, then a fixed final obstacle, then the goal.
+Pure numpy; a course is a function of its seed and layout.
 
 Two kinds of obstacle: ``LOW`` boxes standing on the ground (to be jumped or stepped over; their
 height is the box's top) and ``HIGH`` bars (to be passed under; their height is the clearance

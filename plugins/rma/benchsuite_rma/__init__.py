@@ -28,5 +28,5 @@ def benchsuite_register_algorithms(register):
     for algorithm_id, variant in VARIANTS.items():
         register(AlgorithmSpec(id=algorithm_id, train="benchsuite_rma.agent:train",
                                load_policy="benchsuite_rma.agent:load_policy", regime="privileged-training",
-                               hyperparameters="benchsuite_baselines:hyperparams/rma.yml",
+                               hyperparameters="benchsuite_rma:rma.yml",
                                overrides={"variant": variant}, summary=SUMMARIES[variant]))

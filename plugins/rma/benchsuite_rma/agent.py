@@ -41,7 +41,8 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.vec_env import VecEnvWrapper
 from torch import nn
 
-from benchsuite import Policy, artifacts, sb3_state
+from benchsuite import Policy, artifacts, sb3
+from benchsuite.sb3 import state as sb3_state
 from benchsuite.artifacts import Artifact
 from benchsuite.checkpoints import Saved
 
@@ -365,7 +366,7 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
     """Phases 1 and 2 within ``steps`` environment steps; ``report(steps, student)`` after each step.
     ``name`` and ``offset`` (the cell's steps before this agent's) place it in the cell's checkpoints."""
     n_envs, normalize = ppo_kwargs.pop("n_envs", 1), ppo_kwargs.pop("normalize", False)
-    venv = ctx.make_vec_env(n_envs, normalize=normalize, gamma=ppo_kwargs.get("gamma", 0.99))
+    venv = sb3.vec_env(ctx, n_envs, normalize=normalize, gamma=ppo_kwargs.get("gamma", 0.99))
     n_context = len(ctx.task.context_space.randomized)
     phi = AdaptationModule(venv.observation_space.shape[0] + venv.action_space.shape[0], settings.history,
                            settings.z_dim, settings.embedding)
@@ -374,7 +375,7 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
     policy_kwargs = {**ppo_kwargs.pop("policy_kwargs", {}), "features_extractor_class": ContextEncoder,
                      "features_extractor_kwargs": {"n_context": n_context, "z_dim": settings.z_dim,
                                                    "hidden": tuple(settings.encoder_hidden)}}
-    model = ctx.sb3_quiet(PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, policy_kwargs=policy_kwargs,
+    model = sb3.quiet(PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, policy_kwargs=policy_kwargs,
                               **ppo_kwargs))
     student = Student(model.policy, model.get_vec_normalize_env(), phi, settings)
     mu = model.policy.features_extractor.mu
@@ -427,7 +428,7 @@ def load_policy(stored: Artifact) -> Policy:
 
 
 def train(ctx) -> Policy:
-    settings, ppo_kwargs = Settings.split(ctx.sb3_hyperparameters())
+    settings, ppo_kwargs = Settings.split(sb3.hyperparameters(ctx))
     saves = _Saves(ctx)
     if settings.variant != "policy-change":
         intrinsic = settings.variant == "intrinsic-reward"

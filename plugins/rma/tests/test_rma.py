@@ -6,7 +6,7 @@ import torch as th
 from benchsuite_rma.agent import (AdaptationModule, History, PrivilegedHistory, Settings, Student, Switching, fit,
                                   load_policy, train)
 
-from benchsuite import artifacts, plugins
+from benchsuite import artifacts, plugins, sb3
 from benchsuite.store import Store
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
@@ -64,7 +64,7 @@ def test_bad_settings_fail_with_the_fix():
 def test_training_observation_carries_previous_action_and_context_from_info():
     ctx = cheetah_ctx()
     settings = Settings()
-    venv = ctx.make_vec_env(2)
+    venv = sb3.vec_env(ctx, 2)
     phi = AdaptationModule(17 + 6, settings.history, settings.z_dim, settings.embedding)
     env = PrivilegedHistory(venv, 3, settings, phi)
     obs = env.reset()
@@ -82,7 +82,7 @@ def test_intrinsic_reward_is_the_scaled_entropy_drop_of_phis_estimate():
     ctx = cheetah_ctx()
     settings = Settings(intrinsic_scale=2.0)
     phi = AdaptationModule(17 + 6, settings.history, settings.z_dim, settings.embedding)
-    plain, bonus = (PrivilegedHistory(ctx.make_vec_env(1), 3, settings, phi) for _ in range(2))
+    plain, bonus = (PrivilegedHistory(sb3.vec_env(ctx, 1), 3, settings, phi) for _ in range(2))
     bonus.intrinsic_scale = settings.intrinsic_scale
     for env in plain, bonus:
         env.seed(0)

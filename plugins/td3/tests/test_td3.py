@@ -32,13 +32,16 @@ def test_the_zoo_noise_keys_become_sb3_action_noise_and_typos_are_refused():
     from benchsuite.errors import BenchsuiteError
     from stable_baselines3.common.noise import NormalActionNoise
 
+    from benchsuite import sb3
+
     task, spec = plugins.get_task("drone-mapping-v0"), plugins.get_algorithm("td3")
     protocol = task.protocol("held-out-maps")
 
     def resolved(**hp):
-        return TrainContext(task=task, protocol=protocol, algorithm=spec, budget=task.budget("smoke"), seed=0,
-                            steps=200, contexts=context_sets(task, protocol).train[:2], interface="continuous",
-                            hyperparameters=hp).sb3_hyperparameters()
+        ctx = TrainContext(task=task, protocol=protocol, algorithm=spec, budget=task.budget("smoke"), seed=0,
+                           steps=200, contexts=context_sets(task, protocol).train[:2], interface="continuous",
+                           hyperparameters=hp)
+        return sb3.hyperparameters(ctx)
 
     noise = resolved(noise_type="normal", noise_std=0.3)["action_noise"]
     assert isinstance(noise, NormalActionNoise) and noise._sigma.tolist() == [0.3, 0.3]

@@ -1,4 +1,4 @@
-"""A stable-baselines3 model's training state as safe checkpoint parts, and back (`TrainContext.train_sb3`).
+"""A stable-baselines3 model's training state as safe checkpoint parts, and back (`benchsuite.sb3.train`).
 
 What SB3's own ``save`` writes minus its pickled parts: every torch state dict and variable the algorithm
 names in ``_get_torch_save_params`` (the policy, its optimizers, SAC's entropy coefficient), the step
@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .checkpoints import Saved
+from ..checkpoints import Saved
 
 BUFFER_ARRAYS = ("observations", "next_observations", "actions", "rewards", "dones", "timeouts")
 COUNTERS = ("num_timesteps", "_n_updates", "_episode_num")

@@ -17,7 +17,7 @@ from benchsuite import AlgorithmSpec, Policy, hookimpl
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="ppo-shared", train=train, actions={"continuous", "discrete"}, interface=None,
-                           requires={"team"}, hyperparameters="benchsuite_baselines:hyperparams/ppo.yml",
+                           requires={"team"}, hyperparameters="benchsuite_ppo_shared:ppo-shared.yml",
                            summary="PPO with one policy shared by every agent of a team (multi-agent tasks)"))
 
 
@@ -91,9 +91,11 @@ def train(ctx):
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
 
-    hp = ctx.sb3_hyperparameters()
+    from benchsuite import sb3
+
+    hp = sb3.hyperparameters(ctx)
     env = agents_as_envs([ctx.make_env(i) for i in range(hp.pop("n_envs", 1))])
-    model = ctx.sb3_quiet(PPO("MlpPolicy", env, seed=ctx.seed, device="cpu", verbose=0, **hp))
+    model = sb3.quiet(PPO("MlpPolicy", env, seed=ctx.seed, device="cpu", verbose=0, **hp))
     policy = SharedPolicy(model, ctx.algorithm.deterministic_eval)
 
     class Report(BaseCallback):

@@ -6,11 +6,13 @@ from benchsuite import AlgorithmSpec, hookimpl
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="td3", train=train, actions={"continuous"}, interface=None,
-                           hyperparameters="benchsuite_baselines:hyperparams/td3.yml", accepts="stable_baselines3:TD3",
+                           hyperparameters="benchsuite_td3:td3.yml", accepts="stable_baselines3:TD3",
                            summary="Twin Delayed DDPG (stable-baselines3)"))
 
 
 def train(ctx):
     from stable_baselines3 import TD3  # heavy imports inside: listing plugins stays instant
 
-    return ctx.train_sb3(TD3)
+    from benchsuite import sb3
+
+    return sb3.train(ctx, TD3)

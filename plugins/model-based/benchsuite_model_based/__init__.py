@@ -37,7 +37,7 @@ MAX_ROWS = 1 << 13  # (observation, candidate) pairs per forward pass while acti
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="model-based", train=train, actions={"continuous", "discrete"}, interface=None,
-                           requires={"pseudo_reward"}, hyperparameters="benchsuite_baselines:hyperparams/model-based.yml",
+                           requires={"pseudo_reward"}, hyperparameters="benchsuite_model_based:model-based.yml",
                            summary="002's model-based agent: a dynamics MLP fitted on random actions, "
                                    "one-step planning on the task's pseudo-reward"))
 

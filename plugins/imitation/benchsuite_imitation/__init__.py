@@ -19,7 +19,7 @@ import numpy as np
 
 from benchsuite import AlgorithmSpec, hookimpl
 
-HYPERPARAMS = "benchsuite_baselines:hyperparams/{}.yml"
+HYPERPARAMS = "benchsuite_imitation:{}.yml"
 
 
 @hookimpl
@@ -77,7 +77,7 @@ class Learner:
         return self.policy.predict(np.asarray(obs, dtype=np.float32), deterministic=deterministic)[0]
 
     def as_policy(self, ctx):
-        from benchsuite.policies import SB3Policy
+        from benchsuite.sb3 import SB3Policy
 
         return SB3Policy(self.policy, deterministic=ctx.algorithm.deterministic_eval)
 

@@ -5,7 +5,7 @@ from benchsuite import AlgorithmSpec, hookimpl
 
 @hookimpl
 def benchsuite_register_algorithms(register):
-    register(AlgorithmSpec(id="sac", train=train, hyperparameters="benchsuite_baselines:hyperparams/sac.yml",
+    register(AlgorithmSpec(id="sac", train=train, hyperparameters="benchsuite_sac:sac.yml",
                            accepts="stable_baselines3:SAC",
                            summary="Soft Actor-Critic (stable-baselines3), force actions"))
 
@@ -13,4 +13,6 @@ def benchsuite_register_algorithms(register):
 def train(ctx):
     from stable_baselines3 import SAC  # heavy imports inside: listing plugins stays instant
 
-    return ctx.train_sb3(SAC)
+    from benchsuite import sb3
+
+    return sb3.train(ctx, SAC)

@@ -6,11 +6,13 @@ from benchsuite import AlgorithmSpec, hookimpl
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="dqn", train=train, actions={"discrete"}, interface=None,
-                           hyperparameters="benchsuite_baselines:hyperparams/dqn.yml", accepts="stable_baselines3:DQN",
+                           hyperparameters="benchsuite_dqn:dqn.yml", accepts="stable_baselines3:DQN",
                            summary="Deep Q-Network (stable-baselines3)"))
 
 
 def train(ctx):
     from stable_baselines3 import DQN  # heavy imports inside: listing plugins stays instant
 
-    return ctx.train_sb3(DQN)
+    from benchsuite import sb3
+
+    return sb3.train(ctx, DQN)

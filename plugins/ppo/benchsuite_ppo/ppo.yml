@@ -1,7 +1,6 @@
 # stable-baselines3 PPO keyword arguments (plus n_envs and normalize, which the plugin consumes), keyed by task family (every version) or task id; `default` applies to every task.
 default: {}
 drone-mapping: {}  # 002 Sec. V-A: SB3's defaults, its MlpPolicy on the flattened observation, 300k steps
-drone-mapping-multi: {}  # ppo-shared: the same defaults, one policy for all drones
 noisy-cartpole:  # every version of the task
   n_steps: 1024
   batch_size: 64
