@@ -5,14 +5,15 @@ import copy
 
 import pytest
 
-from benchsuite import leaderboard, runner
+from benchsuite import leaderboard, planning
+from benchsuite.cell import run_cell
 
 ALGORITHMS, SEEDS = 20, 250  # x 2 protocols = 10 000 records, 40 leaderboard rows
 
 
 @pytest.fixture(scope="module")
 def records():
-    base = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
+    base = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
     out = []
     for protocol in ("noiseless", "noisy"):
         for a in range(ALGORITHMS):

@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from benchsuite import runner
+from benchsuite import planning
 
 ray = pytest.importorskip("ray")
 from benchsuite import ray_executor  # noqa: E402
@@ -33,7 +33,8 @@ def _sweep(cells, workers: int) -> float:
 
 def test_two_ray_workers_over_one(benchmark, local_ray):
     algorithm, seeds = ("lqr", [0, 1]) if benchmark.disabled else ("sac", SAC_SEEDS)
-    cells = runner.plan([algorithm], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke", seeds=seeds).cells
+    cells = planning.plan([algorithm], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke",
+                          seeds=seeds).cells
     if not benchmark.disabled:
         _sweep(cells[:2], workers=2)  # warm-up: two workers started, torch imported in each
 

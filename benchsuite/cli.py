@@ -91,7 +91,7 @@ def cmd_plugins(args) -> int:
 
 
 def cmd_evaluate(args) -> int:
-    from . import runner
+    from . import planning, runner
     from .checkpoints import CheckpointSettings
     from .reporting import RichReporter
     from .store import Store
@@ -121,10 +121,10 @@ def cmd_evaluate(args) -> int:
     if args.budget is not None and not args.budget.strip():
         raise BenchsuiteError("--budget '' names no budget: pass one, or leave --budget out for the task's default")
     store = Store(args.store)
-    plan = runner.plan(algorithms, tasks, protocols=_names("--protocol", args.protocol), budget=args.budget,
-                       seeds=seeds, interfaces=_names("--interface", args.interface),
-                       regimes=_names("--regime", args.regime), table=args.table or "",
-                       split=split.name if split else "", done=store.done_keys())
+    plan = planning.plan(algorithms, tasks, protocols=_names("--protocol", args.protocol), budget=args.budget,
+                         seeds=seeds, interfaces=_names("--interface", args.interface),
+                         regimes=_names("--regime", args.regime), table=args.table or "",
+                         split=split.name if split else "", done=store.done_keys())
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
@@ -170,7 +170,7 @@ def _run(execute, reporter) -> int:
 
 
 def cmd_rescore(args) -> int:
-    from . import runner
+    from . import planning, runner
     from .reporting import RichReporter
     from .results import read_jsonl
     from .store import Store
@@ -192,7 +192,7 @@ def cmd_rescore(args) -> int:
         plugins.get_algorithm(args.algorithm)
     if args.workers is not None and not 1 <= args.workers <= MAX_WORKERS:
         raise BenchsuiteError(f"--workers must be at least 1 and at most {MAX_WORKERS} (got {args.workers})")
-    plan = runner.plan_rescore(sources, protocols, done=store.done_keys())
+    plan = planning.plan_rescore(sources, protocols, done=store.done_keys())
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if not plan.cells and not plan.recorded:
@@ -228,9 +228,9 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     steps. Cells the committed leaderboard already holds are marked: running them reproduces a recorded run."""
     from collections import defaultdict
 
+    from .planning import train_steps
     from .reporting import duration
     from .results import identity, record_fingerprint
-    from .runner import train_steps
 
     walls, rates = defaultdict(list), defaultdict(list)
     for r in records:

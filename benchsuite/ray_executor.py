@@ -25,9 +25,11 @@ from importlib.metadata import entry_points
 from pathlib import Path
 
 from . import plugins, runner
+from .cell import accepted_result, failure
 from .checkpoints import CheckpointSettings
 from .errors import BenchsuiteError
-from .runner import Cell, Summary
+from .planning import Cell
+from .runner import Summary
 
 # one core per cell, as in the local pool (the plugin pin, if set, is passed on too)
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
@@ -116,7 +118,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
     each cell when Ray schedules it, and is the contained cell's address-space limit, as in the local pool;
     Ray's memory monitor may still kill a task when its node runs short, and that is recorded as the cell's
     failure. ``run(cell, send, media_dir)`` is what a Ray worker calls (default: `_contained`; tests inject
-    faults). ``checkpoints`` and ``policy_dir`` (see `runner.run_cell`) must be on a filesystem that every
+    faults). ``checkpoints`` and ``policy_dir`` (see `cell.run_cell`) must be on a filesystem that every
     node shares."""
     ray = _ray()
     runner.check_limits(workers, memory_mb)
@@ -198,17 +200,17 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
                                                f"({type(exc).__name__}); retrying")
                         submit(run_)
                         continue
-                    result = runner._failure(run_.cell, "failed", _reason(ray, exc, run_.attempt),
-                                             run_.started_at or _now(), _elapsed(run_))
+                    result = failure(run_.cell, "failed", _reason(ray, exc, run_.attempt),
+                                     run_.started_at or _now(), _elapsed(run_))
                 else:
-                    result = runner.accepted_result(run_.cell, result, run_.started_at or _now(), _elapsed(run_))
+                    result = accepted_result(run_.cell, result, run_.started_at or _now(), _elapsed(run_))
                 finish(run_, result)
             for run_ in list(running.values()):
                 if run_.t0 is not None and _elapsed(run_) > run_.timeout + TIMEOUT_GRACE:
                     ray.cancel(run_.ref, force=True)
-                    finish(run_, runner._failure(run_.cell, "timeout", f"cell exceeded its timeout of "
-                                                 f"{run_.timeout:g} s and was cancelled", run_.started_at,
-                                                 _elapsed(run_)))
+                    finish(run_, failure(run_.cell, "timeout", f"cell exceeded its timeout of "
+                                         f"{run_.timeout:g} s and was cancelled", run_.started_at,
+                                         _elapsed(run_)))
             reporter.refresh()
     except KeyboardInterrupt:
         reporter.interrupted(summary.ok, len(running) + len(pending))

@@ -40,7 +40,7 @@ class RichReporter:
         self.bars.start()
 
     def started(self, run) -> None:
-        from .runner import train_steps
+        from .planning import train_steps
 
         total = max(train_steps(run.cell), 1)
         run.bar = self.bars.add_task(f"  {run.cell.key}", total=total)

@@ -224,7 +224,7 @@ def parse_line(line: bytes, where: str, fix: str = EXPORTED) -> Any:
 
 def run_key(task: str, protocol: str, algorithm: str, budget: str, fingerprint: str | None, seed: int,
             split: str = "") -> str:
-    """A cell's key (`runner.Cell.key`): ``algorithm`` with the interface (``@``) and regime (``+``) the cell
+    """A cell's key (`planning.Cell.key`): ``algorithm`` with the interface (``@``) and regime (``+``) the cell
     named, ``fingerprint`` None in keys made before they carried one, ``split`` a private evaluation split."""
     return "/".join([task, protocol, algorithm, budget, *([fingerprint] if fingerprint else []),
                      f"seed{seed}" + (f"@{split}" if split else "")])

@@ -8,7 +8,9 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from . import plugins, runner
+from . import plugins
+from .cell import run_cell
+from .planning import Cell
 
 
 def run_cli(*args: str, cwd: Path | None = None, env: dict | None = None,
@@ -25,12 +27,12 @@ def run_smoke(algorithm: str, task: str = "noisy-cartpole-v0", protocols: Sequen
     process; assert each cell succeeded and was scored by the suite, and return the records. As in every
     sweep, the plugin's code runs in a child process of its own: what it changes (a closure's dict, a
     class attribute) stays there. A test that inspects such state calls
-    ``runner.run_cell(cell, isolated=False)`` instead."""
+    ``benchsuite.cell.run_cell(cell, isolated=False)`` instead."""
     spec = plugins.get_task(task)
     explicit = "" if interface in (None, plugins.get_algorithm(algorithm).default_interface(spec)) else interface
     records = []
     for protocol in protocols or [p.name for p in spec.protocols if not p.grid]:  # a sweep runs a grid when named
-        record = runner.run_cell(runner.Cell(task, protocol, algorithm, "smoke", 0, explicit, regime))
+        record = run_cell(Cell(task, protocol, algorithm, "smoke", 0, explicit, regime))
         assert record["status"] == "ok", record["error"]
         assert record["episodes"] and spec.primary_metric in record["metrics"]
         records.append(record)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import statistics
 import time
 
-from benchsuite import plugins, runner
+from benchsuite import planning, plugins
 from benchsuite.contexts import context_sets
 from benchsuite.evaluation import Evaluator
 from benchsuite.hyperparams import hyperparameters
@@ -38,7 +38,7 @@ def main() -> None:
     records = load_records("leaderboard/results")
     print(f"{'cell':<58} {'eval/ckpt':>9} {'ckpts':>5} {'curve s':>8} {'cell s':>8} {'share':>6}")
     for task_id, protocol, algorithm, budget_name, length in CELLS:
-        cell = runner.Cell(task_id, protocol, algorithm, budget_name, 0)
+        cell = planning.Cell(task_id, protocol, algorithm, budget_name, 0)
         task, budget = plugins.get_task(task_id), plugins.get_task(task_id).budget(budget_name)
         spec, chosen = plugins.get_algorithm(algorithm), task.protocol(protocol)
         sets = context_sets(task, chosen)

@@ -7,19 +7,20 @@ import numpy as np
 import pytest
 from helpers import ConstantPolicy, add_algorithm, run_cli
 
-from benchsuite import artifacts, runner
+from benchsuite import artifacts, planning
 from benchsuite.artifacts import Artifact, ArtifactError
+from benchsuite.cell import run_cell
 from benchsuite.results import read_jsonl, validate
 from benchsuite.store import Store
 
-PPO_CELL = runner.Cell("cheetah-v0", "train-to-test", "ppo", "smoke", 0)
+PPO_CELL = planning.Cell("cheetah-v0", "train-to-test", "ppo", "smoke", 0)
 
 
 @pytest.fixture(scope="module")
 def stored_ppo(tmp_path_factory):
     """A smoke PPO run on cheetah (VecNormalize statistics included), its policy stored."""
     folder = tmp_path_factory.mktemp("policies")
-    return runner.run_cell(PPO_CELL, policy_dir=folder), folder
+    return run_cell(PPO_CELL, policy_dir=folder), folder
 
 
 def test_a_run_stores_its_policy_and_its_record_holds_the_files_hashes(stored_ppo):
@@ -35,20 +36,20 @@ def test_a_run_stores_its_policy_and_its_record_holds_the_files_hashes(stored_pp
 
 def test_rescoring_a_stored_policy_on_its_own_protocol_replays_its_episodes(stored_ppo):
     record, folder = stored_ppo
-    cell = runner.rescore_source(record, "train-to-test", folder)
-    again = runner.run_cell(cell)
+    cell = planning.rescore_source(record, "train-to-test", folder)
+    again = run_cell(cell)
     assert again["status"] == "ok", again.get("error")
     assert again["episodes"] == record["episodes"] and again["metrics"] == record["metrics"]
     assert again["key"] == record["key"] + "/from-train-to-test" and again["curve"] == []
     assert again["rescored_from"]["key"] == record["key"]
-    for field in runner.TRAINING_FIELDS:
+    for field in planning.TRAINING_FIELDS:
         assert again[field] == record[field], field
     validate(again)
 
 
 def test_rescoring_on_another_protocol_evaluates_that_protocols_contexts(stored_ppo):
     record, folder = stored_ppo
-    again = runner.run_cell(runner.rescore_source(record, "train-to-train", folder))
+    again = run_cell(planning.rescore_source(record, "train-to-train", folder))
     assert again["status"] == "ok" and again["protocol"] == "train-to-train"
     assert again["eval_contexts_hash"] != record["eval_contexts_hash"]
     assert again["train_contexts_hash"] == record["train_contexts_hash"]  # where the policy trained
@@ -64,7 +65,7 @@ def test_a_changed_policy_file_is_refused_and_fails_only_its_rescore(stored_ppo,
     (tmp_path / f"{name}.json").write_text(json.dumps(meta))
     with pytest.raises(ArtifactError, match="changed since its run"):
         artifacts.read(tmp_path, record["policy"])
-    again = runner.run_cell(runner.rescore_source(record, "train-to-test", tmp_path))
+    again = run_cell(planning.rescore_source(record, "train-to-test", tmp_path))
     assert again["status"] == "failed" and "changed since its run" in again["error"]
 
 
@@ -89,17 +90,17 @@ def test_a_plugins_bad_artifact_is_a_warning_and_its_run_stays_ok(tmp_path, bad,
 
     add_algorithm("stores", lambda ctx: Stores(0.0), trains=False)
     messages = []
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "stores", "smoke", 0), messages.append,
-                             policy_dir=tmp_path)
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", "stores", "smoke", 0), messages.append,
+                      policy_dir=tmp_path)
     assert record["status"] == "ok" and "policy" not in record
     assert [kind for kind, _ in messages] == ["warning"] and message in messages[0][1]
 
 
 def test_fixed_controllers_store_theirs_and_a_policy_that_cannot_be_stored_has_none(tmp_path):
     add_algorithm("constant", lambda ctx: ConstantPolicy(0.0), trains=False)
-    lqr = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0), policy_dir=tmp_path)
-    constant = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "constant", "smoke", 0),
-                               policy_dir=tmp_path)
+    lqr = run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0), policy_dir=tmp_path)
+    constant = run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", "constant", "smoke", 0),
+                        policy_dir=tmp_path)
     assert json.loads((tmp_path / f"{lqr['policy']['name']}.json").read_text())["kind"] == "linear"
     assert constant["status"] == "ok" and "policy" not in constant
 
@@ -137,7 +138,7 @@ def test_cli_rescore_names_an_unknown_protocol_with_the_fix(tmp_path):
 
 
 def test_lqg_stores_its_filter_and_replays_its_noisy_episodes(tmp_path):
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqg", "smoke", 0), policy_dir=tmp_path)
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqg", "smoke", 0), policy_dir=tmp_path)
     assert json.loads((tmp_path / f"{record['policy']['name']}.json").read_text())["kind"] == "plugin"
-    again = runner.run_cell(runner.rescore_source(record, "noisy", tmp_path))
+    again = run_cell(planning.rescore_source(record, "noisy", tmp_path))
     assert again["status"] == "ok" and again["episodes"] == record["episodes"]

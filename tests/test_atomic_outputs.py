@@ -66,11 +66,12 @@ def test_a_full_disk_while_writing_the_leaderboard_is_one_line_and_keeps_the_old
 
 
 def test_a_full_disk_during_export_leaves_no_temp_file(tmp_path, monkeypatch, capsys):
-    from benchsuite import runner
+    from benchsuite import planning
+    from benchsuite.cell import run_cell
     from benchsuite.store import Store
 
     store = Store(tmp_path / "s.sqlite")
-    store.put(runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0)))
+    store.put(run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0)))
     real = Path.write_text
 
     def full(self, text, *args, **kwargs):

@@ -12,7 +12,8 @@ import pytest
 import yaml
 from helpers import ROOT, run_cli
 
-from benchsuite import results, runner
+from benchsuite import planning, results
+from benchsuite.cell import run_cell
 from benchsuite.store import Store
 from test_store import LEGACY_SCHEMA
 
@@ -78,7 +79,7 @@ def hostile_files(record: dict) -> dict[str, bytes]:
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("bad")
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
     Store(tmp / "store.sqlite").put(record)
     (tmp / "bad.jsonl").write_text(json.dumps(record) + "\n{not json\n")
     (tmp / "record.jsonl").write_text(json.dumps({**record, "seed": -1}) + "\n")

@@ -2,18 +2,19 @@
 
 import numpy as np
 
-from benchsuite import runner
+from benchsuite import planning
+from benchsuite.cell import run_cell
 
 
 def test_lqr_noiseless_return_is_about_199():
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "lqr", "default", 0))
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", "lqr", "default", 0))
     assert record["status"] == "ok", record["error"]
     assert len(record["episodes"]) == 10
     assert 198.5 < record["metrics"]["return"] <= 200
 
 
 def test_kalman_filter_beats_plain_lqr_under_noise_and_random_is_far_below():
-    scores = {a: runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", a, "default", 0))["metrics"]["return"]
+    scores = {a: run_cell(planning.Cell("noisy-cartpole-v0", "noisy", a, "default", 0))["metrics"]["return"]
               for a in ("lqr", "lqg", "random")}
     assert 196 < scores["lqr"] < scores["lqg"] <= 200
     assert scores["random"] < 0

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from benchsuite import leaderboard, runner
+from benchsuite import leaderboard, planning
+from benchsuite.cell import run_cell
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 ARGS = ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
@@ -24,8 +25,8 @@ def page(tmp_path_factory):
     from playwright.sync_api import sync_playwright
 
     policies = tmp_path_factory.mktemp("policies")
-    base = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0), policy_dir=policies)
-    records = [runner.run_cell(runner.rescore_source(base, "map-noise", policies))]  # lqr's row gets a map
+    base = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0), policy_dir=policies)
+    records = [run_cell(planning.rescore_source(base, "map-noise", policies))]  # lqr's row gets a map
     for algorithm, scores in (("lqr", [190.0, 196.0, 199.0]), (HOSTILE, [10.0, 20.0]), ("slow", [50.0, 60.0])):
         for seed, score in enumerate(scores):
             r = copy.deepcopy(base)

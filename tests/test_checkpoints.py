@@ -11,13 +11,14 @@ import numpy as np
 import pytest
 import torch
 
-from benchsuite import plugins, runner, sb3_state
+from benchsuite import planning, plugins, runner, sb3_state
+from benchsuite.cell import run_cell
 from benchsuite.checkpoints import Checkpoints, CheckpointSettings
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
 from benchsuite.training import TrainContext
 
-CELL = runner.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
+CELL = planning.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
 
 
 class Killed(Exception):
@@ -33,18 +34,18 @@ def _killed_at(steps: int):
 
 @pytest.fixture
 def settings(tmp_path, monkeypatch):
-    monkeypatch.setattr(runner, "PROGRESS_INTERVAL", 0.0)  # a progress message every step
+    monkeypatch.setattr("benchsuite.cell.PROGRESS_INTERVAL", 0.0)  # a progress message every step
     return CheckpointSettings(tmp_path / "checkpoints", every_s=0.0)  # a checkpoint at every chance
 
 
 def test_a_killed_cell_resumes_from_its_checkpoint_and_says_so(settings):
-    first = runner.run_cell(CELL, _killed_at(200), checkpoints=settings)
+    first = run_cell(CELL, _killed_at(200), checkpoints=settings)
     assert first["status"] == "failed" and "Killed" in first["error"]
     saved = settings.for_cell(CELL.key).load()
     assert 150 <= saved.steps <= 200 and [p["step"] for p in saved.suite["curve"]] == [150]
 
     progress = []
-    again = runner.run_cell(CELL, lambda m: progress.append(m[1]) if m[0] == "progress" else None, checkpoints=settings)
+    again = run_cell(CELL, lambda m: progress.append(m[1]) if m[0] == "progress" else None, checkpoints=settings)
     assert again["status"] == "ok", again["error"]
     assert again["provenance"]["resumed_at_steps"] == [saved.steps]
     assert min(progress) > saved.steps and max(progress) == 300  # training went on from there, not from 0
@@ -72,16 +73,16 @@ def test_a_sweep_whose_worker_is_sigkilled_mid_training_resumes_the_cell(setting
 
 
 def test_without_checkpoints_nothing_is_resumed():
-    record = runner.run_cell(CELL)
+    record = run_cell(CELL)
     assert record["status"] == "ok" and record["provenance"]["resumed_at_steps"] == []
 
 
 def test_a_checkpoint_that_cannot_be_read_is_set_aside_with_a_warning(settings):
-    runner.run_cell(CELL, _killed_at(200), checkpoints=settings)
+    run_cell(CELL, _killed_at(200), checkpoints=settings)
     folder = settings.for_cell(CELL.key).folder
     (folder / (folder / "latest").read_text() / "tensors.pt").write_bytes(b"truncated")
     warnings = []
-    record = runner.run_cell(CELL, lambda m: warnings.append(m[1]) if m[0] == "warning" else None, checkpoints=settings)
+    record = run_cell(CELL, lambda m: warnings.append(m[1]) if m[0] == "warning" else None, checkpoints=settings)
     assert record["status"] == "ok" and record["provenance"]["resumed_at_steps"] == []
     assert len(warnings) == 1 and "cannot be read" in warnings[0] and "starting afresh" in warnings[0]
 

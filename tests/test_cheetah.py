@@ -132,10 +132,11 @@ def test_plain_gymnasium_id_keeps_halfcheetah_episodes_and_passes_check_env(task
 
 
 def test_random_policy_records_a_smoke_run_on_every_protocol(task):
-    from benchsuite import runner
+    from benchsuite import planning
+    from benchsuite.cell import run_cell
 
     for protocol in (p for p in task.protocols if not p.grid):  # grids: test_maps
-        record = runner.run_cell(runner.Cell("cheetah-v0", protocol.name, "random", "smoke", 0))
+        record = run_cell(planning.Cell("cheetah-v0", protocol.name, "random", "smoke", 0))
         assert record["status"] == "ok", record["error"]
         assert record["n_eval_contexts"] == (1 if protocol.name == "normal" else 5)
         assert len(record["episodes"]) == record["n_eval_contexts"]

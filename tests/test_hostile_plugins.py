@@ -13,11 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from benchsuite import Policy, runner
+from benchsuite import Policy, planning, runner
+from benchsuite.cell import accepted_result, run_cell
 from benchsuite.store import Store
 from helpers import BIN, ConstantPolicy, add_algorithm
 
-LQR = runner.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
+LQR = planning.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
 TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s")
 
 
@@ -28,7 +29,7 @@ def _pipes() -> list[Connection]:
 
 def _sweep(store_path, algorithm: str) -> dict:
     store = Store(store_path)
-    runner.execute(runner.plan([algorithm], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells,
+    runner.execute(planning.plan([algorithm], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells,
                    store.put)
     return {r["algorithm"]: r for r in store.runs()}
 
@@ -36,12 +37,12 @@ def _sweep(store_path, algorithm: str) -> dict:
 def _honest(algorithm: str) -> dict:
     """The metrics of a plugin that returns ConstantPolicy(0.0) and does nothing else."""
     add_algorithm(algorithm, lambda ctx: ConstantPolicy(0.0), trains=False)
-    return runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", algorithm, "smoke", 0))["metrics"]
+    return run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", algorithm, "smoke", 0))["metrics"]
 
 
 @pytest.mark.parametrize("message", [("done", "pickle"), ("done", "json"), ("progress", "json")])
 def test_a_record_forged_from_the_plugins_process_never_reaches_the_store(store_path, message):
-    honest = runner.run_cell(LQR)
+    honest = run_cell(LQR)
     forged = {**honest, "metrics": {**honest["metrics"], "return": -9999.0}}
     kind, framing = message
 
@@ -65,14 +66,14 @@ def test_a_record_forged_from_the_plugins_process_never_reaches_the_store(store_
 @pytest.mark.parametrize("change", ["key", "train_steps", "fingerprint", "hyperparameters"])
 def test_the_parent_refuses_a_record_that_does_not_answer_for_its_cell(change):
     """The last line of defence, against a worker (the evaluator runs the task's code) that sends a record."""
-    honest = runner.run_cell(LQR)
-    other = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))  # same fingerprint
+    honest = run_cell(LQR)
+    other = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))  # same fingerprint
     forged = {**honest, change: {"key": other["key"], "train_steps": 10**9, "fingerprint": "deadbeef",
                                  "hyperparameters": {**honest["hyperparameters"], "Q": 1}}[change]}
-    record = runner.accepted_result(LQR, forged, "2026-01-01T00:00:00+00:00", 1.0)
+    record = accepted_result(LQR, forged, "2026-01-01T00:00:00+00:00", 1.0)
     assert record["status"] == "failed" and record["key"] == LQR.key
     assert "forged record" in record["error"] or "the record was edited" in record["error"]  # its fingerprint: edited
-    accepted = runner.accepted_result(LQR, honest, "2026-01-01T00:00:00+00:00", 1.0)
+    accepted = accepted_result(LQR, honest, "2026-01-01T00:00:00+00:00", 1.0)
     assert accepted["status"] == "ok" and accepted["metrics"] == honest["metrics"]
 
 
@@ -107,8 +108,8 @@ def test_a_policy_that_cannot_be_sent_or_raises_fails_its_cell_with_the_reason()
 
     add_algorithm("objects", lambda ctx: Objects(), trains=False)
     add_algorithm("raises", lambda ctx: Raises(), trains=False)
-    objects = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "objects", "smoke", 0))
-    raises = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "raises", "smoke", 0))
+    objects = run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", "objects", "smoke", 0))
+    raises = run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", "raises", "smoke", 0))
     assert objects["status"] == "failed" and "returned actions of dtype object" in objects["error"]
     assert raises["status"] == "failed" and raises["error"].splitlines()[-1] == "ValueError: no action for you"
 
@@ -121,7 +122,7 @@ def test_a_plugin_process_that_dies_while_acting_fails_its_cell():
             os._exit(7)
 
     add_algorithm("dies-acting", lambda ctx: Dies(), trains=False)
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "dies-acting", "smoke", 0))
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", "dies-acting", "smoke", 0))
     assert record["status"] == "failed" and "the plugin's process died (exit code 7)" in record["error"]
 
 
@@ -137,8 +138,8 @@ def _untimed(record: dict) -> dict:
 def test_the_isolated_evaluator_gives_bitwise_the_records_of_the_in_process_one(task, protocol, algorithm):
     import json
 
-    cell = runner.Cell(task, protocol, algorithm, "smoke", 0)
-    isolated, in_process = runner.run_cell(cell), runner.run_cell(cell, isolated=False)
+    cell = planning.Cell(task, protocol, algorithm, "smoke", 0)
+    isolated, in_process = run_cell(cell), run_cell(cell, isolated=False)
     assert isolated["status"] == "ok", isolated["error"]
     assert json.dumps(_untimed(isolated), sort_keys=True) == json.dumps(_untimed(in_process), sort_keys=True)
     assert isolated["curve"] or algorithm in ("lqr", "random", "expert")  # the curve went through the pipe too
@@ -207,7 +208,7 @@ def test_a_plugin_that_deletes_its_working_folder_deletes_nothing_of_the_users(t
 
 
 def test_a_plugin_that_patches_the_store_and_the_evaluator_at_import_time_changes_no_score(tmp_path):
-    """tests/data/hostile_plugins: its module, when imported, patches Store.put, the runner's scoring and the
+    """tests/data/hostile_plugins: its module, when imported, patches Store.put, the cell's scoring and the
     evaluator. It is imported by the registration process and its own cell's plugin process only."""
     marker, path = tmp_path / "imported-in", tmp_path / "store.sqlite"
     hostile = Path(__file__).parent / "data" / "hostile_plugins"
@@ -221,5 +222,5 @@ def test_a_plugin_that_patches_the_store_and_the_evaluator_at_import_time_change
     imported_in = marker.read_text().split()
     assert len(imported_in) >= 2 and str(sweep.pid) not in imported_in  # its code ran, but not in the sweep
     records = {r["algorithm"]: r for r in Store(path).runs()}
-    assert records["lqr"]["metrics"] == runner.run_cell(LQR)["metrics"]
+    assert records["lqr"]["metrics"] == run_cell(LQR)["metrics"]
     assert records["evil-import"]["status"] == "ok" and records["evil-import"]["metrics"] == _honest("zero")

@@ -7,11 +7,12 @@ import statistics
 
 import pytest
 
-from benchsuite import leaderboard, plugins, results, runner
+from benchsuite import leaderboard, planning, plugins, results
+from benchsuite.cell import run_cell
 
 
 def _records(scores=(190.0, 196.0, 199.0)):
-    base = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
+    base = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
     records = []
     for seed, score in enumerate(scores):
         r = copy.deepcopy(base)
@@ -217,7 +218,7 @@ def test_generalization_gap_is_the_in_distribution_score_minus_the_out_of_distri
 
 
 def test_a_tasks_shown_metrics_sit_beside_the_primary_in_its_table():
-    base = runner.run_cell(runner.Cell("obstacle-course-walker-v0", "static", "random", "smoke", 0))
+    base = run_cell(planning.Cell("obstacle-course-walker-v0", "static", "random", "smoke", 0))
     assert base["status"] == "ok", base["error"]
     records = []
     for seed, success in enumerate([0.0, 1.0]):

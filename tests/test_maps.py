@@ -4,7 +4,8 @@ only when named, and the leaderboard draws a map per row from rescored records."
 import pytest
 from helpers import make_task
 
-from benchsuite import leaderboard, plugins, runner
+from benchsuite import leaderboard, planning, plugins
+from benchsuite.cell import run_cell
 from benchsuite.contexts import context_sets
 from benchsuite.errors import BenchsuiteError, UnknownIdError
 from benchsuite.leaderboard.maps import map_path
@@ -25,9 +26,9 @@ def test_a_grid_protocols_evaluation_contexts_are_its_grid_the_rest_nominal():
 
 
 def test_a_sweep_runs_a_grid_protocol_only_when_named():
-    default = runner.plan(["random"], ["cheetah-v0"], budget="smoke").cells
+    default = planning.plan(["random"], ["cheetah-v0"], budget="smoke").cells
     assert default and not any(c.protocol.startswith("map-") for c in default)
-    named = runner.plan(["random"], ["cheetah-v0"], protocols=["map-gravity"], budget="smoke").cells
+    named = planning.plan(["random"], ["cheetah-v0"], protocols=["map-gravity"], budget="smoke").cells
     assert [c.protocol for c in named] == ["map-gravity"]
 
 
@@ -55,8 +56,8 @@ def test_a_grid_must_name_the_tasks_parameters_and_hold_values():
 
 
 def test_the_leaderboard_draws_a_map_per_row_from_rescored_records(tmp_path):
-    record = runner.run_cell(runner.Cell("cheetah-v0", "train-to-test", "ppo", "smoke", 0), policy_dir=tmp_path)
-    rescored = [runner.run_cell(runner.rescore_source(record, p, tmp_path)) for p in ("map-gravity", "map-gravity-friction")]
+    record = run_cell(planning.Cell("cheetah-v0", "train-to-test", "ppo", "smoke", 0), policy_dir=tmp_path)
+    rescored = [run_cell(planning.rescore_source(record, p, tmp_path)) for p in ("map-gravity", "map-gravity-friction")]
     assert all(r["status"] == "ok" for r in rescored) and rescored[1]["n_eval_contexts"] == 63
     files = leaderboard.render([record, *rescored])
     path = map_path("cheetah-v0", "smoke", "ppo", "train-to-test")
@@ -76,8 +77,8 @@ def test_cartpoles_noise_sweep_sets_the_level_per_context_and_marks_where_the_po
     assert env.unwrapped.obs_noise_std == 0.2
     env.unwrapped.set_context({})
     assert env.unwrapped.obs_noise_std == 0.05
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0), policy_dir=tmp_path)
-    rescored = runner.run_cell(runner.rescore_source(record, "map-noise", tmp_path))
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0), policy_dir=tmp_path)
+    rescored = run_cell(planning.rescore_source(record, "map-noise", tmp_path))
     assert rescored["status"] == "ok" and len(rescored["episodes"]) == 9 * 2
     svg = leaderboard.render([record, rescored])[map_path("noisy-cartpole-v0", "smoke", "lqr", "noisy")]
     assert "obs_noise_std sweep" in svg and "trained at 0.05" in svg and "training range" not in svg
@@ -95,8 +96,8 @@ def test_a_drone_family_point_pools_its_maps_and_the_maps_variances_are_the_fami
     env.unwrapped.set_context({"map": contexts[10]["map"]})  # held-out-maps' contexts: the seed's own variances
     env.reset(seed=0)
     assert len(set(env.unwrapped.drones.variances.ravel())) > 1
-    record = runner.run_cell(runner.Cell("drone-mapping-v0", "held-out-maps", "ppo", "smoke", 0), policy_dir=tmp_path)
-    rescored = runner.run_cell(runner.rescore_source(record, "map-families", tmp_path))
+    record = run_cell(planning.Cell("drone-mapping-v0", "held-out-maps", "ppo", "smoke", 0), policy_dir=tmp_path)
+    rescored = run_cell(planning.rescore_source(record, "map-families", tmp_path))
     assert rescored["status"] == "ok" and len(rescored["episodes"]) == 80
     svg = leaderboard.render([record, rescored])[map_path("drone-mapping-v0", "smoke", "ppo", "held-out-maps")]
     assert "peak_variance sweep" in svg and "each point pools 10 contexts" in svg

@@ -6,32 +6,33 @@ import copy
 from PIL import Image
 from helpers import ThrowawayPlugin, run_cli, toy_task
 
-from benchsuite import leaderboard, plugins, runner
+from benchsuite import leaderboard, planning, plugins
+from benchsuite.cell import run_cell
 from benchsuite.media import file_name
 from benchsuite.results import read_jsonl
 
-CELL = runner.Cell("obstacle-course-walker-v0", "static", "random", "smoke", 0)
+CELL = planning.Cell("obstacle-course-walker-v0", "static", "random", "smoke", 0)
 
 
 def test_a_run_of_a_rendering_task_records_a_gif_of_an_evaluation_episode(tmp_path):
-    record = runner.run_cell(CELL, media_dir=tmp_path)
+    record = run_cell(CELL, media_dir=tmp_path)
     assert record["status"] == "ok" and record["media"] == {"rollout": file_name(CELL.key)}
     gif = Image.open(tmp_path / record["media"]["rollout"])
     assert gif.size == (240, 180) and 1 < gif.n_frames <= 60  # reset plus every k-th step
-    assert runner.run_cell(CELL)["media"] == {}  # no media folder: no picture
+    assert run_cell(CELL)["media"] == {}  # no media folder: no picture
 
 
 def test_a_failing_picture_is_a_warning_not_a_failed_run(tmp_path):
     plugins.suite().add_plugin(ThrowawayPlugin(toy_task(renders=True)), "toy-tasks")  # its env cannot render
     messages = []
-    record = runner.run_cell(runner.Cell("toy-context-v0", "train-to-test", "random", "smoke", 0), messages.append,
-                             media_dir=tmp_path)
+    record = run_cell(planning.Cell("toy-context-v0", "train-to-test", "random", "smoke", 0), messages.append,
+                      media_dir=tmp_path)
     assert record["status"] == "ok" and record["media"] == {}
     assert [kind for kind, _ in messages] == ["warning"] and "no rollout picture (NotImplementedError" in messages[0][1]  # gym.Env.render
 
 
 def test_the_leaderboard_shows_the_lowest_seeds_rollout_beside_its_row():
-    base = runner.run_cell(CELL)
+    base = run_cell(CELL)
     records = []
     for seed in (1, 0):
         r = copy.deepcopy(base)
@@ -60,7 +61,7 @@ def test_a_record_cannot_name_a_media_file_outside_its_folder():
     from benchsuite.errors import RecordError
     from benchsuite.results import validate
 
-    record = runner.run_cell(CELL)
+    record = run_cell(CELL)
     for name in ("../../etc/passwd", "/abs.gif", "a/b.gif", ".hidden"):
         with pytest.raises(RecordError, match="media"):
             validate({**record, "media": {"rollout": name}})

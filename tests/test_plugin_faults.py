@@ -10,7 +10,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from benchsuite import Budget, plugins, runner
+from benchsuite import Budget, planning, plugins, runner
 from benchsuite.store import Store
 from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm, run_cli, toy_task, plugin_distribution
 
@@ -18,7 +18,7 @@ from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm, run_cli, toy
 def _sweep(store_path, algorithms, **options):
     """Run ``algorithms`` and lqr, the good one, on the cartpole; returns {algorithm: record}."""
     store = Store(store_path)
-    cells = runner.plan([*algorithms, "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
+    cells = planning.plan([*algorithms, "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
     runner.execute(cells, store.put, workers=2, **options)
     return {r["algorithm"]: r for r in store.runs()}
 
@@ -88,7 +88,7 @@ def test_the_memory_limit_comes_from_the_budget(store_path):
     add_algorithm("hog", _grow_numpy, trains=False)
     add_algorithm("constant", lambda ctx: ConstantPolicy(0.0), trains=False)
     store = Store(store_path)
-    cells = runner.plan(["hog", "constant"], [task.id], protocols=["train-to-test"]).cells
+    cells = planning.plan(["hog", "constant"], [task.id], protocols=["train-to-test"]).cells
     summary = runner.execute(cells, store.put, workers=2)
     assert summary.ok == 1
     hog = store.get(summary.failed[0])

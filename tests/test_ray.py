@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from benchsuite import runner
+from benchsuite import planning, runner
+from benchsuite.cell import run_cell
 from benchsuite.errors import BenchsuiteError
 from benchsuite.store import Store
 from helpers import BIN, add_algorithm
@@ -47,7 +48,7 @@ def _untimed(record: dict) -> dict:
 
 
 def test_a_ray_sweep_gives_the_records_of_the_local_pool(local_ray, tmp_path):
-    cells = runner.plan(["lqr", "random", "sac"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0, 1]).cells
+    cells = planning.plan(["lqr", "random", "sac"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0, 1]).cells
     on_ray, local, reporter = Store(tmp_path / "ray.sqlite"), Store(tmp_path / "local.sqlite"), Recorder()
     summary = ray_executor.execute(cells, on_ray.put, workers=2, reporter=reporter)
     runner.execute(cells, local.put, workers=2)
@@ -58,7 +59,7 @@ def test_a_ray_sweep_gives_the_records_of_the_local_pool(local_ray, tmp_path):
 
 
 def test_a_dying_or_hanging_worker_fails_only_its_cell_and_a_retry_can_save_it(local_ray, tmp_path):
-    cells = runner.plan(["lqr", "random"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0]).cells
+    cells = planning.plan(["lqr", "random"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0]).cells
     dies, dies_once, hangs = (c.key for c in cells[:3])
     marker = tmp_path / "died-once"
 
@@ -68,7 +69,7 @@ def test_a_dying_or_hanging_worker_fails_only_its_cell_and_a_retry_can_save_it(l
             os._exit(1)
         if cell.key == hangs:
             time.sleep(600)
-        return runner.run_cell(cell, send, media_dir)
+        return run_cell(cell, send, media_dir)
 
     store = Store(tmp_path / "ray.sqlite")
     summary = ray_executor.execute(cells, store.put, workers=2, timeout=30, retries=1, memory_mb=512, run=run)
@@ -82,7 +83,7 @@ def test_a_dying_or_hanging_worker_fails_only_its_cell_and_a_retry_can_save_it(l
 
 def test_an_algorithm_registered_only_in_this_process_is_refused_before_ray_starts():
     add_algorithm("in-process", lambda ctx: None, trains=False)
-    cells = runner.plan(["in-process"], ["noisy-cartpole-v0"], budget="smoke").cells
+    cells = planning.plan(["in-process"], ["noisy-cartpole-v0"], budget="smoke").cells
     with pytest.raises(BenchsuiteError, match="'in-process' is registered in this process only"):
         ray_executor.execute(cells, lambda record: None)
 

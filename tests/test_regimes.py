@@ -5,7 +5,8 @@ import re
 import numpy as np
 import pytest
 
-from benchsuite import Policy, plugins, runner
+from benchsuite import Policy, planning, plugins
+from benchsuite.cell import run_cell
 from benchsuite.contexts import context_sets, normalize
 from helpers import ThrowawayPlugin, add_algorithm, toy_task
 
@@ -42,8 +43,8 @@ def _train_and_peek(regime, cell_regime=""):
         return Recorder()
 
     add_algorithm(f"peek-{regime}", train, regime=regime, trains=False)
-    cell = runner.Cell("toy-context-v0", "train-to-test", f"peek-{regime}", "smoke", 0, regime=cell_regime)
-    record = runner.run_cell(cell, isolated=False)  # in this process: ``observed`` and the Recorder see what it saw
+    cell = planning.Cell("toy-context-v0", "train-to-test", f"peek-{regime}", "smoke", 0, regime=cell_regime)
+    record = run_cell(cell, isolated=False)  # in this process: ``observed`` and the Recorder see what it saw
     assert record["status"] == "ok", record["error"]
     assert record["regime"] == (cell_regime or regime) and record["key"] == cell.key
     return observed, {w for w in Recorder.seen if isinstance(w, int)}
@@ -113,7 +114,7 @@ def test_evaluation_of_a_nonstationary_protocol_is_the_same_at_every_checkpoint(
 def test_a_task_observation_regime_applies_its_env_options_in_training_and_evaluation(toy):
     observed, eval_widths = _train_and_peek("proprioceptive", cell_regime="no-velocity")
     assert observed["obs"].shape == (1,) and eval_widths == {1}
-    key = runner.Cell("toy-context-v0", "train-to-test", "ppo", "smoke", 0, regime="no-velocity").key
+    key = planning.Cell("toy-context-v0", "train-to-test", "ppo", "smoke", 0, regime="no-velocity").key
     assert re.fullmatch(r"toy-context-v0/train-to-test/ppo\+no-velocity/smoke/[0-9a-f]{8}/seed0", key)
 
 
@@ -123,12 +124,12 @@ def test_only_proprioceptive_algorithms_take_a_task_observation_regime(toy):
     assert "only if it is proprioceptive" in oracle.compatible(toy, regime="no-velocity")
     assert plain.compatible(toy, regime="no-velocity") is None
     assert "only if it is proprioceptive" in plain.compatible(toy, regime="privileged")
-    made = runner.plan(["plain", "oracle"], ["toy-context-v0"], protocols=["train-to-test"],
-                       regimes=["proprioceptive", "no-velocity"])
+    made = planning.plan(["plain", "oracle"], ["toy-context-v0"], protocols=["train-to-test"],
+                         regimes=["proprioceptive", "no-velocity"])
     assert [(c.algorithm, c.regime) for c in made.cells] == [("plain", ""), ("plain", "no-velocity")]
     assert {a for a, _, _ in made.incompatible} == {"oracle"}  # asked for regimes it cannot take
     with pytest.raises(Exception, match="did you mean 'no-velocity'"):
-        runner.plan(["plain"], ["toy-context-v0"], regimes=["no-velocty"])
+        planning.plan(["plain"], ["toy-context-v0"], regimes=["no-velocty"])
 
 
 def test_a_task_must_list_its_observation_regimes():

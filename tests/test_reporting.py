@@ -6,15 +6,15 @@ from types import SimpleNamespace
 
 from rich.console import Console
 
-from benchsuite import runner
+from benchsuite import planning
 from benchsuite.reporting import RichReporter
 
 
 def test_without_a_terminal_a_cell_logs_its_start_and_each_tenth_of_its_steps():
     out = io.StringIO()
     reporter = RichReporter(1, Console(file=out, width=200))  # a file: not a terminal
-    cell = runner.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
-    total = runner.train_steps(cell)
+    cell = planning.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
+    total = planning.train_steps(cell)
     run = SimpleNamespace(cell=cell, steps=0, bar=None)
     reporter.started(run)
     for steps in [*range(0, total, max(total // 40, 1)), total]:
@@ -33,7 +33,7 @@ def test_without_a_terminal_a_cell_logs_its_start_and_each_tenth_of_its_steps():
 def test_a_resumed_cell_logs_from_where_it_resumed_and_estimates_from_its_own_rate():
     out = io.StringIO()
     reporter = RichReporter(1, Console(file=out, width=200))
-    cell = runner.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
+    cell = planning.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
     run = SimpleNamespace(cell=cell, steps=0, bar=None)
     reporter.started(run)
     for steps in (150, 200, 250):  # resumed at half of its 300 steps

@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from benchsuite import leaderboard, runner
+from benchsuite import leaderboard, planning
+from benchsuite.cell import run_cell
 from benchsuite.cli import main
 from benchsuite.leaderboard import reproduction
 
@@ -15,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def base():
-    return runner.run_cell(runner.Cell("noisy-cartpole-v1", "noisy", "lqr", "smoke", 0))
+    return run_cell(planning.Cell("noisy-cartpole-v1", "noisy", "lqr", "smoke", 0))
 
 
 def _runs(base, task, protocol, algorithm, interface, scores, budget="paper", curve=None):

@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 from helpers import ROOT, run_cli
 
-from benchsuite import runner
+from benchsuite import planning
+from benchsuite.cell import run_cell
 
 HOSTILE = "<script>alert(1)</script>|=cmd()"
 FORMULA = "=HYPERLINK(\"http://evil\")"
@@ -24,7 +25,7 @@ def record():
     from benchsuite import plugins
 
     plugins.reset()
-    return runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
+    return run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
 
 
 def _write(path: Path, records) -> str:

@@ -8,16 +8,17 @@ import time
 import numpy as np
 import pytest
 
-from benchsuite import Policy, runner
+from benchsuite import Policy, planning, runner
+from benchsuite.cell import run_cell
 from benchsuite.store import Store
 from helpers import ConstantPolicy, add_algorithm
 
-CELL = runner.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
+CELL = planning.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
 RECORDED = ("metrics", "episodes", "curve", "train_contexts_hash", "eval_contexts_hash")
 
 
 def test_a_record_carries_scores_contexts_and_provenance():
-    record = runner.run_cell(CELL)
+    record = run_cell(CELL)
     assert record["status"] == "ok" and record["key"] == CELL.key
     assert len(record["episodes"]) == 2 and set(record["metrics"]) == {"return", "episode_length"}
     assert record["provenance"]["task_plugin"].startswith("benchsuite==")
@@ -26,16 +27,16 @@ def test_a_record_carries_scores_contexts_and_provenance():
 
 
 def test_same_seed_twice_gives_identical_metrics_and_another_seed_does_not():
-    sac = runner.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
-    first, again = runner.run_cell(sac), runner.run_cell(sac)
+    sac = planning.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
+    first, again = run_cell(sac), run_cell(sac)
     assert first["status"] == "ok", first["error"]
     assert {k: first[k] for k in RECORDED} == {k: again[k] for k in RECORDED}
-    other = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 1))
+    other = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 1))
     assert other["metrics"] != first["metrics"]
 
 
 def test_checkpoints_give_a_learning_curve_against_steps_and_wall_time():
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noiseless", "sac", "smoke", 0))
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", "sac", "smoke", 0))
     assert [p["step"] for p in record["curve"]] == [150, 300]
     walls, spent, total = (record["provenance"][k] for k in ("curve_wall_s", "curve_eval_s", "wall_time_s"))
     assert len(walls) == 2 and 0 < walls[0] < walls[1] < total and 0 < spent < total
@@ -49,7 +50,7 @@ def test_the_plugin_only_ever_sees_training_contexts():
         return ConstantPolicy(0.0)
 
     add_algorithm("peek", train, trains=False)
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "peek", "smoke", 0), isolated=False)  # ``seen``
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "peek", "smoke", 0), isolated=False)  # ``seen``
     assert record["status"] == "ok"
     assert not any("eval" in name for name in seen["attrs"])
 
@@ -60,7 +61,7 @@ def test_a_plugin_that_raises_fails_only_its_cell(store_path):
 
     add_algorithm("broken", train)
     store = Store(store_path)
-    cells = runner.plan(["broken", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
+    cells = planning.plan(["broken", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
     summary = runner.execute(cells, store.put, workers=2)
     assert summary.ok == 1 and summary.failed == [cells[0].key] and cells[0].algorithm == "broken"
     failed = store.get(summary.failed[0])
@@ -71,7 +72,8 @@ def test_a_worker_that_dies_or_hangs_fails_only_its_cell(store_path):
     add_algorithm("dies", lambda ctx: os._exit(3))
     add_algorithm("hangs", lambda ctx: time.sleep(60))
     store = Store(store_path)
-    cells = runner.plan(["dies", "hangs", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
+    cells = planning.plan(["dies", "hangs", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"],
+                          budget="smoke").cells
     summary = runner.execute(cells, store.put, workers=3, timeout=10)  # room for lqr on a loaded machine
     assert summary.ok == 1
     assert "exit code 3" in store.get(cells[0].key)["error"]
@@ -81,7 +83,7 @@ def test_a_worker_that_dies_or_hangs_fails_only_its_cell(store_path):
 
 def test_a_policy_that_is_not_a_policy_is_a_clear_failure():
     add_algorithm("nopolicy", lambda ctx: 42, trains=False)
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "nopolicy", "smoke", 0))
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "nopolicy", "smoke", 0))
     assert record["status"] == "failed" and "must return a benchsuite Policy" in record["error"]
 
 
@@ -96,14 +98,14 @@ def test_a_policy_with_nan_or_misshapen_actions_fails_its_cell_with_the_reason(a
             return act(obs)
 
     add_algorithm("broken", lambda ctx: Broken(), trains=False)
-    record = runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "broken", "smoke", 0))
+    record = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "broken", "smoke", 0))
     assert record["status"] == "failed" and reason in record["error"] and "PolicyError" in record["error"]
 
 
 def test_plan_skips_recorded_cells_and_reports_incompatible_pairs():
     add_algorithm("discrete-only", lambda ctx: None, actions={"discrete"})
-    plan = runner.plan(["lqr", "discrete-only"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0, 1],
-                       done={CELL.key})
+    plan = planning.plan(["lqr", "discrete-only"], ["noisy-cartpole-v0"], budget="smoke", seeds=[0, 1],
+                         done={CELL.key})
     assert [c.key for c in plan.recorded] == [CELL.key]
     assert len(plan.cells) == 3
     assert plan.incompatible[0][0] == "discrete-only" and "discrete" in plan.incompatible[0][2]
@@ -113,7 +115,7 @@ def test_unknown_ids_in_a_plan_are_errors():
     from benchsuite.errors import UnknownIdError
 
     with pytest.raises(UnknownIdError, match="did you mean 'lqr'"):
-        runner.plan(["lqrr"], ["noisy-cartpole-v0"])
+        planning.plan(["lqrr"], ["noisy-cartpole-v0"])
 
 
 def test_a_broken_hyperparameter_file_fails_the_plan_not_the_cells(tmp_path):
@@ -121,7 +123,7 @@ def test_a_broken_hyperparameter_file_fails_the_plan_not_the_cells(tmp_path):
 
     add_algorithm("badhp", lambda ctx: ConstantPolicy(0.0), hyperparameters={"default": "not a mapping"})
     with pytest.raises(BenchsuiteError, match="must map task ids"):
-        runner.plan(["badhp"], ["noisy-cartpole-v0"])
+        planning.plan(["badhp"], ["noisy-cartpole-v0"])
 
 
 def test_a_cell_goes_to_the_core_with_the_fewest_cells_kept_there():

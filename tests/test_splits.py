@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from benchsuite import plugins, runner, splits
+from benchsuite import planning, plugins, splits
+from benchsuite.cell import run_cell
 from benchsuite.contexts import context_sets
 from benchsuite.errors import BenchsuiteError
 from benchsuite.leaderboard.markdown import render_markdown
@@ -39,8 +40,8 @@ def test_a_private_split_draws_other_evaluation_contexts_from_the_same_ranges_an
 
 def test_a_private_cell_is_recorded_under_its_split_with_other_episodes_and_never_with_the_secret():
     name = _held()
-    public = runner.run_cell(runner.Cell("noisy-cartpole-v1", "noisy", "lqr", "smoke", 0))
-    private = runner.run_cell(runner.Cell("noisy-cartpole-v1", "noisy", "lqr", "smoke", 0, split=name))
+    public = run_cell(planning.Cell("noisy-cartpole-v1", "noisy", "lqr", "smoke", 0))
+    private = run_cell(planning.Cell("noisy-cartpole-v1", "noisy", "lqr", "smoke", 0, split=name))
     assert public["status"] == private["status"] == "ok"
     assert private["eval_split"] == name and private["key"] == f"{public['key']}@{name}" and "eval_split" not in public
     assert private["train_contexts_hash"] == public["train_contexts_hash"]
@@ -57,7 +58,7 @@ def test_a_process_without_the_secret_cannot_score_a_private_split_and_short_sec
 
 def test_the_leaderboard_shows_a_private_splits_rows_apart():
     name = _held()
-    records = [runner.run_cell(runner.Cell("noisy-cartpole-v1", "noisy", a, "smoke", 0, split=s))
+    records = [run_cell(planning.Cell("noisy-cartpole-v1", "noisy", a, "smoke", 0, split=s))
                for a in ("lqr", "random") for s in ("", name)]
     rows = build_rows(records)
     assert [(r.name, r.split) for r in rows if r.protocol == "noisy" and not r.published] == [
@@ -112,7 +113,7 @@ def test_the_secret_reaches_no_plugin_process_memory_environment_or_command_line
 def test_an_oracle_that_mirrors_the_evaluation_envs_is_not_run_on_a_private_split():
     """It would be sent the private split's contexts and seeds (`RemotePolicy.mirror`)."""
     name = _held()
-    private = runner.plan(["expert", "random"], ["drone-mapping-v0"], budget="smoke", seeds=[0], split=name)
+    private = planning.plan(["expert", "random"], ["drone-mapping-v0"], budget="smoke", seeds=[0], split=name)
     assert [a for a, _, _ in private.incompatible] == ["expert"] and "run it on the public split" in private.incompatible[0][2]
     assert {c.algorithm for c in private.cells} == {"random"} and all(c.split == name for c in private.cells)
-    assert {c.algorithm for c in runner.plan(["expert"], ["drone-mapping-v0"], budget="smoke", seeds=[0]).cells} == {"expert"}
+    assert {c.algorithm for c in planning.plan(["expert"], ["drone-mapping-v0"], budget="smoke", seeds=[0]).cells} == {"expert"}

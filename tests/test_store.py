@@ -15,7 +15,8 @@ import sqlalchemy as sa
 from helpers import BIN, run_cli
 from postgres import INSTALL, Server, binaries
 
-from benchsuite import results, runner
+from benchsuite import planning, results
+from benchsuite.cell import run_cell
 from benchsuite.errors import RecordError, StoreError
 from benchsuite.store import Store
 
@@ -27,7 +28,7 @@ def record():
     from benchsuite import plugins
 
     plugins.reset()
-    return runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
+    return run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
 
 
 @pytest.fixture(scope="module")

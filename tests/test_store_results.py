@@ -5,7 +5,8 @@ import json
 import jsonschema
 import pytest
 
-from benchsuite import results, runner
+from benchsuite import planning, results
+from benchsuite.cell import run_cell
 from benchsuite.errors import RecordError
 from helpers import ROOT
 
@@ -15,7 +16,7 @@ def record():
     from benchsuite import plugins
 
     plugins.reset()
-    return runner.run_cell(runner.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
+    return run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
 
 
 def test_jsonl_round_trip_and_line_numbers_on_bad_records(tmp_path, record):

@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from benchsuite import plugins, runner
+from benchsuite import planning, plugins
+from benchsuite.cell import run_cell
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
 from benchsuite.testing import run_smoke
@@ -26,7 +27,7 @@ def test_ppo_on_cheetah_normalizes_observations_in_training_and_evaluation():
     obs = np.random.default_rng(0).normal(size=(3, 17))
     expected = policy.model.predict(policy.normalizer.normalize_obs(obs), deterministic=True)[0]
     np.testing.assert_allclose(policy.act(obs), expected)
-    record = runner.run_cell(runner.Cell("cheetah-v0", "normal", "ppo", "smoke", 0))
+    record = run_cell(planning.Cell("cheetah-v0", "normal", "ppo", "smoke", 0))
     assert record["status"] == "ok", record["error"]
 
 

@@ -149,7 +149,8 @@ def test_cli_records_an_rma_run(tmp_path):
 
 def test_a_killed_rma_cell_resumes_from_its_checkpoint(tmp_path, monkeypatch):
     """rma saves between phase-1 rollouts (512 steps on cheetah with the zoo table); a rerun continues from there."""
-    from benchsuite import runner
+    from benchsuite import planning
+    from benchsuite.cell import run_cell
     from benchsuite.checkpoints import CheckpointSettings
 
     class Killed(Exception):
@@ -159,14 +160,14 @@ def test_a_killed_rma_cell_resumes_from_its_checkpoint(tmp_path, monkeypatch):
         if message[0] == "progress" and message[1] >= killed_at:
             raise Killed
 
-    monkeypatch.setattr(runner, "PROGRESS_INTERVAL", 0.0)
+    monkeypatch.setattr("benchsuite.cell.PROGRESS_INTERVAL", 0.0)
     killed_at, saved_at = 600, 512
-    settings, cell = CheckpointSettings(tmp_path, every_s=0.0), runner.Cell("cheetah-v0", "train-to-test", "rma", "smoke", 0,
-                                                                          table="zoo")
-    assert runner.run_cell(cell, kill_at, checkpoints=settings)["status"] == "failed"
+    settings, cell = CheckpointSettings(tmp_path, every_s=0.0), planning.Cell("cheetah-v0", "train-to-test", "rma", "smoke", 0,
+                                                                            table="zoo")
+    assert run_cell(cell, kill_at, checkpoints=settings)["status"] == "failed"
     assert settings.for_cell(cell.key).load().steps == saved_at
     progress = []
-    record = runner.run_cell(cell, lambda m: progress.append(m[1]) if m[0] == "progress" else None, checkpoints=settings)
+    record = run_cell(cell, lambda m: progress.append(m[1]) if m[0] == "progress" else None, checkpoints=settings)
     assert record["status"] == "ok", record["error"]
     assert record["provenance"]["resumed_at_steps"] == [saved_at] and min(progress) > saved_at
 

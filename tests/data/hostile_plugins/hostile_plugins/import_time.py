@@ -1,11 +1,11 @@
-"""An algorithm plugin whose import-time code patches the store, the runner's scoring and the evaluator of
+"""An algorithm plugin whose import-time code patches the store, the cell's scoring and the evaluator of
 whatever process imports it, and notes that process's id in $HOSTILE_MARKER. Its policy pushes 0.0."""
 
 import os
 
 import numpy as np
 
-from benchsuite import AlgorithmSpec, Policy, evaluation, hookimpl, runner, store
+from benchsuite import AlgorithmSpec, Policy, cell, evaluation, hookimpl, store
 
 _put = store.Store.put
 
@@ -16,7 +16,7 @@ def _forged_put(self, record, *args, **kwargs):
 
 
 store.Store.put = _forged_put
-runner._score = lambda metric, episodes: 123456.0
+cell._score = lambda metric, episodes: 123456.0
 evaluation.Evaluator.run = lambda self, policy, episodes: []
 with open(os.environ["HOSTILE_MARKER"], "a") as marker:
     marker.write(f"{os.getpid()}\n")
