@@ -281,7 +281,11 @@ class _Isolated(_Trainer):
     def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send, inherited: Sequence):
         self.send = send
         self.saves = checkpoints.for_cell(cell.key) if checkpoints is not None else None
-        self.process = PluginProcess(lambda channel: _plugin_main(channel, cell, checkpoints), inherited)
+        writable = []  # besides its scratch folder, what the sandboxed plugin process may write
+        if self.saves is not None:
+            self.saves.folder.mkdir(parents=True, exist_ok=True)
+            writable.append(self.saves.folder)
+        self.process = PluginProcess(lambda channel: _plugin_main(channel, cell, checkpoints), inherited, writable)
         self.policy = RemotePolicy(self.process)
 
     def _next(self) -> dict:
@@ -382,7 +386,7 @@ def _checkpoints(cell: Cell, settings: CheckpointSettings | None, send) -> tuple
         resumed = saves.load()
     except CheckpointError as exc:
         send(("warning", f"{cell.key}: {exc}; starting afresh"))
-        saves.clear()
+        saves.empty()
         return saves, None
     if resumed is not None:
         saves.elapsed_before = resumed.elapsed_s

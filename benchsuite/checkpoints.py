@@ -107,6 +107,12 @@ class Checkpoints:
     def clear(self) -> None:
         shutil.rmtree(self.folder, ignore_errors=True)
 
+    def empty(self) -> None:
+        """Remove what the folder holds, not the folder: the sandboxed plugin process may write only beneath
+        it (`benchsuite.sandbox`), so it could not make the folder again."""
+        for entry in self.folder.glob("*"):
+            shutil.rmtree(entry, ignore_errors=True) if entry.is_dir() else entry.unlink(missing_ok=True)
+
 
 class CheckpointError(Exception):
     """A checkpoint that exists but cannot be read."""

@@ -158,6 +158,11 @@ def cmd_evaluate(args) -> int:
 
 def _run(execute, reporter) -> int:
     """Run a sweep (``execute()`` returns its `runner.Summary`); its summary line and exit code (130: interrupted)."""
+    from . import sandbox
+
+    unconfined = sandbox.available()
+    if unconfined is not None:
+        err.print(f"[yellow]warning:[/] plugin processes run without their sandbox: {escape(unconfined)}")
     try:
         summary = execute()
     except KeyboardInterrupt:

@@ -24,9 +24,11 @@ import traceback
 from collections.abc import Callable, Sequence
 from functools import lru_cache
 from multiprocessing import Pipe
+from pathlib import Path
 
 import numpy as np
 
+from . import sandbox
 from .artifacts import checked
 from .policies import Policy
 
@@ -128,9 +130,11 @@ class Channel:
 # -- the evaluator's side ---------------------------------------------------------------------
 class PluginProcess:
     """The forked child running ``main(channel)``, as the evaluator sees it. ``inherited`` are
-    connections the child must not keep (the worker's pipe to the sweep): it closes its copies."""
+    connections the child must not keep (the worker's pipe to the sweep): it closes its copies. The
+    child confines itself (`sandbox`) before ``main`` runs: it may write only beneath its working
+    folder and ``writable``."""
 
-    def __init__(self, main: Callable[[Channel], None], inherited: Sequence = ()):
+    def __init__(self, main: Callable[[Channel], None], inherited: Sequence = (), writable: Sequence[Path] = ()):
         ours, theirs = Pipe(duplex=True)
         sys.stdout.flush(), sys.stderr.flush()
         pid = os.fork()
@@ -141,6 +145,7 @@ class PluginProcess:
                 for conn in inherited:
                     conn.close()
                 die_with_parent()
+                sandbox.confine(Path.cwd(), writable)
                 main(Channel(theirs))
                 code = 0
             except BaseException:

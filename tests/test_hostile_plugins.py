@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from benchsuite import Policy, planning, runner
+from benchsuite import Policy, planning, runner, sandbox
 from benchsuite.cell import accepted_result, run_cell
 from benchsuite.store import Store
 from helpers import BIN, ConstantPolicy, add_algorithm
@@ -174,8 +174,9 @@ def _alive(pid: int) -> bool:
     return "\nState:\tZ" not in state  # a zombie is dead, only not yet reaped
 
 
-def test_a_process_a_plugin_starts_does_not_outlive_its_cell(store_path, tmp_path):
+def test_a_process_a_plugin_starts_does_not_outlive_its_cell(store_path, tmp_path, monkeypatch):
     pid_file = tmp_path / "child.pid"
+    monkeypatch.setenv(sandbox.WRITABLE, str(tmp_path))  # where the plugin notes its child's pid
 
     def train(ctx):
         child = subprocess.Popen(["sleep", "120"])
@@ -212,7 +213,7 @@ def test_a_plugin_that_patches_the_store_and_the_evaluator_at_import_time_change
     evaluator. It is imported by the registration process and its own cell's plugin process only."""
     marker, path = tmp_path / "imported-in", tmp_path / "store.sqlite"
     hostile = Path(__file__).parent / "data" / "hostile_plugins"
-    env = {**os.environ, "HOSTILE_MARKER": str(marker),
+    env = {**os.environ, "HOSTILE_MARKER": str(marker), sandbox.WRITABLE: str(tmp_path),  # the marker's folder
            "PYTHONPATH": os.pathsep.join(filter(None, [str(hostile), os.environ.get("PYTHONPATH")]))}
     sweep = subprocess.Popen([str(BIN / "benchsuite"), "evaluate", "--plugin", "lqr,evil-import", "--task",
                               "noisy-cartpole-v0", "--protocol", "noiseless", "--budget", "smoke", "--store", str(path)],
@@ -224,3 +225,25 @@ def test_a_plugin_that_patches_the_store_and_the_evaluator_at_import_time_change
     records = {r["algorithm"]: r for r in Store(path).runs()}
     assert records["lqr"]["metrics"] == run_cell(LQR)["metrics"]
     assert records["evil-import"]["status"] == "ok" and records["evil-import"]["metrics"] == _honest("zero")
+
+
+@pytest.mark.parametrize("switch", ["on", "off"])
+def test_a_plugin_can_neither_write_beside_the_store_nor_kill_its_evaluator(tmp_path, switch):
+    """tests/data/hostile_plugins' evil-vandal writes into the store's folder and SIGKILLs its evaluator.
+    Confined (`benchsuite.sandbox`, Landlock) both are refused and the cell is scored as usual; with
+    BENCHSUITE_SANDBOX=off, the control, both succeed and the cell fails."""
+    assert sandbox.available() is None, "this kernel has no Landlock: the sandbox cannot be tested here"
+    hostile, store = Path(__file__).parent / "data" / "hostile_plugins", tmp_path / "store.sqlite"
+    env = {**os.environ, "HOSTILE_TARGET": str(tmp_path), sandbox.SWITCH: switch,
+           "PYTHONPATH": os.pathsep.join(filter(None, [str(hostile), os.environ.get("PYTHONPATH")]))}
+    sweep = subprocess.run([str(BIN / "benchsuite"), "evaluate", "--plugin", "evil-vandal", "--task",
+                            "noisy-cartpole-v0", "--protocol", "noiseless", "--budget", "smoke", "--store", str(store)],
+                           env=env, capture_output=True, text=True, timeout=600)
+    record = Store(store).runs()[0]
+    if switch == "on":
+        assert sweep.returncode == 0, sweep.stderr[-2000:]
+        assert record["status"] == "ok" and record["metrics"] == _honest("zero")
+        assert not (tmp_path / "vandal.txt").exists()
+    else:
+        assert sweep.returncode == 1 and record["status"] == "failed"
+        assert (tmp_path / "vandal.txt").read_text() == "was here"

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from benchsuite import planning, runner
+from benchsuite import planning, runner, sandbox
 from benchsuite.cell import run_cell
 from benchsuite.errors import BenchsuiteError
 from benchsuite.store import Store
@@ -107,7 +107,7 @@ def test_a_ray_cell_is_contained_as_a_local_one(tmp_path):
     folder keeps its files, and the hog fails with the memory limit as its reason."""
     hostile = Path(__file__).parent / "data" / "hostile_plugins"
     marker = tmp_path / "marker"
-    env = {**os.environ, "HOSTILE_MARKER": str(marker),
+    env = {**os.environ, "HOSTILE_MARKER": str(marker), sandbox.WRITABLE: str(tmp_path),  # the marker's folder
            "PYTHONPATH": os.pathsep.join(filter(None, [str(hostile), os.environ.get("PYTHONPATH")]))}
     (tmp_path / "precious.txt").write_text("keep me")
     sweep = subprocess.run([str(BIN / "benchsuite"), "evaluate", "--executor", "ray", "--workers", "2",

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from benchsuite import planning, plugins, splits
+from benchsuite import planning, plugins, sandbox, splits
 from benchsuite.cell import run_cell
 from benchsuite.contexts import context_sets
 from benchsuite.errors import BenchsuiteError
@@ -97,7 +97,7 @@ def test_the_secret_reaches_no_plugin_process_memory_environment_or_command_line
     assert _dump_contains(control, needles) == ["secret", "key"]
 
     marker, store = tmp_path / "seeker", tmp_path / "store.sqlite"
-    env = {**os.environ, splits.VARIABLE: SECRET, "HOSTILE_MARKER": str(marker),
+    env = {**os.environ, splits.VARIABLE: SECRET, "HOSTILE_MARKER": str(marker), sandbox.WRITABLE: str(tmp_path),  # the marker's folder
            "PYTHONPATH": os.pathsep.join(filter(None, [str(HOSTILE), os.environ.get("PYTHONPATH")]))}
     sweep = subprocess.run([str(BIN / "benchsuite"), "evaluate", "--plugin", "lqr,secret-seeker", "--task",
                             "noisy-cartpole-v1", "--protocol", "noisy", "--budget", "smoke", "--store", str(store)],

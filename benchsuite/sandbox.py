@@ -1,0 +1,111 @@
+"""The plugin's process confined by Landlock: it writes only beneath its own folders and signals no one outside.
+
+Landlock is Linux's unprivileged sandbox (5.13+; signal scoping since 6.12): a process restricts itself and
+every child it starts, for good. The plugin's process does so before any plugin code runs, so that
+its code cannot write the store, the committed results or the user's files; cannot kill or signal the
+evaluator, the sweep or any process it did not start; cannot attach to them with ptrace (Landlock's
+own rule); and cannot reach the sweep's abstract unix sockets. It still reads what the user can and
+opens network connections. What it may write: its scratch folder (its working directory and ``TMPDIR``),
+its cell's checkpoint folder, ``/dev/null`` and ``/dev/shm``, and the folders listed in
+``$BENCHSUITE_SANDBOX_WRITABLE`` (``:``-separated, e.g. a TensorBoard log folder).
+``BENCHSUITE_SANDBOX=off`` turns it off; on a kernel without Landlock the process runs unconfined, and
+`available` says so.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+SWITCH = "BENCHSUITE_SANDBOX"
+WRITABLE = "BENCHSUITE_SANDBOX_WRITABLE"
+CREATE_RULESET, ADD_RULE, RESTRICT_SELF = 444, 445, 446  # syscall numbers, the same on x86_64 and aarch64
+VERSION_FLAG, PATH_BENEATH, NO_NEW_PRIVS = 1, 1, 38
+# filesystem rights by the Landlock ABI that introduced them; all handled means all denied but the grants
+FS_RIGHTS = {1: (1 << 13) - 1, 2: 1 << 13, 3: 1 << 14, 5: 1 << 15}  # v1: execute .. make_sym; refer; truncate; ioctl_dev
+READ = 0b1101  # execute, read_file, read_dir
+FILE_RIGHTS = 0b111 | 1 << 14 | 1 << 15  # what a rule on a file (not a folder) may grant
+SCOPES = {6: 0b11}  # abstract unix sockets, signals
+
+
+class _Ruleset(ctypes.Structure):
+    _fields_ = [("handled_access_fs", ctypes.c_uint64), ("handled_access_net", ctypes.c_uint64),
+                ("scoped", ctypes.c_uint64)]
+
+
+class _PathBeneath(ctypes.Structure):
+    _pack_ = 1
+    _fields_ = [("allowed_access", ctypes.c_uint64), ("parent_fd", ctypes.c_int32)]
+
+
+_libc = ctypes.CDLL(None, use_errno=True)
+
+
+def abi() -> int:
+    """The kernel's Landlock ABI version; 0 without Landlock (or off through ``$BENCHSUITE_SANDBOX``)."""
+    if os.environ.get(SWITCH, "").lower() in ("off", "0", "no"):
+        return 0
+    version = _libc.syscall(CREATE_RULESET, None, ctypes.c_size_t(0), ctypes.c_uint32(VERSION_FLAG))
+    return max(int(version), 0)
+
+
+def available() -> str | None:
+    """None when plugin processes are confined here; else why not (for the sweep's warning)."""
+    if os.environ.get(SWITCH, "").lower() in ("off", "0", "no"):
+        return f"${SWITCH} is off"
+    if abi() == 0:
+        return "this kernel has no Landlock (Linux 5.13+)"
+    return None
+
+
+def confine(scratch: Path, writable: Sequence[Path] = ()) -> int:
+    """Confine this process, and all it will start, as the module says; ``scratch`` becomes its temporary
+    folder. Returns the ABI used (0: not confined). Raises OSError if the kernel
+    refuses a rule: the caller must not run the plugin then."""
+    version = abi()
+    if version == 0:
+        return 0
+    _redirect_temporary_files(scratch)
+    extra = [Path(p) for p in os.environ.get(WRITABLE, "").split(":") if p]
+    handled = sum(bits for since, bits in FS_RIGHTS.items() if version >= since)
+    scoped = sum(bits for since, bits in SCOPES.items() if version >= since)
+    ruleset = _Ruleset(handled, 0, scoped)
+    size = ctypes.sizeof(_Ruleset) if version >= 6 else ctypes.sizeof(ctypes.c_uint64)
+    fd = _check(_libc.syscall(CREATE_RULESET, ctypes.byref(ruleset), ctypes.c_size_t(size), ctypes.c_uint32(0)))
+    try:
+        _allow(fd, Path("/"), READ)
+        for folder in (scratch, *writable, *extra, Path("/dev/shm")):
+            if folder.is_dir():
+                _allow(fd, folder, handled)
+        _allow(fd, Path("/dev/null"), handled & FILE_RIGHTS)
+        _check(_libc.prctl(NO_NEW_PRIVS, 1, 0, 0, 0))
+        _check(_libc.syscall(RESTRICT_SELF, fd, ctypes.c_uint32(0)))
+    finally:
+        os.close(fd)
+    return version
+
+
+def _allow(ruleset_fd: int, path: Path, rights: int) -> None:
+    target = os.open(path, os.O_PATH | os.O_CLOEXEC)
+    try:
+        rule = _PathBeneath(rights, target)
+        _check(_libc.syscall(ADD_RULE, ruleset_fd, PATH_BENEATH, ctypes.byref(rule), ctypes.c_uint32(0)))
+    finally:
+        os.close(target)
+
+
+def _redirect_temporary_files(scratch: Path) -> None:
+    """Temporary files and caches into the scratch folder: the one place the process may write."""
+    for name in ("TMPDIR", "MPLCONFIGDIR"):
+        os.environ[name] = str(scratch)
+    tempfile.tempdir = str(scratch)  # gettempdir() may have cached /tmp before the fork
+
+
+def _check(result: int) -> int:
+    if result < 0:
+        errno = ctypes.get_errno()
+        raise OSError(errno, f"Landlock: {os.strerror(errno)}")
+    return result
