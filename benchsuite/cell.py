@@ -116,7 +116,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     that both give the same records). With ``media_dir``, a task that renders also gets a GIF of one
     evaluation episode there; with ``policy_dir``, its final policy is stored there (`artifacts`), if the
     policy can be. With ``checkpoints``, training state is saved as it goes, and a cell
-    killed earlier continues from its last checkpoint (for plugins that save one; `TrainContext.train_sb3`
+    killed earlier continues from its last checkpoint (for plugins that save one; `benchsuite.sb3.train`
     does). ``inherited``: connections the plugin's process must not keep (the worker's pipes to the sweep).
     ``receive_split`` is called once the plugin's process exists: a private split's secret arrives then."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
