@@ -8,6 +8,7 @@ import sys
 
 from helpers import ROOT, plugin_distribution, run_cli
 
+from benchsuite import sandbox
 from benchsuite.results import unfingerprinted
 
 
@@ -181,7 +182,7 @@ def _sweep_until_the_sleeper_starts(tmp_path, store_path, *options, **popen):
     args = [os.path.join(os.path.dirname(sys.executable), "benchsuite"), "evaluate", "-p", "lqr,sleeper",
             "-t", "noisy-cartpole-v0", "-b", "smoke", "--store", str(store_path), *options]
     env = {**os.environ, "PYTHONPATH": str(plugin_distribution(tmp_path / "dist", "sleeper", {"sleeper": "sleeper"}, SLEEPER)),
-           "SLEEPER_STARTED": str(started)}
+           "SLEEPER_STARTED": str(started), sandbox.WRITABLE: str(tmp_path)}  # where the sleeper announces itself
     sweep = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, **popen)
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and not started.exists() and sweep.poll() is None:
