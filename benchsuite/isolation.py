@@ -17,8 +17,10 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 import signal
 import sys
+import tempfile
 import time
 import traceback
 from collections.abc import Callable, Sequence
@@ -132,10 +134,11 @@ class PluginProcess:
     """The forked child running ``main(channel)``, as the evaluator sees it. ``inherited`` are
     connections the child must not keep (the worker's pipe to the sweep): it closes its copies. The
     child confines itself (`sandbox`) before ``main`` runs: it may write only beneath its working
-    folder and ``writable``."""
+    folder, ``writable`` and a temporary folder of its own (its ``TMPDIR``, removed by `close`)."""
 
     def __init__(self, main: Callable[[Channel], None], inherited: Sequence = (), writable: Sequence[Path] = ()):
         ours, theirs = Pipe(duplex=True)
+        self.temporary = Path(tempfile.mkdtemp(prefix="benchsuite-plugin-"))
         sys.stdout.flush(), sys.stderr.flush()
         pid = os.fork()
         if pid == 0:  # the plugin's process: never returns
@@ -145,7 +148,7 @@ class PluginProcess:
                 for conn in inherited:
                     conn.close()
                 die_with_parent()
-                sandbox.confine(Path.cwd(), writable)
+                sandbox.confine(self.temporary, [Path.cwd(), *writable])
                 main(Channel(theirs))
                 code = 0
             except BaseException:
@@ -199,6 +202,7 @@ class PluginProcess:
                 pass
             self.exit_status(grace=60.0)
         self.channel.close()
+        shutil.rmtree(self.temporary, ignore_errors=True)
 
 
 class RemotePolicy(Policy):

@@ -5,8 +5,8 @@ every child it starts, for good. The plugin's process does so before any plugin 
 its code cannot write the store, the committed results or the user's files; cannot kill or signal the
 evaluator, the sweep or any process it did not start; cannot attach to them with ptrace (Landlock's
 own rule); and cannot reach the sweep's abstract unix sockets. It still reads what the user can and
-opens network connections. What it may write: its scratch folder (its working directory and ``TMPDIR``),
-its cell's checkpoint folder, ``/dev/null`` and ``/dev/shm``, and the folders listed in
+opens network connections. What it may write: its temporary folder (``TMPDIR``), its working directory
+(the cell's scratch folder), its cell's checkpoint folder, ``/dev/null`` and ``/dev/shm``, and the folders listed in
 ``$BENCHSUITE_SANDBOX_WRITABLE`` (``:``-separated, e.g. a TensorBoard log folder).
 ``BENCHSUITE_SANDBOX=off`` turns it off; on a kernel without Landlock the process runs unconfined, and
 `available` says so.
