@@ -44,9 +44,13 @@ class _PathBeneath(ctypes.Structure):
 _libc = ctypes.CDLL(None, use_errno=True)
 
 
+def _off() -> bool:
+    return os.environ.get(SWITCH, "").lower() in ("off", "0", "no")
+
+
 def abi() -> int:
     """The kernel's Landlock ABI version; 0 without Landlock (or off through ``$BENCHSUITE_SANDBOX``)."""
-    if os.environ.get(SWITCH, "").lower() in ("off", "0", "no"):
+    if _off():
         return 0
     version = _libc.syscall(CREATE_RULESET, None, ctypes.c_size_t(0), ctypes.c_uint32(VERSION_FLAG))
     return max(int(version), 0)
@@ -54,21 +58,21 @@ def abi() -> int:
 
 def available() -> str | None:
     """None when plugin processes are confined here; else why not (for the sweep's warning)."""
-    if os.environ.get(SWITCH, "").lower() in ("off", "0", "no"):
+    if _off():
         return f"${SWITCH} is off"
     if abi() == 0:
         return "this kernel has no Landlock (Linux 5.13+)"
     return None
 
 
-def confine(scratch: Path, writable: Sequence[Path] = ()) -> int:
-    """Confine this process, and all it will start, as the module says; ``scratch`` becomes its temporary
+def confine(temporary: Path, writable: Sequence[Path] = ()) -> int:
+    """Confine this process, and all it will start, as the module says; ``temporary`` becomes its temporary
     folder. Returns the ABI used (0: not confined). Raises OSError if the kernel
     refuses a rule: the caller must not run the plugin then."""
     version = abi()
     if version == 0:
         return 0
-    _redirect_temporary_files(scratch)
+    _redirect_temporary_files(temporary)
     extra = [Path(p) for p in os.environ.get(WRITABLE, "").split(":") if p]
     handled = sum(bits for since, bits in FS_RIGHTS.items() if version >= since)
     scoped = sum(bits for since, bits in SCOPES.items() if version >= since)
@@ -77,7 +81,7 @@ def confine(scratch: Path, writable: Sequence[Path] = ()) -> int:
     fd = _check(_libc.syscall(CREATE_RULESET, ctypes.byref(ruleset), ctypes.c_size_t(size), ctypes.c_uint32(0)))
     try:
         _allow(fd, Path("/"), READ)
-        for folder in (scratch, *writable, *extra, Path("/dev/shm")):
+        for folder in (temporary, *writable, *extra, Path("/dev/shm")):
             if folder.is_dir():
                 _allow(fd, folder, handled)
         _allow(fd, Path("/dev/null"), handled & FILE_RIGHTS)
@@ -97,11 +101,11 @@ def _allow(ruleset_fd: int, path: Path, rights: int) -> None:
         os.close(target)
 
 
-def _redirect_temporary_files(scratch: Path) -> None:
-    """Temporary files and caches into the scratch folder: the one place the process may write."""
+def _redirect_temporary_files(temporary: Path) -> None:
+    """Temporary files and matplotlib's cache into ``temporary``, a folder the process may write."""
     for name in ("TMPDIR", "MPLCONFIGDIR"):
-        os.environ[name] = str(scratch)
-    tempfile.tempdir = str(scratch)  # gettempdir() may have cached /tmp before the fork
+        os.environ[name] = str(temporary)
+    tempfile.tempdir = str(temporary)  # gettempdir() may have cached /tmp before the fork
 
 
 def _check(result: int) -> int:
