@@ -46,7 +46,7 @@ OUT_OF_MEMORY = re.compile(  # how Python, C++, torch, MuJoCo, ... report an all
     r"MemoryError|bad_alloc|allocate memory|not enough memory|out of memory|can't start new thread", re.IGNORECASE)
 
 
-def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: float | None = None,
+def _worker(cell: Cell, conn, output, scratch: str, media_dir: Path | None = None, memory_mb: float | None = None,
             checkpoints: CheckpointSettings | None = None, split_conn=None, policy_dir: Path | None = None) -> None:
     os.setsid()  # a process group of the cell's own: whatever the plugin starts is killed with the cell (_kill)
     die_with_parent()  # the sweep's process
@@ -65,7 +65,7 @@ def _worker(cell: Cell, conn, output, media_dir: Path | None = None, memory_mb: 
     started_at, t0 = datetime.now(timezone.utc).isoformat(timespec="seconds"), time.monotonic()
     send = lambda message: conn.send_bytes(encode(message))  # noqa: E731
     try:
-        with _scratch_folder(cell):
+        with _scratch_folder(scratch):
             result = run_cell(cell, send, media_dir, checkpoints, inherited=tuple(c for c in (conn, split_conn) if c),
                               receive_split=_split_from(split_conn), policy_dir=policy_dir)
     except MemoryError:  # out of memory again while recording the first failure
@@ -108,12 +108,14 @@ def _number(value):
 
 
 @contextmanager
-def _scratch_folder(cell: Cell):
-    """The cell runs in an empty folder of its own, removed after: a plugin's relative paths (its files, a
-    careless delete) never touch the user's folder. Import paths relative to the old folder stay valid."""
-    scratch = tempfile.mkdtemp(prefix="benchsuite-cell-")
+def _scratch_folder(scratch: str):
+    """The cell runs in ``scratch``, an empty folder of its own, which also holds its temporary files: a
+    plugin's relative paths (its files, a careless delete) never touch the user's folder, and the sweep,
+    which made the folder, removes everything in it even when the worker is killed. Import paths relative
+    to the old folder stay valid."""
     sys.path[:] = [os.path.abspath(p) for p in sys.path]  # "" and relative entries meant the old folder
     os.chdir(scratch)
+    tempfile.tempdir = os.environ["TMPDIR"] = scratch
     try:
         yield
     finally:
@@ -176,6 +178,7 @@ def _memory_reason(memory_mb: float) -> str:
 class _Running:
     cell: Cell
     process: multiprocessing.Process
+    scratch: str  # the cell's working folder (`_scratch_folder`), removed by the sweep when the cell is over
     conn: object
     started_at: str
     t0: float
@@ -267,7 +270,8 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
 
     def finish(run: _Running, result: dict) -> None:
         run.process.join(timeout=5)
-        _kill(run)  # the cell is over: no process it started outlives it
+        _kill(run)  # the cell is over: no process it started outlives it, nor any file in its folder
+        shutil.rmtree(run.scratch, ignore_errors=True)
         run.read_output()
         run.output.close()
         if result["status"] != "ok":
@@ -292,6 +296,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
     except KeyboardInterrupt:
         for run in running.values():
             _kill(run)
+            shutil.rmtree(run.scratch, ignore_errors=True)
         reporter.interrupted(summary.ok, len(running) + len(pending))
         raise
     return summary
@@ -314,8 +319,9 @@ def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory
     output, worker_output = mp.Pipe(duplex=False)  # raw bytes, not messages
     os.set_blocking(output.fileno(), False)
     split_end, split_sender = mp.Pipe(duplex=False) if cell.split else (None, None)
-    process = mp.Process(target=_worker, name=cell.key, daemon=True,
-                         args=(cell, child_end, worker_output, media_dir, memory_mb, checkpoints, split_end, policy_dir))
+    scratch = tempfile.mkdtemp(prefix="benchsuite-cell-")
+    process = mp.Process(target=_worker, name=cell.key, daemon=True, args=(
+        cell, child_end, worker_output, scratch, media_dir, memory_mb, checkpoints, split_end, policy_dir))
     process.start()
     child_end.close()
     worker_output.close()
@@ -323,7 +329,7 @@ def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory
         split_sender.send_bytes(splits.to_wire(cell.split))
         split_sender.close()
         split_end.close()
-    return _Running(cell, process, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
+    return _Running(cell, process, scratch, parent_end, datetime.now(timezone.utc).isoformat(timespec="seconds"),
                     time.monotonic(), timeout or budget.timeout, output, int(output_limit_mb * 2**20), memory_mb)
 
 

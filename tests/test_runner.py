@@ -3,7 +3,9 @@
 import os
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -68,9 +70,15 @@ def test_a_plugin_that_raises_fails_only_its_cell(store_path):
     assert failed["status"] == "failed" and "boom in train" in failed["error"]
 
 
-def test_a_worker_that_dies_or_hangs_fails_only_its_cell(store_path):
-    add_algorithm("dies", lambda ctx: os._exit(3))
-    add_algorithm("hangs", lambda ctx: time.sleep(60))
+def _leave_a_temporary_file() -> None:
+    Path(tempfile.mkstemp(prefix="left-by-the-plugin-")[1]).write_text("x")
+
+
+def test_a_worker_that_dies_or_hangs_fails_only_its_cell_and_leaves_no_files(store_path, tmp_path, monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "tmp"))
+    (tmp_path / "tmp").mkdir()
+    add_algorithm("dies", lambda ctx: (_leave_a_temporary_file(), os._exit(3)))
+    add_algorithm("hangs", lambda ctx: (_leave_a_temporary_file(), time.sleep(60)))
     store = Store(store_path)
     cells = planning.plan(["dies", "hangs", "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"],
                           budget="smoke").cells
@@ -79,6 +87,7 @@ def test_a_worker_that_dies_or_hangs_fails_only_its_cell(store_path):
     assert "exit code 3" in store.get(cells[0].key)["error"]
     hung = store.get(cells[1].key)
     assert hung["status"] == "timeout" and "timeout of 10 s" in hung["error"]
+    assert list((tmp_path / "tmp").iterdir()) == []  # the killed cells' folders and temporary files are gone
 
 
 def test_a_policy_that_is_not_a_policy_is_a_clear_failure():
