@@ -18,5 +18,12 @@ def walk(value: Any) -> Iterator[tuple[Any, int]]:
 
 
 def depth(value: Any) -> int:
-    """How deep ``value``'s dicts and lists nest (a scalar: 0)."""
-    return max((d for node, d in walk(value) if isinstance(node, (dict, list))), default=0)
+    """How deep ``value``'s dicts and lists nest (a scalar: 0). Only containers are stacked: a record's
+    curves are long lists of numbers."""
+    deepest, stack = 0, [(value, 1)] if isinstance(value, (dict, list)) else []
+    while stack:
+        node, level = stack.pop()
+        deepest = max(deepest, level)
+        children = node.values() if isinstance(node, dict) else node
+        stack.extend((child, level + 1) for child in children if isinstance(child, (dict, list)))
+    return deepest

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import collections.abc
 import dataclasses
+import functools
 import json
 import os
 import subprocess
@@ -201,8 +202,13 @@ def decode(value: Any, plugin: str, path: tuple = ()) -> Any:
     raise ValueError(f"an unknown tag {tag[:50]!r}")
 
 
+@functools.cache
+def _hints(cls: type) -> dict[str, Any]:
+    return typing.get_type_hints(cls, vars(specs))
+
+
 def _build(cls: type, fields: dict) -> Any:
-    hints = typing.get_type_hints(cls, vars(specs))
+    hints = _hints(cls)
     unknown = set(fields) - set(hints)
     if unknown:
         raise ValueError(f"{cls.__name__} has no field(s) {sorted(unknown)}")
