@@ -100,3 +100,10 @@ def test_the_readme_quotes_the_committed_reports_counts():
     counts = re.search(r"\*\*(\d+) lines:\*\* (.*)\.", report)
     assert counts, "REPRODUCTION.md states its counts"
     assert f"{counts.group(1)} lines: {counts.group(2)}" in (ROOT / "README.md").read_text()
+
+
+def test_every_line_not_reproduced_links_to_its_explanation():
+    report = (ROOT / "leaderboard/REPRODUCTION.md").read_text()
+    missing = [line.split("|")[1].strip() for line in report.splitlines()
+               if line.rstrip().endswith("| not reproduced |")]
+    assert not missing, f"not reproduced and no card paragraph says why: {missing}"

@@ -13,6 +13,7 @@ NOISY_WHY = "Why the noisy rows do not reproduce 003"  # a heading of v1's card,
 LEARNERS_NOISY = {("noisy", "sac"), ("noisy", "pd-sac")}
 NEAR_MAX_WHY = "Why the near-200 rows miss 003's numbers"  # another, for these published numbers
 NEAR_MAX = {("noiseless", "sac"), ("noiseless", "lqr"), ("noisy", "lqr")}
+CONVERGENCE_WHY = "Why SAC's faster convergence shows in the curves, not in the verdict"  # v1's steps claim
 NOISE_LEVELS = (0.0, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2)  # the map's sweep: 003's two levels and beyond
 CARD = """\
 Source: `shared/seeds/003_3c35c13747ffbf41.txt` (Weng, *Efficient learning in noisy environment
@@ -137,7 +138,8 @@ SPEC_V1 = dataclasses.replace(
     published=tuple(dataclasses.replace(p, why=NOISY_WHY) if (p.protocol, p.algorithm) in LEARNERS_NOISY
                     else dataclasses.replace(p, why=NEAR_MAX_WHY) if (p.protocol, p.algorithm) in NEAR_MAX else p
                     for p in SPEC.published),
-    claims=tuple(dataclasses.replace(c, why=NOISY_WHY) if (c.a.protocol, c.a.algorithm) in LEARNERS_NOISY else c
+    claims=tuple(dataclasses.replace(c, why=NOISY_WHY) if (c.a.protocol, c.a.algorithm) in LEARNERS_NOISY
+                 else dataclasses.replace(c, why=CONVERGENCE_WHY) if c.measure == "steps" else c
                  for c in SPEC.claims),
     card=CARD.replace("@EPISODE@", EPISODE[1]) + """
 ### Why the noisy rows do not reproduce 003
@@ -171,5 +173,16 @@ the verdict rule (003's mean inside our 95% interval of the mean) reads small ga
   with and without noise, which suggests that it acted on the true state. Ours acts on the noisy
   observation, like every learner. `lqg`, the same gain behind a Kalman filter, fails 1 of 50 noisy
   episodes, and its other 49 average 199.16, 003's number.
+
+### Why SAC's faster convergence shows in the curves, not in the verdict
+
+003 says direct SAC converges to the maximum more efficiently than PD-SAC, noiseless. The claim's
+measure here is the steps at which a run's learning curve first reaches 195 (20 points, every 5k
+steps, 3 episodes each): SAC's seeds take 30k, 35k, 30k, 25k and 50k steps (mean 34k), PD-SAC's 65k,
+85k, 15k, 20k and 60k (mean 49k). P(SAC faster) is 0.60 [0.20, 1.00], short of 0.9, so the verdict
+is "not reproduced". The first crossing is a noisy measure: PD-SAC's seeds 2 and 3 touched 195 at
+15k and 20k on one 3-episode estimate, and their next points are 49 and 179. The whole curves agree
+with 003: the mean of SAC's five curves lies above PD-SAC's at 18 of the 20 points, and over the
+first 40k steps each SAC seed averages 149 to 187, each PD-SAC seed 107 to 161.
 """
 )

@@ -4,6 +4,7 @@ from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Claim, P
 
 SOURCE = "000 (Active Information Gathering), Table 2"
 MAIN = "000 Main Results (environmental variations)"
+PRIVILEGED_WHY = "Why privileged PPO does not clearly beat PPO"
 SEED = 1000  # train-to-test, train-to-train and the non-stationary protocol share their 15 training contexts
 GRIDS = (  # the generalization maps' evaluation grids (issue 22): train ranges and test ranges both covered
     {"gravity": (-30, -25, -20, -15, -10, -7, -5, -3, -1), "friction": (0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9)},
@@ -57,6 +58,44 @@ contexts they meet. An evaluation at the curve's best point would score them hig
 final policy, as 000's "asymptotic" numbers suggest. Seed 0 run again on another CPU model (AMD
 EPYC; its record is from an Intel Xeon) scored 2553.71: a run repeats bit for bit on one machine,
 not across CPU models (floating-point rounding differs), and the first record stays.
+
+### Why privileged PPO does not clearly beat PPO
+
+At 8M steps privileged PPO's five train-to-test seeds score 2370.36, 2771.31, 1025.00, 1355.36 and
+3489.29: 2202.26 [1426.22, 2978.31], ahead of PPO's 1853.66 [1026.26, 2660.86] (6 seeds) by 349 in
+the mean, with P(privileged better) 0.57 [0.20, 0.87], short of the 0.9 the verdict asks. It stays
+behind PPO trained and evaluated in the training range (`train-to-train`, one seed so far: 3214.59;
+see the next section). What the records and the encoding show:
+- **The privileged input is never one the policy learned from.** It is the context normalized to
+  [0, 1] over the union of each parameter's two ranges. On that scale the training contexts cover
+  gravity [0, 0.79], friction [0.25, 1] and stiffness [0.22, 1]; the test contexts lie in [0.79, 1],
+  [0, 0.25] and [0, 0.22]. So every evaluation context is outside the training contexts in all three
+  inputs at once: the policy extrapolates from them, it does not look up a value it trained on.
+  000 does not say how it encodes its privileged information.
+- **The same late instability as PPO.** The curves peaked at 3512, 3562, 1644, 3566 and 3752
+  (seeds 0 to 4); seed 0's peak came at 1.4M steps and its last point is 2385, seed 3's at 2.2M,
+  ending at 2262.
+- **Evaluation noise as large as the gap.** Each of the 5 test contexts gets 2 episodes, which
+  differ only in their initial state. In 8 of the 55 such pairs of the 11 train-to-test runs (both
+  rows) the two episodes differ by more than 1000 (median 289): privileged seed 3 scores 102 and
+  2751 in its first context, and its final score, 1355.36, lies far below its last curve point on
+  the same contexts (2262, one episode each). With seeds spread this much (SD 1014 for privileged
+  PPO, 1161 for PPO), a gap of 349 cannot reach P >= 0.9 at 5 and 6 seeds.
+
+### Why the test range is not the easier one here
+
+000 finds PPO "in test range" remarkably high, the testing domain "comparatively easier". Ours is
+the other way round so far, on one seed each at 8M steps: PPO trained and evaluated in the test
+range (`test-to-test`) scores 1559.15, in the training range (`train-to-train`) 3214.59, and on the
+nominal model (`normal`) 10378.17.
+- `train-to-train` scores 2950 to 3883 on its five contexts, the two episodes of each within 53 of
+  each other, and its curve is flat at 3200-3250 over the last points.
+- `test-to-test` scores 811 to 2866 on its five, one context's two episodes score -75 and 1523, and
+  its curve peaked at 2069 and ended at 1386.
+- The test range is gravity [-7, -1], friction [0.1, 0.3] and joint stiffness [2, 6]. Our reading,
+  not yet tested: with friction at most 0.3 on every geom (the floor's included, since MuJoCo uses
+  the larger coefficient of two touching geoms), each stride pushes off with little grip.
+- Provisional: seeds 1 to 4 of both protocols are still to record.
 """
 
 SPEC = TaskSpec(
@@ -114,14 +153,14 @@ SPEC = TaskSpec(
     ),
     claims=(
         Claim("Privilege PPO outperforms PPO baseline", MAIN, "better", Side("privileged-ppo", "train-to-test"),
-              Side("ppo", "train-to-test")),
+              Side("ppo", "train-to-test"), why=PRIVILEGED_WHY),
         Claim("Privilege PPO outperforms ... PPO in train range", MAIN, "better",
-              Side("privileged-ppo", "train-to-test"), Side("ppo", "train-to-train")),
+              Side("privileged-ppo", "train-to-test"), Side("ppo", "train-to-train"), why=PRIVILEGED_WHY),
         Claim("[Privilege PPO] is beaten by Normal PPO", MAIN, "better", Side("ppo", "normal"),
               Side("privileged-ppo", "train-to-test")),
         Claim("PPO in test range achieves remarkably high performance, indicating that the testing domain might be "
               "comparatively easier than the training domain", MAIN, "better", Side("ppo", "test-to-test"),
-              Side("ppo", "train-to-train")),
+              Side("ppo", "train-to-train"), why="Why the test range is not the easier one here"),
         Claim("a final score 2.0x higher than standard RL algorithms", "000 abstract, Table 2", "ratio",
               Side("rma", "train-to-test"), Side("ppo", "train-to-test"), value=2.0),
         Claim("a notable 3.2x improvement in sample efficiency", "000 Table 2 (2.5M against 8M samples)", "ratio",
