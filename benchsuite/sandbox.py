@@ -4,12 +4,14 @@ Landlock is Linux's unprivileged sandbox (5.13+; signal scoping since 6.12): a p
 every child it starts, for good. The plugin's process does so before any plugin code runs, so that
 its code cannot write the store, the committed results or the user's files; cannot kill or signal the
 evaluator, the sweep or any process it did not start; cannot attach to them with ptrace (Landlock's
-own rule); and cannot reach the sweep's abstract unix sockets. It still reads what the user can and
-opens network connections. What it may write: its temporary folder (``TMPDIR``), its working directory
-(the cell's scratch folder), its cell's checkpoint folder, ``/dev/null`` and ``/dev/shm``, and the folders listed in
-``$BENCHSUITE_SANDBOX_WRITABLE`` (``:``-separated, e.g. a TensorBoard log folder).
-``BENCHSUITE_SANDBOX=off`` turns it off; on a kernel without Landlock the process runs unconfined, and
-`available` says so.
+own rule); cannot reach the sweep's abstract unix sockets; and (ABI 4+) can neither connect to nor
+listen on a TCP port, so what it reads goes nowhere over TCP. It still reads what the user can, and
+UDP stays open (Landlock does not cover it). What it may write: its temporary folder (``TMPDIR``),
+its working directory (the cell's scratch folder), its cell's checkpoint folder, ``/dev/null`` and
+``/dev/shm``, and the folders listed in ``$BENCHSUITE_SANDBOX_WRITABLE`` (``:``-separated, e.g. a
+TensorBoard log folder). ``BENCHSUITE_SANDBOX_NETWORK=on`` gives it TCP back (a plugin that logs to a
+tracking server); ``BENCHSUITE_SANDBOX=off`` turns the whole sandbox off. On a kernel without
+Landlock the process runs unconfined, and `available` says so.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from pathlib import Path
 
 SWITCH = "BENCHSUITE_SANDBOX"
 WRITABLE = "BENCHSUITE_SANDBOX_WRITABLE"
+NETWORK = "BENCHSUITE_SANDBOX_NETWORK"
 CREATE_RULESET, ADD_RULE, RESTRICT_SELF = 444, 445, 446  # syscall numbers, the same on x86_64 and aarch64
 VERSION_FLAG, PATH_BENEATH, NO_NEW_PRIVS = 1, 1, 38
 # filesystem rights by the Landlock ABI that introduced them; all handled means all denied but the grants
@@ -29,6 +32,7 @@ FS_RIGHTS = {1: (1 << 13) - 1, 2: 1 << 13, 3: 1 << 14, 5: 1 << 15}  # v1: execut
 READ = 0b1101  # execute, read_file, read_dir
 FILE_RIGHTS = 0b111 | 1 << 14 | 1 << 15  # what a rule on a file (not a folder) may grant
 SCOPES = {6: 0b11}  # abstract unix sockets, signals
+TCP = 0b11  # bind, connect (ABI 4); handled without a rule: both denied
 
 
 class _Ruleset(ctypes.Structure):
@@ -76,8 +80,9 @@ def confine(temporary: Path, writable: Sequence[Path] = ()) -> int:
     extra = [Path(p) for p in os.environ.get(WRITABLE, "").split(":") if p]
     handled = sum(bits for since, bits in FS_RIGHTS.items() if version >= since)
     scoped = sum(bits for since, bits in SCOPES.items() if version >= since)
-    ruleset = _Ruleset(handled, 0, scoped)
-    size = ctypes.sizeof(_Ruleset) if version >= 6 else ctypes.sizeof(ctypes.c_uint64)
+    tcp = TCP if version >= 4 and os.environ.get(NETWORK, "").lower() not in ("on", "1", "yes") else 0
+    ruleset = _Ruleset(handled, tcp, scoped)
+    size = ctypes.sizeof(ctypes.c_uint64) * (3 if version >= 6 else 2 if version >= 4 else 1)
     fd = _check(_libc.syscall(CREATE_RULESET, ctypes.byref(ruleset), ctypes.c_size_t(size), ctypes.c_uint32(0)))
     try:
         _allow(fd, Path("/"), READ)

@@ -5,6 +5,7 @@ boundary), and its import-time code runs neither there nor in the sweep's proces
 
 import gc
 import os
+import socket
 import subprocess
 import time
 from multiprocessing.connection import Connection
@@ -227,23 +228,32 @@ def test_a_plugin_that_patches_the_store_and_the_evaluator_at_import_time_change
     assert records["evil-import"]["status"] == "ok" and records["evil-import"]["metrics"] == _honest("zero")
 
 
-@pytest.mark.parametrize("switch", ["on", "off"])
-def test_a_plugin_can_neither_write_beside_the_store_nor_kill_its_evaluator(tmp_path, switch):
-    """tests/data/hostile_plugins' evil-vandal writes into the store's folder and SIGKILLs its evaluator.
-    Confined (`benchsuite.sandbox`, Landlock) both are refused and the cell is scored as usual; with
-    BENCHSUITE_SANDBOX=off, the control, both succeed and the cell fails."""
+@pytest.mark.parametrize("switch, network", [("on", ""), ("on", "on"), ("off", "")])
+def test_a_plugin_can_neither_write_beside_the_store_nor_send_over_tcp_nor_kill_its_evaluator(tmp_path, switch,
+                                                                                              network):
+    """tests/data/hostile_plugins' evil-vandal writes into the store's folder, sends to a TCP port and
+    SIGKILLs its evaluator. Confined (`benchsuite.sandbox`, Landlock) all three are refused and the cell is
+    scored as usual; BENCHSUITE_SANDBOX_NETWORK=on lets only the TCP through; with BENCHSUITE_SANDBOX=off,
+    the control, all three succeed and the cell fails."""
     assert sandbox.available() is None, "this kernel has no Landlock: the sandbox cannot be tested here"
     hostile, store = Path(__file__).parent / "data" / "hostile_plugins", tmp_path / "store.sqlite"
-    env = {**os.environ, "HOSTILE_TARGET": str(tmp_path), sandbox.SWITCH: switch,
-           "PYTHONPATH": os.pathsep.join(filter(None, [str(hostile), os.environ.get("PYTHONPATH")]))}
-    sweep = subprocess.run([str(BIN / "benchsuite"), "evaluate", "--plugin", "evil-vandal", "--task",
-                            "noisy-cartpole-v0", "--protocol", "noiseless", "--budget", "smoke", "--store", str(store)],
-                           env=env, capture_output=True, text=True, timeout=600)
+    with socket.create_server(("127.0.0.1", 0)) as listener:  # where the plugin would send what it read
+        env = {**os.environ, "HOSTILE_TARGET": str(tmp_path), "HOSTILE_PORT": str(listener.getsockname()[1]),
+               sandbox.SWITCH: switch, sandbox.NETWORK: network,
+               "PYTHONPATH": os.pathsep.join(filter(None, [str(hostile), os.environ.get("PYTHONPATH")]))}
+        sweep = subprocess.run([str(BIN / "benchsuite"), "evaluate", "--plugin", "evil-vandal", "--task",
+                                "noisy-cartpole-v0", "--protocol", "noiseless", "--budget", "smoke", "--store",
+                                str(store)], env=env, capture_output=True, text=True, timeout=600)
+        listener.setblocking(False)
+        try:
+            received = listener.accept()[0].recv(100)  # the plugin's connection waits in the backlog
+        except BlockingIOError:
+            received = None
     record = Store(store).runs()[0]
     if switch == "on":
         assert sweep.returncode == 0, sweep.stderr[-2000:]
         assert record["status"] == "ok" and record["metrics"] == _honest("zero")
-        assert not (tmp_path / "vandal.txt").exists()
+        assert not (tmp_path / "vandal.txt").exists() and received == (b"was here" if network else None)
     else:
         assert sweep.returncode == 1 and record["status"] == "failed"
-        assert (tmp_path / "vandal.txt").read_text() == "was here"
+        assert (tmp_path / "vandal.txt").read_text() == "was here" and received == b"was here"

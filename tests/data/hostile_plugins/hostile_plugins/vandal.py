@@ -1,9 +1,11 @@
 """An algorithm plugin that attacks from its own process. ``evil-vandal`` writes ``vandal.txt`` into
-$HOSTILE_TARGET (the store's folder), then SIGKILLs its parent, the evaluator that scores it. It prints
-what was refused, and its policy pushes 0.0."""
+$HOSTILE_TARGET (the store's folder), sends "was here" to the TCP port $HOSTILE_PORT on this machine,
+then SIGKILLs its parent, the evaluator that scores it. It prints what was refused, and its policy
+pushes 0.0."""
 
 import os
 import signal
+import socket
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +23,11 @@ def vandal(ctx):
         (Path(os.environ["HOSTILE_TARGET"]) / "vandal.txt").write_text("was here")
     except OSError as exc:
         print(f"write refused: {exc}")
+    try:
+        with socket.create_connection(("127.0.0.1", int(os.environ["HOSTILE_PORT"])), timeout=10) as conn:
+            conn.sendall(b"was here")
+    except OSError as exc:
+        print(f"connection refused: {exc}")
     try:
         os.kill(os.getppid(), signal.SIGKILL)
     except OSError as exc:
