@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 PLUGINS := $(sort $(dir $(wildcard plugins/*/pyproject.toml)))
 STAMP := $(VENV)/.installed
-TASK ?= noisy-cartpole-v0
+TASK ?= noisy-cartpole-v1
 RUN_STORE := .benchsuite/results.sqlite
 RUN_OUT := .benchsuite/leaderboard
 
