@@ -5,6 +5,7 @@ from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Claim, P
 SOURCE = "000 (Active Information Gathering), Table 2"
 MAIN = "000 Main Results (environmental variations)"
 PRIVILEGED_WHY = "Why privileged PPO does not clearly beat PPO"
+INTRINSIC_WHY = "Why the intrinsic-reward row is above 000's (one seed so far)"
 SEED = 1000  # train-to-test, train-to-train and the non-stationary protocol share their 15 training contexts
 GRIDS = (  # the generalization maps' evaluation grids (issue 22): train ranges and test ranges both covered
     {"gravity": (-30, -25, -20, -15, -10, -7, -5, -3, -1), "friction": (0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9)},
@@ -97,6 +98,21 @@ seed) 3214.59, and on the nominal model (`normal`, one seed) 10378.17.
   highest in both seeds (2858-2866 and 4032-4050), and the one closest to the training range
   (gravity -6.88, friction 0.26) lowest (811-960 and 1154-1177).
 - Provisional: seeds 2 to 4 of `test-to-test` and 1 to 4 of `train-to-train` are still to record.
+
+### Why the intrinsic-reward row is above 000's (one seed so far)
+
+000 gives the RMA-like agent with the intrinsic reward ~1500 at 4M samples, below the state
+representation's ~2000: the intrinsic reward "somewhat hampers the performance at convergence". Our
+first seed at 4M scores 3357.58 (2021 to 3828 per context), next to rma's seed 0 at 2.5M (3440.52)
+and above rma's five-seed 2415.33 [1731.04, 3099.61]; so both lines are "not reproduced", on one seed.
+- **Where training stopped.** Its curve (40 points, one episode per context) peaked at 3824 at 2.2M
+  steps; at 3.5M to 4M it reads 210, 2382, 283, -50, 361 and 3303. The final policy landed on a
+  high point of that swing: 100k steps earlier it would have scored near 361.
+- **What ours adds.** Phase 1's PPO optimizes the normalized reward plus 0.1 times the adaptation
+  module's information gain, I_t = H(q(z | h_{t-1})) - H(q(z | h_t)) in nats (the rma plugin's
+  docstring; `intrinsic_scale` in its table). 000 gives the gain's form, I = H(s) - H(s | o), not
+  its weight.
+- Provisional: seeds 1 to 4 are still to record.
 """
 
 SPEC = TaskSpec(
@@ -150,7 +166,7 @@ SPEC = TaskSpec(
                   why="Why the 8M PPO seeds spread"),
         Published("train-to-test", "rma", 2000, None, None, SOURCE, note="RMA-like, state representation; 2.5M samples"),
         Published("train-to-test", "rma-intrinsic-reward", 1500, None, None, SOURCE,
-                  note="RMA-like, intrinsic reward; 4M samples"),
+                  note="RMA-like, intrinsic reward; 4M samples", why=INTRINSIC_WHY),
     ),
     claims=(
         Claim("Privilege PPO outperforms PPO baseline", MAIN, "better", Side("privileged-ppo", "train-to-test"),
@@ -167,7 +183,8 @@ SPEC = TaskSpec(
         Claim("a notable 3.2x improvement in sample efficiency", "000 Table 2 (2.5M against 8M samples)", "ratio",
               Side("rma", "train-to-test"), Side("ppo", "train-to-test"), value=3.2, measure="steps"),
         Claim("directly incorporating the intrinsic reward ... somewhat hampers the performance at convergence",
-              "000 Table 2", "better", Side("rma", "train-to-test"), Side("rma-intrinsic-reward", "train-to-test")),
+              "000 Table 2", "better", Side("rma", "train-to-test"), Side("rma-intrinsic-reward", "train-to-test"),
+              why=INTRINSIC_WHY),
     ),
     source="000_d4cf2b0ceeeba502.txt",
     card=CARD,
