@@ -1,23 +1,23 @@
 """benchsuite: a plugin-based benchmark suite for RL agents that must adapt.
 
-What a plugin author needs is importable from here; the rest lives in submodules.
+What a plugin author needs is importable from here; the rest lives in submodules. The names load on first
+use (PEP 562), so that `import benchsuite` is light: the command starts loading the plugins before the rest.
 """
 
-from .errors import BenchsuiteError
-from .hookspecs import hookimpl
-from .policies import LinearPolicy, Policy, RandomPolicy
-from .specs import (AlgorithmSpec, Budget, Claim, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference,
-                    Side, TaskSpec)
+import importlib
 
-__all__ = [
-    "AlgorithmSpec", "BenchsuiteError", "Budget", "Claim", "ContextSpace", "LinearPolicy", "MetricSpec", "Parameter",
-    "Policy", "Protocol", "Published", "RandomPolicy", "Reference", "Side", "TaskSpec", "TrainContext", "hookimpl",
-]
+_HOMES = {"BenchsuiteError": "errors", "hookimpl": "hookspecs", "LinearPolicy": "policies", "Policy": "policies",
+          "RandomPolicy": "policies", "TrainContext": "training",
+          **dict.fromkeys(("AlgorithmSpec", "Budget", "Claim", "ContextSpace", "MetricSpec", "Parameter", "Protocol",
+                           "Published", "Reference", "Side", "TaskSpec"), "specs")}
+__all__ = sorted(_HOMES)
 
 
-def __getattr__(name):  # TrainContext imports gymnasium: keep `import benchsuite` light
-    if name == "TrainContext":
-        from .training import TrainContext
-
-        return TrainContext
+def __getattr__(name):
+    if name in _HOMES:
+        return getattr(importlib.import_module(f".{_HOMES[name]}", __name__), name)
     raise AttributeError(f"module 'benchsuite' has no attribute {name!r}")
+
+
+def __dir__():
+    return [*globals(), *__all__]

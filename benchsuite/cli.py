@@ -48,8 +48,8 @@ def _table(*columns: str) -> Table:
     return Table(*columns, box=None, header_style="bold", pad_edge=False)
 
 
-PRELOAD = {"evaluate": ("runner", "store"), "rescore": ("runner", "store"), "runs": ("store",),
-           "export": ("store",), "import": ("store",), "store": ("store",), "compare": ("store",),
+PRELOAD = {"evaluate": ("runner", "store"), "evaluate --dry-run": ("runner",), "rescore": ("runner", "store"),
+           "runs": ("store",), "export": ("store",), "import": ("store",), "store": ("store",), "compare": ("store",),
            "leaderboard": ("store", "leaderboard")}  # the slow imports of each command
 
 
@@ -91,10 +91,8 @@ def cmd_plugins(args) -> int:
 
 
 def cmd_evaluate(args) -> int:
-    from . import planning, runner
-    from .checkpoints import CheckpointSettings
-    from .reporting import RichReporter
-    from .store import Store
+    from . import planning, runner, store_reader
+    from .results import identity
 
     if args.seeds is not None and not 1 <= args.seeds <= MAX_SEEDS:
         raise BenchsuiteError(f"--seeds must be at least 1 and at most {MAX_SEEDS:,} (got {args.seeds})")
@@ -120,15 +118,21 @@ def cmd_evaluate(args) -> int:
     tasks = _names("--task", args.task) or plugins.suite().tasks.ids()
     if args.budget is not None and not args.budget.strip():
         raise BenchsuiteError("--budget '' names no budget: pass one, or leave --budget out for the task's default")
-    store = Store(args.store)
+    if args.dry_run and (peeked := store_reader.peek(args.store)) is not None:  # quick, and writes nothing
+        location, stored = peeked
+    else:
+        from .store import Store
+
+        store = Store(args.store)
+        location, stored = store.location, store.runs(status="ok")
     plan = planning.plan(algorithms, tasks, protocols=_names("--protocol", args.protocol), budget=args.budget,
                          seeds=seeds, interfaces=_names("--interface", args.interface),
                          regimes=_names("--regime", args.regime), table=args.table or "",
-                         split=split.name if split else "", done=store.done_keys())
+                         split=split.name if split else "", done={identity(r) for r in stored})
     for algorithm, task, reason in plan.incompatible:
         err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
     if plan.recorded:
-        err.print(f"{len(plan.recorded)} cell(s) already recorded in {escape(str(store.location))}: skipped")
+        err.print(f"{len(plan.recorded)} cell(s) already recorded in {escape(str(location))}: skipped")
     if not plan.cells and not plan.recorded:
         raise BenchsuiteError("nothing to run: no compatible algorithm x task pair (see the reasons above)")
     if not plan.cells:
@@ -136,8 +140,11 @@ def cmd_evaluate(args) -> int:
         return 0
     workers = args.workers or (1 if args.executor == "local" else None)
     if args.dry_run:
-        _print_plan(plan.cells, _recorded(store, sorted({c.task for c in plan.cells})), workers)
+        _print_plan(plan.cells, _recorded(stored, sorted({c.task for c in plan.cells})), workers)
         return 0
+    from .checkpoints import CheckpointSettings
+    from .reporting import RichReporter
+
     on = " on Ray" if args.executor == "ray" else ""
     private = f" on the private evaluation split {split.name}" if split else ""
     err.print(f"running {len(plan.cells)} cell(s) with {workers or 'as many'} worker(s){on}{private}; "
@@ -217,11 +224,11 @@ def cmd_rescore(args) -> int:
     return _run(lambda: runner.execute(unique, store.put, workers=args.workers or 1, reporter=reporter), reporter)
 
 
-def _recorded(store, tasks: list[str]) -> list[dict]:
-    """The store's successful runs of ``tasks``, and the committed leaderboard's when run in a checkout."""
+def _recorded(stored: list[dict], tasks: list[str]) -> list[dict]:
+    """The store's successful runs (``stored``) of ``tasks``, and the committed leaderboard's when run in a checkout."""
     from .results import load_records
 
-    runs = [r for r in store.runs(status="ok") if r["task"] in tasks]
+    runs = [r for r in stored if r["task"] in tasks]
     records = load_records(RESULTS_DIR, runs, tasks) if RESULTS_DIR.is_dir() else runs
     return [r for r in records if not r.get("rescored_from")]  # a rescore's time says nothing of training
 
@@ -705,7 +712,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command != "new-plugin":
             plugins.start()  # the plugins load in a process of their own, on another core, while
-            for module in PRELOAD.get(args.command, ()):  # this one imports what its command needs
+            command = f"{args.command} --dry-run" if args.command == "evaluate" and args.dry_run else args.command
+            for module in PRELOAD.get(command, ()):  # this one imports what its command needs
                 importlib.import_module(f"benchsuite.{module}")
         if args.command not in ("plugins", "new-plugin"):
             _warn_problems()

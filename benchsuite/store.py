@@ -11,7 +11,6 @@ see whole records only. The schema is versioned by Alembic (`benchsuite/migratio
 from __future__ import annotations
 
 import functools
-import math
 import os
 from contextlib import contextmanager
 from pathlib import Path
@@ -19,12 +18,10 @@ from pathlib import Path
 import sqlalchemy as sa
 from sqlalchemy.pool import NullPool
 
-from .errors import RecordError, StoreError
-from .results import dumps, identity, parse_line, unfingerprinted, validate
+from .errors import StoreError
+from .results import dumps, identity, unfingerprinted, validate
+from .store_reader import HEAD, STORE_VARIABLE, default_location, loaded, lock_timeout
 
-DEFAULT_STORE = Path(".benchsuite") / "results.sqlite"
-STORE_VARIABLE = "BENCHSUITE_STORE"
-LOCK_TIMEOUT_VARIABLE = "BENCHSUITE_STORE_TIMEOUT"  # seconds a write waits for another writer's lock
 SCHEMA_LOCK = 0x62656E6368  # PostgreSQL advisory-lock key of schema changes ("bench")
 MIGRATIONS = Path(__file__).with_name("migrations")
 COLUMNS = ("task", "protocol", "algorithm", "budget", "seed", "status", "regime", "interface")
@@ -36,10 +33,6 @@ runs_table = sa.Table(
     "runs", sa.MetaData(), sa.Column("key", sa.Text, primary_key=True),
     *(sa.Column(c, sa.Integer if c == "seed" else sa.Text, nullable=False) for c in COLUMNS),
     sa.Column("started_at", sa.Text, nullable=False), sa.Column("record", sa.Text, nullable=False))
-
-
-def default_location() -> str:
-    return os.environ.get(STORE_VARIABLE) or str(DEFAULT_STORE)
 
 
 def _url(location: str) -> tuple[sa.URL, str]:
@@ -88,7 +81,7 @@ def _engine(url: sa.URL) -> sa.Engine:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise StoreError(f"cannot open results store {path}: {exc}; pass --store PATH to use another") from None
-    timeout = _lock_timeout()
+    timeout = lock_timeout()
     engine = sa.create_engine(url, poolclass=NullPool, connect_args={"timeout": timeout})
     sa.event.listen(engine, "connect", _sqlite_connected)
     # SQLAlchemy's recipe for pysqlite: emit BEGIN ourselves, so that DDL too is transactional (two
@@ -96,17 +89,6 @@ def _engine(url: sa.URL) -> sa.Engine:
     sa.event.listen(engine, "begin", lambda conn: conn.exec_driver_sql(conn.get_execution_options().get("begin",
                                                                                                        "BEGIN")))
     return engine
-
-
-def _lock_timeout() -> float:
-    text = os.environ.get(LOCK_TIMEOUT_VARIABLE, "30")
-    try:
-        timeout = float(text)
-    except ValueError:
-        timeout = math.nan
-    if not (math.isfinite(timeout) and timeout >= 0):
-        raise StoreError(f"{LOCK_TIMEOUT_VARIABLE}={text!r} must be seconds, a finite number >= 0 (e.g. 30)")
-    return timeout
 
 
 def _sqlite_connected(dbapi_connection, _record) -> None:
@@ -124,9 +106,6 @@ def _alembic(conn):
 
 
 LEGACY = "0001"  # the revision of a store benchsuite 0.1.0 wrote, before migrations existed (a `meta` table)
-
-
-HEAD = "0002"  # the schema revision this code writes: migrations/'s head (tests/test_store.py checks they agree)
 
 
 @functools.cache
@@ -260,18 +239,7 @@ class Store:
             *(runs_table.c[col] == val for col, val in filters.items() if val is not None))
         with self._guard("read"), self.engine.connect() as conn:
             rows = conn.execute(query).all()
-        return [self._load(key, text) for key, text in rows]
-
-    def _load(self, key: str, text: str) -> dict:
-        """A stored record, checked as an imported one is: a store may be a file someone handed over, or a
-        shared database others write to."""
-        where = f"results store {self.location}: run {key!r}"
-        fix = ("the store holds a record benchsuite did not write: restore it from a backup, or pass --store to "
-               "use another")
-        try:
-            return validate(parse_line(text.encode("utf-8", "surrogatepass"), where, fix), where)
-        except RecordError as exc:
-            raise StoreError(str(exc) if str(exc).endswith(fix) else f"{exc}; {fix}") from None
+        return [loaded(self.location, key, text) for key, text in rows]
 
     def get(self, key: str) -> dict | None:
         """The run of ``key``; a key typed without its fingerprint finds the one run it can mean."""
@@ -279,13 +247,13 @@ class Store:
         with self._guard("read"), self.engine.connect() as conn:
             text = conn.execute(query).scalar()
         if text:
-            return self._load(key, text)
+            return loaded(self.location, key, text)
         head, _, seed = key.rpartition("/")  # the same key with any fingerprint: head/<8 hex digits>/seed
         pattern = f"{_literal(head)}/%/{_literal(seed)}"
         query = sa.select(runs_table.c.key, runs_table.c.record).where(runs_table.c.key.like(pattern, escape="\\"))
         with self._guard("read"), self.engine.connect() as conn:
             rows = conn.execute(query).all()
-        matches = [self._load(k, text) for k, text in rows if unfingerprinted(k) == key]
+        matches = [loaded(self.location, k, text) for k, text in rows if unfingerprinted(k) == key]
         if len(matches) > 1:
             raise StoreError(f"{key!r} matches {len(matches)} runs of different configurations: "
                              f"{', '.join(r['key'] for r in matches)}; pass one of those keys")

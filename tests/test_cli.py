@@ -26,15 +26,17 @@ def test_list_imports_neither_torch_nor_mujoco_nor_gymnasium():
 
 def test_planning_a_sweep_imports_no_torch_before_it_forks_cells(tmp_path):
     """The keyword arguments of SB3's classes are read by a child process (and cached): the parent that
-    forks cells never has torch's threads, and `--dry-run` answers without importing it."""
+    forks cells never has torch's threads, and `--dry-run` answers without importing it, nor SQLAlchemy (it
+    reads an SQLite store with the standard library), and creates no store."""
     code = ("import sys; from benchsuite.cli import main; main(['evaluate', '--plugin', 'ppo,sac,rma', '--task', "
             f"'cheetah-v0,noisy-cartpole-v1', '--dry-run', '--store', {str(tmp_path / 's.sqlite')!r}]); "
-            "print(sorted(m for m in ('torch', 'mujoco', 'stable_baselines3') if m in sys.modules))")
+            "print(sorted(m for m in ('torch', 'mujoco', 'stable_baselines3', 'sqlalchemy') if m in sys.modules))")
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}  # a cold cache: the child answers
     for _ in range(2):  # then the cache does
         result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
         assert result.stdout.strip().endswith("[]") and "cell(s) to run" in result.stdout
     assert "stable_baselines3:PPO@" in (tmp_path / "cache" / "benchsuite" / "signatures.json").read_text()
+    assert not (tmp_path / "s.sqlite").exists()
 
 
 def test_unknown_plugin_exits_2_with_did_you_mean():
