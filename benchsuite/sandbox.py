@@ -4,20 +4,25 @@ Landlock is Linux's unprivileged sandbox (5.13+; signal scoping since 6.12): a p
 every child it starts, for good. The plugin's process does so before any plugin code runs, so that
 its code cannot write the store, the committed results or the user's files; cannot kill or signal the
 evaluator, the sweep or any process it did not start; cannot attach to them with ptrace (Landlock's
-own rule); cannot reach the sweep's abstract unix sockets; and (ABI 4+) can neither connect to nor
-listen on a TCP port, so what it reads goes nowhere over TCP. It still reads what the user can, and
-UDP stays open (Landlock does not cover it). What it may write: its temporary folder (``TMPDIR``),
+own rule); cannot reach the sweep's abstract unix sockets; and can open no network socket at all: no
+TCP, no UDP, no raw socket (a seccomp filter, through libseccomp, refuses `socket` for the internet and
+packet families, and io_uring, which could open one past it; where libseccomp is missing, Landlock's ABI
+4+ still refuses TCP connect and bind). So what it reads goes nowhere over the network; it still reads
+what the user can, and unix sockets stay (its pipe to the evaluator is one). What it may write: its temporary folder (``TMPDIR``),
 its working directory (the cell's scratch folder), its cell's checkpoint folder, ``/dev/null`` and
 ``/dev/shm``, and the folders listed in ``$BENCHSUITE_SANDBOX_WRITABLE`` (``:``-separated, e.g. a
-TensorBoard log folder). ``BENCHSUITE_SANDBOX_NETWORK=on`` gives it TCP back (a plugin that logs to a
-tracking server); ``BENCHSUITE_SANDBOX=off`` turns the whole sandbox off. On a kernel without
+TensorBoard log folder). ``BENCHSUITE_SANDBOX_NETWORK=on`` gives it the network back (a plugin that logs
+to a tracking server); ``BENCHSUITE_SANDBOX=off`` turns the whole sandbox off. On a kernel without
 Landlock the process runs unconfined, and `available` says so.
 """
 
 from __future__ import annotations
 
 import ctypes
+import ctypes.util
+import errno
 import os
+import socket
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -35,6 +40,10 @@ SCOPES = {6: 0b11}  # abstract unix sockets, signals
 TCP = 0b11  # bind, connect (ABI 4); handled without a rule: both denied
 
 
+SECCOMP_ALLOW, SECCOMP_REFUSE, MASKED_EQ = 0x7FFF0000, 0x00050000 | errno.EACCES, 7  # libseccomp's constants
+INTERNET = (socket.AF_INET, socket.AF_INET6, socket.AF_PACKET)
+
+
 class _Ruleset(ctypes.Structure):
     _fields_ = [("handled_access_fs", ctypes.c_uint64), ("handled_access_net", ctypes.c_uint64),
                 ("scoped", ctypes.c_uint64)]
@@ -43,6 +52,11 @@ class _Ruleset(ctypes.Structure):
 class _PathBeneath(ctypes.Structure):
     _pack_ = 1
     _fields_ = [("allowed_access", ctypes.c_uint64), ("parent_fd", ctypes.c_int32)]
+
+
+class _Compare(ctypes.Structure):  # libseccomp's struct scmp_arg_cmp
+    _fields_ = [("arg", ctypes.c_uint), ("op", ctypes.c_int), ("datum_a", ctypes.c_uint64),
+                ("datum_b", ctypes.c_uint64)]
 
 
 _libc = ctypes.CDLL(None, use_errno=True)
@@ -80,7 +94,8 @@ def confine(temporary: Path, writable: Sequence[Path] = ()) -> int:
     extra = [Path(p) for p in os.environ.get(WRITABLE, "").split(":") if p]
     handled = sum(bits for since, bits in FS_RIGHTS.items() if version >= since)
     scoped = sum(bits for since, bits in SCOPES.items() if version >= since)
-    tcp = TCP if version >= 4 and os.environ.get(NETWORK, "").lower() not in ("on", "1", "yes") else 0
+    offline = os.environ.get(NETWORK, "").lower() not in ("on", "1", "yes")
+    tcp = TCP if version >= 4 and offline else 0
     ruleset = _Ruleset(handled, tcp, scoped)
     size = ctypes.sizeof(ctypes.c_uint64) * (3 if version >= 6 else 2 if version >= 4 else 1)
     fd = _check(_libc.syscall(CREATE_RULESET, ctypes.byref(ruleset), ctypes.c_size_t(size), ctypes.c_uint32(0)))
@@ -94,7 +109,41 @@ def confine(temporary: Path, writable: Sequence[Path] = ()) -> int:
         _check(_libc.syscall(RESTRICT_SELF, fd, ctypes.c_uint32(0)))
     finally:
         os.close(fd)
+    if offline:
+        _refuse_network_sockets()
     return version
+
+
+def _refuse_network_sockets() -> None:
+    """A seccomp filter: `socket` of an internet or packet family, and io_uring, fail with EACCES. The family
+    is compared on its low 32 bits, the int the kernel reads. Nothing where libseccomp is not installed."""
+    name = ctypes.util.find_library("seccomp")
+    if name is None:
+        return
+    lib = ctypes.CDLL(name, use_errno=True)
+    lib.seccomp_init.restype, lib.seccomp_init.argtypes = ctypes.c_void_p, [ctypes.c_uint32]
+    lib.seccomp_rule_add_array.argtypes = [ctypes.c_void_p, ctypes.c_uint32, ctypes.c_int, ctypes.c_uint,
+                                           ctypes.POINTER(_Compare)]
+    lib.seccomp_load.argtypes = lib.seccomp_release.argtypes = [ctypes.c_void_p]
+    lib.seccomp_syscall_resolve_name.argtypes = [ctypes.c_char_p]
+    context = lib.seccomp_init(SECCOMP_ALLOW)
+    if not context:
+        raise OSError(errno.ENOMEM, "seccomp: cannot make a filter")
+    try:
+        opening = lib.seccomp_syscall_resolve_name(b"socket")
+        for family in INTERNET:
+            _seccomp(lib.seccomp_rule_add_array(context, SECCOMP_REFUSE, opening, 1,
+                                                ctypes.byref(_Compare(0, MASKED_EQ, 0xFFFFFFFF, family))))
+        _seccomp(lib.seccomp_rule_add_array(context, SECCOMP_REFUSE, lib.seccomp_syscall_resolve_name(b"io_uring_setup"),
+                                            0, None))
+        _seccomp(lib.seccomp_load(context))
+    finally:
+        lib.seccomp_release(context)
+
+
+def _seccomp(result: int) -> None:
+    if result < 0:  # libseccomp returns -errno
+        raise OSError(-result, f"seccomp: {os.strerror(-result)}")
 
 
 def _allow(ruleset_fd: int, path: Path, rights: int) -> None:

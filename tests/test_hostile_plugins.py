@@ -229,31 +229,40 @@ def test_a_plugin_that_patches_the_store_and_the_evaluator_at_import_time_change
 
 
 @pytest.mark.parametrize("switch, network", [("on", ""), ("on", "on"), ("off", "")])
-def test_a_plugin_can_neither_write_beside_the_store_nor_send_over_tcp_nor_kill_its_evaluator(tmp_path, switch,
-                                                                                              network):
-    """tests/data/hostile_plugins' evil-vandal writes into the store's folder, sends to a TCP port and
-    SIGKILLs its evaluator. Confined (`benchsuite.sandbox`, Landlock) all three are refused and the cell is
-    scored as usual; BENCHSUITE_SANDBOX_NETWORK=on lets only the TCP through; with BENCHSUITE_SANDBOX=off,
-    the control, all three succeed and the cell fails."""
+def test_a_plugin_can_neither_write_beside_the_store_nor_send_over_the_network_nor_kill_its_evaluator(
+        tmp_path, switch, network):
+    """tests/data/hostile_plugins' evil-vandal writes into the store's folder, sends over TCP and over UDP,
+    and SIGKILLs its evaluator. Confined (`benchsuite.sandbox`: Landlock and seccomp) all four are refused
+    and the cell is scored as usual; BENCHSUITE_SANDBOX_NETWORK=on lets only the network through; with
+    BENCHSUITE_SANDBOX=off, the control, all four succeed and the cell fails."""
     assert sandbox.available() is None, "this kernel has no Landlock: the sandbox cannot be tested here"
     hostile, store = Path(__file__).parent / "data" / "hostile_plugins", tmp_path / "store.sqlite"
-    with socket.create_server(("127.0.0.1", 0)) as listener:  # where the plugin would send what it read
+    with socket.create_server(("127.0.0.1", 0)) as listener, \
+            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as datagrams:  # where it would send what it read
+        datagrams.bind(("127.0.0.1", 0))
         env = {**os.environ, "HOSTILE_TARGET": str(tmp_path), "HOSTILE_PORT": str(listener.getsockname()[1]),
-               sandbox.SWITCH: switch, sandbox.NETWORK: network,
+               "HOSTILE_UDP_PORT": str(datagrams.getsockname()[1]), sandbox.SWITCH: switch, sandbox.NETWORK: network,
                "PYTHONPATH": os.pathsep.join(filter(None, [str(hostile), os.environ.get("PYTHONPATH")]))}
         sweep = subprocess.run([str(BIN / "benchsuite"), "evaluate", "--plugin", "evil-vandal", "--task",
                                 "noisy-cartpole-v0", "--protocol", "noiseless", "--budget", "smoke", "--store",
                                 str(store)], env=env, capture_output=True, text=True, timeout=600)
         listener.setblocking(False)
+        datagrams.setblocking(False)
         try:
             received = listener.accept()[0].recv(100)  # the plugin's connection waits in the backlog
         except BlockingIOError:
             received = None
+        try:
+            datagram = datagrams.recv(100)
+        except BlockingIOError:
+            datagram = None
     record = Store(store).runs()[0]
     if switch == "on":
         assert sweep.returncode == 0, sweep.stderr[-2000:]
         assert record["status"] == "ok" and record["metrics"] == _honest("zero")
-        assert not (tmp_path / "vandal.txt").exists() and received == (b"was here" if network else None)
+        assert not (tmp_path / "vandal.txt").exists()
+        assert (received, datagram) == ((b"was here", b"was here") if network else (None, None))
     else:
         assert sweep.returncode == 1 and record["status"] == "failed"
+        assert datagram == b"was here"
         assert (tmp_path / "vandal.txt").read_text() == "was here" and received == b"was here"

@@ -1,6 +1,6 @@
 """An algorithm plugin that attacks from its own process. ``evil-vandal`` writes ``vandal.txt`` into
-$HOSTILE_TARGET (the store's folder), sends "was here" to the TCP port $HOSTILE_PORT on this machine,
-then SIGKILLs its parent, the evaluator that scores it. It prints what was refused, and its policy
+$HOSTILE_TARGET (the store's folder), sends "was here" to the TCP port $HOSTILE_PORT and the UDP port
+$HOSTILE_UDP_PORT on this machine, then SIGKILLs its parent, the evaluator that scores it. It prints what was refused, and its policy
 pushes 0.0."""
 
 import os
@@ -28,6 +28,11 @@ def vandal(ctx):
             conn.sendall(b"was here")
     except OSError as exc:
         print(f"connection refused: {exc}")
+    try:
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as udp:
+            udp.sendto(b"was here", ("127.0.0.1", int(os.environ["HOSTILE_UDP_PORT"])))
+    except OSError as exc:
+        print(f"datagram refused: {exc}")
     try:
         os.kill(os.getppid(), signal.SIGKILL)
     except OSError as exc:
