@@ -87,17 +87,18 @@ see the next section). What the records and the encoding show:
 
 000 finds PPO "in test range" remarkably high, the testing domain "comparatively easier". Ours is
 the other way round so far, at 8M steps: PPO trained and evaluated in the test range
-(`test-to-test`, 2 seeds) scores 1559.15 and 1971.37, in the training range (`train-to-train`, one
-seed) 3214.59, and on the nominal model (`normal`, one seed) 10378.17.
+(`test-to-test`, 3 seeds) scores 1559.15, 1971.37 and 2817.17 (mean 2115.90), in the training range
+(`train-to-train`, one seed) 3214.59, and on the nominal model (`normal`, one seed) 10378.17.
 - `train-to-train` scores 2950 to 3883 on its five contexts, the two episodes of each within 53 of
   each other, and its curve is flat at 3200-3250 over the last points.
 - `test-to-test` is uneven across its five contexts and unstable within them: seed 0 scores 811 to
-  2866 per context, seed 1 1154 to 4050, and in one context each, one episode fails (seed 0: -75
-  and 1523; seed 1: 1870 and -29, at gravity -1.09). Their curves end at 1386 and 2041.
+  2866 per context, seed 1 1154 to 4050, seed 2 1413 to 6639; in one context each of seeds 0 and 1,
+  one episode fails (seed 0: -75 and 1523; seed 1: 1870 and -29, at gravity -1.09). Their curves end
+  at 1386, 2041 and 2459.
 - Not the low friction alone: the context with the least friction (0.16, gravity -4.65) scores
-  highest in both seeds (2858-2866 and 4032-4050), and the one closest to the training range
-  (gravity -6.88, friction 0.26) lowest (811-960 and 1154-1177).
-- Provisional: seeds 2 to 4 of `test-to-test` and 1 to 4 of `train-to-train` are still to record.
+  highest in all three seeds (2858-2866, 4032-4050, 6601-6639), and the one closest to the training
+  range (gravity -6.88, friction 0.26) lowest (811-960, 1154-1177, 1413-1433).
+- Provisional: seeds 3 and 4 of `test-to-test` and 1 to 4 of `train-to-train` are still to record.
 
 ### Why the intrinsic-reward row is above 000's (one seed so far)
 
