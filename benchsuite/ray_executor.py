@@ -17,7 +17,6 @@ import logging
 import os
 import socket
 import time
-from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from datetime import datetime, timezone
@@ -28,8 +27,8 @@ from . import plugins, runner
 from .cell import accepted_result, failure
 from .checkpoints import CheckpointSettings
 from .errors import BenchsuiteError
+from .executor import POLL_S, Executor, NullReporter, Summary, check_limits
 from .planning import Cell
-from .runner import Summary
 
 # one core per cell, as in the local pool (the plugin pin, if set, is passed on too)
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
@@ -61,7 +60,7 @@ TIMEOUT_GRACE = 10.0  # seconds past a cell's timeout before the driver cancels 
 # cell kills its own process group at the timeout, and records that
 
 
-class _Relay(runner.NullReporter):
+class _Relay(NullReporter):
     """A contained cell's progress and warnings, passed on to the driver."""
 
     def __init__(self, send: Callable[[tuple], None]):
@@ -121,7 +120,7 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
     faults). ``checkpoints`` and ``policy_dir`` (see `cell.run_cell`) must be on a filesystem that every
     node shares."""
     ray = _ray()
-    runner.check_limits(workers, memory_mb)
+    check_limits(workers, memory_mb)
     run = run or functools.partial(_contained, timeout=timeout, memory_mb=memory_mb)
     if checkpoints is not None:
         run = functools.partial(run, checkpoints=checkpoints)
@@ -141,87 +140,96 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, address: s
         except (ConnectionError, ValueError) as exc:  # no cluster there; ray:// without ray[client]
             raise BenchsuiteError(f"cannot start or reach Ray at {address or 'a local instance'}: "
                                   f"{str(exc).splitlines()[0]}") from None
-    env = {**WORKER_ENV, **{v: os.environ[v] for v in (plugins.PIN_VARIABLE,) if v in os.environ}}
-    task = ray.remote(max_retries=0)(_task)  # retried here, so that each try has its own clock
-    inbox = ray.remote(num_cpus=0)(_Inbox).remote()
-    pending, running, summary = deque(cells), {}, Summary()
-    reporter = reporter or runner.NullReporter()
-    limit = workers or len(cells)
+    pool = RayPool(record, reporter, ray, run, media_dir=media_dir, timeout=timeout, memory_mb=memory_mb,
+                   retries=retries, ours=ours)
+    return pool.run(cells, workers or len(cells))
 
-    def submit(run_: _Running) -> None:
+
+class RayPool(Executor):
+    """Each cell a Ray task (`_task`); the workers' messages come through an actor the driver drains. A task
+    whose worker dies is retried; one past its timeout (plus `TIMEOUT_GRACE`) is cancelled."""
+
+    def __init__(self, record, reporter, ray, run: Callable, *, media_dir: Path | None, timeout: float | None,
+                 memory_mb: float | None, retries: int, ours: bool):
+        super().__init__(record, reporter)
+        self.ray, self.run_cell, self.media_dir = ray, run, media_dir
+        self.timeout, self.memory_mb, self.retries, self.ours = timeout, memory_mb, retries, ours
+        self.env = {**WORKER_ENV, **{v: os.environ[v] for v in (plugins.PIN_VARIABLE,) if v in os.environ}}
+        self.task = ray.remote(max_retries=0)(_task)  # retried here, so that each try has its own clock
+        self.inbox = ray.remote(num_cpus=0)(_Inbox).remote()
+
+    def start(self, cell: Cell) -> _Running:
+        run_ = _Running(cell, self.timeout or plugins.get_task(cell.task).budget(cell.budget).timeout)
+        self._submit(run_)
+        return run_
+
+    def _submit(self, run_: _Running) -> None:
         spec = plugins.get_algorithm(run_.cell.algorithm)
         budget = plugins.get_task(run_.cell.task).budget(run_.cell.budget)
-        memory = memory_mb if memory_mb is not None else budget.memory_mb
+        memory = self.memory_mb if self.memory_mb is not None else budget.memory_mb
         run_.attempt, run_.t0, run_.submitted, run_.steps = run_.attempt + 1, None, time.monotonic(), 0
-        run_.ref = task.options(num_cpus=spec.cpus, num_gpus=spec.gpus,
-                                memory=int(memory * 2**20) if memory else None, runtime_env={"env_vars": env},
-                                ).remote(run_.cell, run_.attempt, inbox, media_dir, run)
-        running[run_.cell.key] = run_
+        run_.ref = self.task.options(num_cpus=spec.cpus, num_gpus=spec.gpus,
+                                     memory=int(memory * 2**20) if memory else None,
+                                     runtime_env={"env_vars": self.env},
+                                     ).remote(run_.cell, run_.attempt, self.inbox, self.media_dir, self.run_cell)
 
-    def start(run_: _Running) -> None:
+    def _started(self, run_: _Running) -> None:
         run_.t0 = time.monotonic()
         if not run_.shown:
             run_.started_at, run_.shown = _now(), True
-            reporter.started(run_)
+            self.reporter.started(run_)
 
-    def finish(run_: _Running, result: dict) -> None:
-        running.pop(run_.cell.key)
+    def poll(self) -> None:
+        ready, _ = self.ray.wait([r.ref for r in self.running.values()], num_returns=len(self.running),
+                                 timeout=POLL_S)
+        self._read_inbox()
+        by_ref = {r.ref: r for r in self.running.values()}
+        for ref in ready:
+            self._collect(by_ref[ref])
+        for run_ in list(self.running.values()):
+            if run_.t0 is not None and _elapsed(run_) > run_.timeout + TIMEOUT_GRACE:
+                self.ray.cancel(run_.ref, force=True)
+                self.finish(run_, failure(run_.cell, "timeout", f"cell exceeded its timeout of {run_.timeout:g} s "
+                                          "and was cancelled", run_.started_at, _elapsed(run_)))
+
+    def _read_inbox(self) -> None:
+        for key, attempt, (kind, payload) in self.ray.get(self.inbox.drain.remote()):
+            run_ = self.running.get(key)
+            if run_ is None or run_.attempt != attempt:
+                continue  # the last words of a finished cell or of a dead attempt
+            if kind == "started":
+                self._started(run_)
+            elif kind == "warning":
+                self.reporter.warning(run_, payload)
+            else:
+                run_.steps = payload
+                self.reporter.progress(run_)
+
+    def _collect(self, run_: _Running) -> None:
+        """A task that returned: its cell's record, or a retry if its worker died and tries are left."""
+        try:
+            result = self.ray.get(run_.ref)
+        except self.ray.exceptions.RayError as exc:  # the worker died, or `run` itself raised
+            if run_.attempt <= self.retries:
+                self.reporter.warning(run_, f"{run_.cell.key}: attempt {run_.attempt} failed "
+                                            f"({type(exc).__name__}); retrying")
+                return self._submit(run_)
+            result = failure(run_.cell, "failed", _reason(self.ray, exc, run_.attempt), run_.started_at or _now(),
+                             _elapsed(run_))
+        else:
+            result = accepted_result(run_.cell, result, run_.started_at or _now(), _elapsed(run_))
+        self.finish(run_, result)
+
+    def release(self, run_: _Running, result: dict) -> None:
         if not run_.shown:  # done before its "started" message arrived
-            start(run_)
-        record(result)
-        summary.add(result)
-        reporter.finished(run_, result)
+            self._started(run_)
 
-    try:
-        while pending or running:
-            while pending and len(running) < limit:
-                cell = pending.popleft()
-                submit(_Running(cell, timeout or plugins.get_task(cell.task).budget(cell.budget).timeout))
-            ready, _ = ray.wait([r.ref for r in running.values()], num_returns=len(running), timeout=0.2)
-            for key, attempt, (kind, payload) in ray.get(inbox.drain.remote()):
-                run_ = running.get(key)
-                if run_ is None or run_.attempt != attempt:
-                    continue  # the last words of a finished cell or of a dead attempt
-                if kind == "started":
-                    start(run_)
-                elif kind == "warning":
-                    reporter.warning(run_, payload)
-                else:
-                    run_.steps = payload
-                    reporter.progress(run_)
-            by_ref = {r.ref: r for r in running.values()}
-            for ref in ready:
-                run_ = by_ref[ref]
-                try:
-                    result = ray.get(ref)
-                except ray.exceptions.RayError as exc:  # the worker died, or `run` itself raised
-                    if run_.attempt <= retries:
-                        reporter.warning(run_, f"{run_.cell.key}: attempt {run_.attempt} failed "
-                                               f"({type(exc).__name__}); retrying")
-                        submit(run_)
-                        continue
-                    result = failure(run_.cell, "failed", _reason(ray, exc, run_.attempt),
-                                     run_.started_at or _now(), _elapsed(run_))
-                else:
-                    result = accepted_result(run_.cell, result, run_.started_at or _now(), _elapsed(run_))
-                finish(run_, result)
-            for run_ in list(running.values()):
-                if run_.t0 is not None and _elapsed(run_) > run_.timeout + TIMEOUT_GRACE:
-                    ray.cancel(run_.ref, force=True)
-                    finish(run_, failure(run_.cell, "timeout", f"cell exceeded its timeout of "
-                                         f"{run_.timeout:g} s and was cancelled", run_.started_at,
-                                         _elapsed(run_)))
-            reporter.refresh()
-    except KeyboardInterrupt:
-        reporter.interrupted(summary.ok, len(running) + len(pending))
-        raise
-    finally:
-        for run_ in running.values():  # Ctrl-C, or a store that failed: no task outlives the sweep
-            ray.cancel(run_.ref, force=True)
-        ray.kill(inbox)
-        if ours:
-            ray.shutdown()
-    return summary
+    def close(self) -> None:
+        for run_ in self.running.values():  # Ctrl-C, or a store that failed: no task outlives the sweep
+            self.ray.cancel(run_.ref, force=True)
+        self.ray.kill(self.inbox)
+        if self.ours:
+            self.ray.shutdown()
 
 
 def start_local(cpus: int | None) -> None:

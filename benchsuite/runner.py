@@ -22,10 +22,9 @@ import signal
 import sys
 import tempfile
 import time
-from collections import deque
 from collections.abc import Callable, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from datetime import datetime, timezone
 from multiprocessing.connection import wait
 from pathlib import Path
@@ -36,6 +35,7 @@ from . import plugins, provenance, splits
 from .cell import accepted_result, failure, run_cell
 from .checkpoints import CheckpointSettings
 from .errors import BenchsuiteError, UnknownIdError
+from .executor import POLL_S, Executor, Summary, check_limits
 from .isolation import MESSAGE_LIMIT, PLUGIN_DIED, die_with_parent, last_line
 from .planning import Cell
 
@@ -212,36 +212,12 @@ class _Running:
                 f"({self.written} in all) ---\n{text.rstrip()}\n--- end of output ---\n{error}")
 
 
-@dataclass
-class Summary:
-    ok: int = 0
-    failed: list[str] = field(default_factory=list)
-
-    @property
-    def all_ok(self) -> bool:
-        return not self.failed
-
-    def add(self, result: dict) -> None:
-        if result["status"] == "ok":
-            self.ok += 1
-        else:
-            self.failed.append(result["key"])
-
-
 def start_method() -> str:
     default = "fork" if sys.platform.startswith("linux") else "spawn"
     method = os.environ.get(START_METHOD_VARIABLE, default)
     if method not in multiprocessing.get_all_start_methods():
         raise UnknownIdError(f"start method (${START_METHOD_VARIABLE})", method, multiprocessing.get_all_start_methods())
     return method
-
-
-def check_limits(workers: int | None, memory_mb: float | None) -> None:
-    """The executors' shared checks (None: the executor's or the budget's default)."""
-    if workers is not None and workers < 1:
-        raise BenchsuiteError(f"--workers must be at least 1 (got {workers})")
-    if memory_mb is not None and memory_mb <= 0:
-        raise BenchsuiteError(f"the memory limit must be positive MB (got {memory_mb:g})")
 
 
 def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: int = 1,
@@ -264,11 +240,32 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
                              for d in (media_dir, policy_dir))
     if checkpoints is not None:
         checkpoints = dataclasses.replace(checkpoints, root=Path(checkpoints.root).resolve())
-    mp = _context(cells, fresh)
-    pending, running, summary = deque(cells), {}, Summary()
-    reporter = reporter or NullReporter()
+    pool = LocalPool(record, reporter, _context(cells, fresh), timeout=timeout, memory_mb=memory_mb,
+                     output_limit_mb=output_limit_mb, media_dir=media_dir, checkpoints=checkpoints,
+                     policy_dir=policy_dir)
+    return pool.run(cells, workers)
 
-    def finish(run: _Running, result: dict) -> None:
+
+class LocalPool(Executor):
+    """Each cell in a worker process of its own, on this machine (`_worker`), watched through its pipes."""
+
+    def __init__(self, record, reporter, mp, **options):
+        super().__init__(record, reporter)
+        self.mp, self.options = mp, options
+
+    def start(self, cell: Cell) -> _Running:
+        run = _start(self.mp, cell, **self.options)
+        self.reporter.started(run)
+        return run
+
+    def poll(self) -> None:
+        running = self.running.values()
+        wait([r.conn for r in running] + [r.process.sentinel for r in running]
+             + [r.output for r in running if r.output_open], timeout=POLL_S)
+        for run in list(running):
+            _poll(run, self.finish, self.reporter)
+
+    def release(self, run: _Running, result: dict) -> None:
         run.process.join(timeout=5)
         _kill(run)  # the cell is over: no process it started outlives it, nor any file in its folder
         shutil.rmtree(run.scratch, ignore_errors=True)
@@ -276,30 +273,10 @@ def execute(cells: Sequence[Cell], record: Callable[[dict], None], *, workers: i
         run.output.close()
         if result["status"] != "ok":
             result["error"] = run.with_output(_explained(run, result.get("error") or ""))
-        running.pop(run.cell.key)
-        record(result)
-        summary.add(result)
-        reporter.finished(run, result)
 
-    try:
-        while pending or running:
-            while pending and len(running) < workers:
-                run = _start(mp, pending.popleft(), media_dir, timeout, memory_mb, output_limit_mb, checkpoints,
-                             policy_dir)
-                running[run.cell.key] = run
-                reporter.started(run)
-            wait([r.conn for r in running.values()] + [r.process.sentinel for r in running.values()]
-                 + [r.output for r in running.values() if r.output_open], timeout=0.2)
-            for run in list(running.values()):
-                _poll(run, finish, reporter)
-            reporter.refresh()
-    except KeyboardInterrupt:
-        for run in running.values():
-            _kill(run)
-            shutil.rmtree(run.scratch, ignore_errors=True)
-        reporter.interrupted(summary.ok, len(running) + len(pending))
-        raise
-    return summary
+    def stop(self, run: _Running) -> None:
+        _kill(run)
+        shutil.rmtree(run.scratch, ignore_errors=True)
 
 
 def _context(cells: Sequence[Cell], fresh: bool = False):
@@ -311,8 +288,8 @@ def _context(cells: Sequence[Cell], fresh: bool = False):
     return multiprocessing.get_context("forkserver" if private or fresh else start_method())
 
 
-def _start(mp, cell: Cell, media_dir: Path | None, timeout: float | None, memory_mb: float | None,
-           output_limit_mb: float, checkpoints: CheckpointSettings | None, policy_dir: Path | None = None) -> _Running:
+def _start(mp, cell: Cell, *, media_dir: Path | None, timeout: float | None, memory_mb: float | None,
+           output_limit_mb: float, checkpoints: CheckpointSettings | None, policy_dir: Path | None) -> _Running:
     budget = plugins.get_task(cell.task).budget(cell.budget)
     memory_mb = memory_mb if memory_mb is not None else budget.memory_mb
     parent_end, child_end = mp.Pipe(duplex=False)
@@ -398,12 +375,3 @@ def _with_cause(run: _Running, reason: str, sigkilled: bool) -> str:
     if sigkilled:  # not by us: we kill only on timeout or too much output
         return f"{reason}: most likely the kernel's out-of-memory killer (the machine ran out of memory)"
     return reason
-
-
-class NullReporter:
-    def started(self, run): ...
-    def progress(self, run): ...
-    def warning(self, run, text): ...
-    def finished(self, run, result): ...
-    def refresh(self): ...
-    def interrupted(self, recorded, left): ...

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from benchsuite import planning, runner, sandbox
+from benchsuite import executor, planning, runner, sandbox
 from benchsuite.cell import run_cell
 from benchsuite.errors import BenchsuiteError
 from benchsuite.store import Store
@@ -29,7 +29,7 @@ def local_ray():
     ray.shutdown()
 
 
-class Recorder(runner.NullReporter):
+class Recorder(executor.NullReporter):
     def __init__(self):
         self.calls = []
 
