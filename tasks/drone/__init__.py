@@ -63,8 +63,8 @@ collapse, onto a corner, in minutes.
 002 puts DQN first, and says "a lot more effort went in to tuning the DQN hyperparameters". We run
 DQN with the modifications 002 lists (Sec. V-A) and PPO with SB3's defaults, as 002 does; the
 model-based agent plans one step on the pseudo-reward after 002's 40 x 10k random steps. It ends at
-31.35 (4 seeds, range 31.28-31.41) against DQN's 32.26 [32.15, 32.38] and PPO's 33.95 (5 seeds), and it
-re-measures 0.3% of its steps. What 002's tuning changed beyond the listed values it does not say. BC, which 002
+31.31 [31.22, 31.39] (5 seeds) against DQN's 32.26 [32.15, 32.38] and PPO's 33.95 (5 seeds each), and
+its first four seeds re-measure 0.3% of their steps. What 002's tuning changed beyond the listed values it does not say. BC, which 002
 finds no better than random, clones 50k expert steps here and ends at 33.42 ± 0.14 (5 seeds), below
 random's 35.54 but far above the expert's 29.11: it re-measures 10.3% of its steps.
 """
