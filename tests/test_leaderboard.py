@@ -1,18 +1,47 @@
-"""The leaderboard: statistics from records only, deterministic bytes, published numbers beside ours."""
+"""The leaderboard: statistics from records only, deterministic bytes, published numbers beside ours.
+
+Its records and task descriptions are frozen files (tests/data/leaderboard/, its README says how they were
+made): no plugin is loaded while these tests run.
+"""
 
 import copy
 import csv
 import io
+import json
 import statistics
+from pathlib import Path
 
 import pytest
 
-from benchsuite import leaderboard, planning, plugins, results
-from benchsuite.cell import run_cell
+from benchsuite import leaderboard, plugins, results
+from benchsuite.leaderboard import snapshot
+
+DATA = Path(__file__).parent / "data" / "leaderboard"
+FROZEN = snapshot.committed(DATA)  # task id -> its frozen snapshot
+
+
+@pytest.fixture(autouse=True)
+def no_plugins(monkeypatch):
+    """No plugin loaded (the core metrics only); the frozen snapshots describe the tasks outside `render` too."""
+    monkeypatch.setenv(plugins.PIN_VARIABLE, "")
+    plugins.reset()
+    assert not plugins.suite().tasks.ids() and not plugins.suite().algorithms.ids()
+    with snapshot.using(FROZEN):
+        yield
+    plugins.reset()
+
+
+def _render(records):
+    return leaderboard.render(records, snapshots=FROZEN)
+
+
+def _frozen(task_id: str) -> list[dict]:
+    """The frozen records of ``task_id``, each validated (as `results.validate` returned them when made)."""
+    return [results.validate(json.loads(line)) for line in (DATA / f"{task_id}.jsonl").read_text().splitlines()]
 
 
 def _records(scores=(190.0, 196.0, 199.0)):
-    base = run_cell(planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 0))
+    (base,) = _frozen("noisy-cartpole-v0")  # noisy-cartpole-v0's lqr at the smoke budget, seed 0
     records = []
     for seed, score in enumerate(scores):
         r = copy.deepcopy(base)
@@ -47,8 +76,8 @@ def test_a_row_says_which_seeds_resumed_from_a_checkpoint():
 
 def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
-    first = leaderboard.render(records)
-    assert first == leaderboard.render(list(reversed(records)))
+    first = _render(records)
+    assert first == _render(list(reversed(records)))
     assert ("| 196.00 | 195.00 ± 4.58 | 0.99 range [0.99, 1.00] |  |  | 3: 190.00, 196.00, 199.00 | 1 | 2 | 0 |  |"
             in first["README.md"])  # median, mean ± SD, normalized to the declared references, ...
     assert "| lqr | **published** | — |  | 199.20 |  | 199.20 ± 0.05 |" in first["README.md"]
@@ -63,7 +92,7 @@ def test_failed_runs_never_reach_the_leaderboard(tmp_path):
 
 
 def test_stale_detects_a_hand_edit(tmp_path):
-    files = leaderboard.render(_records())
+    files = _render(_records())
     leaderboard.write(files, tmp_path)
     assert leaderboard.stale(files, tmp_path) == []
     (tmp_path / "README.md").write_text("edited")
@@ -74,7 +103,8 @@ def test_the_committed_leaderboard_is_what_the_committed_results_produce():
     from helpers import ROOT
 
     board = ROOT / "leaderboard"
-    files = leaderboard.render(leaderboard.load_records(board / "results"))
+    records = leaderboard.load_records(board / "results")
+    files = leaderboard.render(records, snapshots=snapshot.committed(board / "results"))  # no plugin: theirs only
     assert leaderboard.stale(files, board) == [], "run `benchsuite leaderboard` and commit leaderboard/"
 
 
@@ -82,7 +112,7 @@ def test_privileged_rows_are_marked_as_oracles():
     records = _records()
     for r in records:
         r.update(regime="privileged", algorithm="oracle", key=r["key"].replace("/lqr/", "/oracle/"))
-    assert "| oracle | smoke | privileged (oracle) |" in leaderboard.render(records)["README.md"]
+    assert "| oracle | smoke | privileged (oracle) |" in _render(records)["README.md"]
 
 
 def test_numbers_the_readme_quotes_are_the_leaderboards():
@@ -99,39 +129,11 @@ def test_numbers_the_readme_quotes_are_the_leaderboards():
         assert number in board, f"README quotes {number}, which the leaderboard does not show"
 
 
-PROVENANCE = dict(suite_version="0", task_plugin="t==0", algorithm_plugin="a==0", git_sha=None, python="3",
-                  packages={}, hardware={}, started_at="2024-01-01T00:00:00Z", wall_time_s=0.0)
-
-
-def _traced_record(task_id, algorithm, seed, finals, interface, protocol="held-out-maps"):
-    """A valid record whose episodes' traces fall linearly from 44 to each of ``finals`` in 3 steps:
-    map error-like traces have 4 values (one at reset), reward 3 (the drops); the return is 44 - final."""
-    from types import SimpleNamespace
-
-    from benchsuite import plugins, results
-
-    task = plugins.get_task(task_id)
-    episodes = []
-    for i, final in enumerate(finals):
-        level = [44.0 - (44.0 - final) * t / 3 for t in range(4)]
-        trace = {n: [a - b for a, b in zip(level, level[1:])] if n == "reward" else level for n in task.traces}
-        episodes.append(dict(context=i, episode=0, ret=44.0 - final, length=3, trace=trace))
-    metrics = {m: plugins.live("metrics", m).fn([SimpleNamespace(**e) for e in episodes]) for m in task.metrics}
-    return results.validate(dict(
-        key=f"{task_id}/{protocol}/{algorithm}/smoke/{seed}@{interface}", task=task_id, task_version=0,
-        protocol=protocol, algorithm=algorithm, budget="smoke", seed=seed, status="ok", regime="proprioceptive",
-        interface=interface, train_steps=0, eval_episodes=1, n_train_contexts=1, n_eval_contexts=len(finals),
-        train_contexts_hash="x", eval_contexts_hash="x", metrics=metrics, episodes=episodes, provenance=PROVENANCE))
-
-
-def _traced_records(task_id="drone-mapping-v0", interfaces=("discrete", "continuous"), protocol="held-out-maps"):
-    """random ends worst (40), dqn (2 seeds) best (30, 34), expert in between (35); ppo on the other interface."""
-    first, other = interfaces
-    return [_traced_record(task_id, "random", 0, [39.0, 41.0], first, protocol),
-            _traced_record(task_id, "dqn", 0, [29.0, 31.0], first, protocol),
-            _traced_record(task_id, "dqn", 1, [33.0, 35.0], first, protocol),
-            _traced_record(task_id, "expert", 0, [35.0, 35.0], first, protocol),
-            _traced_record(task_id, "ppo", 0, [38.0, 38.0], other, protocol)]
+def _traced_records(task_id="drone-mapping-v0"):
+    """Smoke records whose episodes' traces fall linearly from 44 to a final value in 3 steps (map error-like
+    traces have 4 values, one at reset; reward 3, the drops; the return is 44 - final): random ends worst (40),
+    dqn (2 seeds) best (30, 34), expert in between (35); ppo on the other interface."""
+    return _frozen(task_id)
 
 
 DISTRIBUTION, TRACES = "plots/drone-mapping-v0-smoke-distribution.svg", "plots/drone-mapping-v0-smoke-traces.svg"
@@ -139,8 +141,8 @@ DISTRIBUTION, TRACES = "plots/drone-mapping-v0-smoke-distribution.svg", "plots/d
 
 def test_a_task_with_traces_gets_a_distribution_and_a_traces_plot_in_its_section():
     records = _traced_records()
-    files = leaderboard.render(records)
-    assert files == leaderboard.render(list(reversed(records)))  # same records, same bytes
+    files = _render(records)
+    assert files == _render(list(reversed(records)))  # same records, same bytes
     for path in (DISTRIBUTION, TRACES):
         assert files[path].startswith("<?xml") and "</svg>" in files[path]
     section = files["README.md"].split("## drone-mapping-v0")[1]
@@ -150,7 +152,7 @@ def test_a_task_with_traces_gets_a_distribution_and_a_traces_plot_in_its_section
 
 
 def test_a_task_without_traces_gets_neither_plot():
-    files = leaderboard.render(_records())  # noisy-cartpole-v0 declares no traces (and lqr records no curve)
+    files = _render(_records())  # noisy-cartpole-v0 declares no traces (and lqr records no curve)
     assert [p for p in files if p.startswith("plots/noisy")] == ["plots/noisy-cartpole-v0-smoke-intervals.svg"]  # 3 seeds
     assert "distribution" not in files["README.md"] and "traces" not in files["README.md"]
 
@@ -162,7 +164,7 @@ def test_interval_improvement_and_profile_plots_come_from_the_rows():
             r.update(algorithm=algorithm, key=r["key"].replace("/lqr/", f"/{algorithm}/"))
             r["metrics"]["return"] += offset
             records.append(r)
-    files = leaderboard.render(records)
+    files = _render(records)
     assert {"plots/noisy-cartpole-v0-smoke-intervals.svg", "plots/noisy-cartpole-v0-improvement.svg",
             "plots/suite-profiles.svg"} <= set(files)
     svg = files["plots/noisy-cartpole-v0-improvement.svg"]
@@ -170,26 +172,15 @@ def test_interval_improvement_and_profile_plots_come_from_the_rows():
     assert "![performance profiles](plots/suite-profiles.svg)" in files["README.md"]
 
 
-def _toy_traced_task():
-    from helpers import ThrowawayPlugin, make_task
-
-    from benchsuite import Protocol, plugins
-
-    task = make_task(id="toy-traced-v0", protocols=(Protocol("p", "p"),), traces=("reward",))  # metric: return ↑
-    plugins.suite().add_plugin(ThrowawayPlugin(task), "test-toy-traced")
-    return task.id
-
-
 @pytest.mark.parametrize("toy", [False, True], ids=["lower-is-better", "higher-is-better"])
 def test_boxes_are_ordered_best_median_first_in_the_metrics_direction(toy):
-    from benchsuite.leaderboard import snapshot
-
     # drone: final map error ↓, the final value; toy: return ↑, 44 minus it. The same order either way
-    task_id, panel = (_toy_traced_task(), ("p", "direct")) if toy else ("drone-mapping-v0", ("held-out-maps", "discrete"))
-    records = _traced_records(task_id, (panel[1], "other"), panel[0])
-    boxes = leaderboard.distributions(snapshot.task(task_id), records)[panel]
+    task_id, panel = ("toy-traced-v0", ("p", "direct")) if toy else ("drone-mapping-v0", ("held-out-maps", "discrete"))
+    assert FROZEN[task_id].higher_is_better(FROZEN[task_id].primary_metric) == toy
+    records = _traced_records(task_id)
+    boxes = leaderboard.distributions(FROZEN[task_id], records)[panel]
     assert [(a, n, len(v)) for a, n, v in boxes] == [("dqn", 2, 4), ("expert", 1, 2), ("random", 1, 2)]
-    svg = leaderboard.render(records)[f"plots/{task_id}-smoke-distribution.svg"]
+    svg = _render(records)[f"plots/{task_id}-smoke-distribution.svg"]
     ticks = [svg.index(f"{a} ({n} seeds)") for a, n, _ in boxes]
     assert ticks == sorted(ticks)
 
@@ -203,11 +194,9 @@ def test_step_means_put_reset_values_at_step_zero_and_rewards_from_step_one():
 
 
 def test_generalization_gap_is_the_in_distribution_score_minus_the_out_of_distribution_one():
-    from benchsuite import plugins
     from benchsuite.leaderboard import Row, build_rows, generalization_pairs, render_markdown
 
-    task = plugins.get_task("cheetah-v0")
-    assert generalization_pairs(task) == [("train-to-train", "train-to-test")]
+    assert generalization_pairs(FROZEN["cheetah-v0"]) == [("train-to-train", "train-to-test")]
     rows = [Row("cheetah-v0", protocol, "proprioceptive", "cpu", "ppo", "direct", "return", True, 3, mean, 1.0, 10,
                 1000, scores=(mean - 1, mean, mean + 1))
             for protocol, mean in (("train-to-train", 900.0), ("train-to-test", 650.5))]
@@ -218,7 +207,7 @@ def test_generalization_gap_is_the_in_distribution_score_minus_the_out_of_distri
 
 
 def test_a_tasks_shown_metrics_sit_beside_the_primary_in_its_table():
-    base = run_cell(planning.Cell("obstacle-course-walker-v0", "static", "random", "smoke", 0))
+    (base,) = _frozen("obstacle-course-walker-v0")  # its random at the smoke budget, seed 0
     assert base["status"] == "ok", base["error"]
     records = []
     for seed, success in enumerate([0.0, 1.0]):
@@ -262,7 +251,7 @@ def test_hostile_plugin_text_is_escaped_in_markdown_and_csv():
     records = _records()
     for r in records:
         r.update(algorithm=hostile, key=r["key"].replace("/lqr/", "/hostile/"))
-    files = leaderboard.render(records)
+    files = _render(records)
     readme = files["README.md"]
     assert "<script>" not in readme and "&lt;script&gt;alert(1)&lt;/script&gt;x\\|y =cmd()" in readme
     line = next(x for x in readme.splitlines() if x.startswith("| &lt;script") and "| smoke |" in x)  # its task table
@@ -276,7 +265,7 @@ def test_hostile_plugin_text_is_escaped_in_markdown_and_csv():
     evil = [r for r in records]
     for r in evil:
         r.update(algorithm="=HYPERLINK(1)", key=r["key"].replace("/hostile/", "/evil/"))
-    rows = list(csv.reader(io.StringIO(leaderboard.render(evil)["leaderboard.csv"])))
+    rows = list(csv.reader(io.StringIO(_render(evil)["leaderboard.csv"])))
     assert {row[4] for row in rows[1:] if "HYPERLINK" in row[4]} == {"'=HYPERLINK(1)"}
 
 
@@ -296,7 +285,7 @@ def test_normalized_scores_run_from_the_fixed_low_to_the_fixed_high_reference_an
     assert rows["sac"].auc == pytest.approx((0.0 + (65.0 - low) / (high - low)) / 2)  # the curve from 0 to its final
     (sac,) = [a for a in leaderboard.aggregate(list(rows.values())) if a.algorithm == "sac"]
     assert sac.tasks == ("noisy-cartpole-v0 (smoke)",) and sac.iqm.low <= sac.iqm.point <= sac.iqm.high
-    readme = leaderboard.render(records)["README.md"]
+    readme = _render(records)["README.md"]
     assert "## Across tasks" in readme and "high 199.2 (003 Table II" in readme  # the sources under the table
     more = [*records, *(dict(copy.deepcopy(records[0]), seed=s, key=f"noisy-cartpole-v0/noisy/random/smoke/seed{s}",
                              metrics={"return": 500.0}) for s in (2, 3))]
@@ -324,7 +313,7 @@ def test_runs_with_different_fingerprints_land_in_rows_of_their_own_named_by_the
     assert by_name["lqr (tuned)"].scores == (190.0, 196.0)
     # two unnamed tables of one cell: told apart by their fingerprints
     assert {n for n in by_name if n.startswith("lqr [")} == {f"lqr [{f}]" for f in fingerprints}
-    table = leaderboard.render(default + tuned + longer)["README.md"]
+    table = _render(default + tuned + longer)["README.md"]
     assert "| lqr (tuned) | smoke |" in table
 
 
@@ -345,7 +334,7 @@ def test_pairwise_comparisons_say_how_many_seeds_a_claim_needs():
     from benchsuite.leaderboard.rows import pairs, seeds_claim
 
     base = _records()[0]
-    main = plugins.get_task("noisy-cartpole-v0").main_protocol or "noiseless"
+    main = FROZEN["noisy-cartpole-v0"].main_protocol or "noiseless"
     records = []
     for algorithm, level in (("lqr", 190.0), ("sac", 180.0), ("random", 20.0)):
         for seed, spread in enumerate((-30.0, 10.0, 25.0, -5.0, 0.0)):
@@ -361,5 +350,5 @@ def test_pairwise_comparisons_say_how_many_seeds_a_claim_needs():
     assert lqr_sac.difference.low < 0 < lqr_sac.difference.high and lqr_sac.needed > 5
     assert lqr_sac.needs() == f"about {lqr_sac.needed}"
     assert seeds_claim(3, 3) == "about 5" and seeds_claim(None, 5) == "— (no difference)"
-    readme = leaderboard.render(records)["README.md"]
+    readme = _render(records)["README.md"]
     assert f"### pairwise comparisons on `{main}`" in readme and f"| about {lqr_sac.needed} |" in readme
