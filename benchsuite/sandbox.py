@@ -134,8 +134,9 @@ def _refuse_network_sockets() -> None:
         for family in INTERNET:
             _seccomp(lib.seccomp_rule_add_array(context, SECCOMP_REFUSE, opening, 1,
                                                 ctypes.byref(_Compare(0, MASKED_EQ, 0xFFFFFFFF, family))))
-        _seccomp(lib.seccomp_rule_add_array(context, SECCOMP_REFUSE, lib.seccomp_syscall_resolve_name(b"io_uring_setup"),
-                                            0, None))
+        io_uring = lib.seccomp_syscall_resolve_name(b"io_uring_setup")
+        if io_uring >= 0:  # a libseccomp older than io_uring cannot name it: the filter leaves it open then
+            _seccomp(lib.seccomp_rule_add_array(context, SECCOMP_REFUSE, io_uring, 0, None))
         _seccomp(lib.seccomp_load(context))
     finally:
         lib.seccomp_release(context)
