@@ -1,4 +1,4 @@
-"""The plugin's process confined by Landlock: it writes only beneath its own folders and signals no one outside.
+"""The plugin's process confined (Landlock, seccomp): it writes only in its folders, signals no one, sends nothing.
 
 Landlock is Linux's unprivileged sandbox (5.13+; signal scoping since 6.12): a process restricts itself and
 every child it starts, for good. The plugin's process does so before any plugin code runs, so that

@@ -64,7 +64,7 @@ collapse, onto a corner, in minutes.
 DQN with the modifications 002 lists (Sec. V-A) and PPO with SB3's defaults, as 002 does; the
 model-based agent plans one step on the pseudo-reward after 002's 40 x 10k random steps. It ends at
 31.31 [31.22, 31.39] (5 seeds) against DQN's 32.26 [32.15, 32.38] and PPO's 33.95 (5 seeds each), and
-its first four seeds re-measure 0.3% of their steps. What 002's tuning changed beyond the listed values it does not say. BC, which 002
+it re-measures a cell (a step of zero reward) in 0.2% of its steps, all of them in seed 0 (0.9%). What 002's tuning changed beyond the listed values it does not say. BC, which 002
 finds no better than random, clones 50k expert steps here and ends at 33.42 ± 0.14 (5 seeds), below
 random's 35.54 but far above the expert's 29.11: it re-measures 10.3% of its steps.
 """
