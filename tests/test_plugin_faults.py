@@ -3,9 +3,11 @@ a cell over its memory limit, a worker the kernel kills, a flood of output to st
 (Crashes in train, hangs, NaN and misshapen actions: tests/test_runner.py.)"""
 
 import os
+import re
 import signal
 import sys
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,6 +23,14 @@ def _sweep(store_path, algorithms, **options):
     cells = planning.plan([*algorithms, "lqr"], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells
     runner.execute(cells, store.put, workers=2, **options)
     return {r["algorithm"]: r for r in store.runs()}
+
+
+def _beyond_inherited(mb: int) -> int:
+    """An address-space limit ``mb`` MB above this process's: a forked worker starts with it, and a test process
+    that imported torch or ran Ray (tests/test_ray.py) holds gigabytes of it reserved, which a sweep's parent,
+    importing neither, never does."""
+    status = Path("/proc/self/status").read_text()
+    return mb + int(re.search(r"VmSize:\s+(\d+)", status).group(1)) // 1024
 
 
 def _last_line(record) -> str:
@@ -75,15 +85,16 @@ def _c_extension_exits(ctx):
 @pytest.mark.parametrize("hog", [_grow_python, _grow_numpy, _huge_torch, _c_extension_exits])
 def test_a_cell_over_its_memory_limit_fails_with_the_reason(hog, store_path):
     add_algorithm("hog", hog, trains=False)
-    records = _sweep(store_path, ["hog"], memory_mb=2048)
+    limit = _beyond_inherited(2048)
+    records = _sweep(store_path, ["hog"], memory_mb=limit)
     assert records["lqr"]["status"] == "ok"  # a normal cell runs within the same limit
     assert records["hog"]["status"] == "failed"
-    assert "cell exceeded its memory limit of 2048 MB" in _last_line(records["hog"])
+    assert f"cell exceeded its memory limit of {limit} MB" in _last_line(records["hog"])
 
 
 def test_the_memory_limit_comes_from_the_budget(store_path):
     task = toy_task(budgets=(Budget("smoke", steps=100, eval_episodes=1, curve_points=1, curve_episodes=1,
-                                           memory_mb=1536),))
+                                           memory_mb=(limit := _beyond_inherited(1536))),))
     plugins.suite().add_plugin(ThrowawayPlugin(task), "test-toy")
     add_algorithm("hog", _grow_numpy, trains=False)
     add_algorithm("constant", lambda ctx: ConstantPolicy(0.0), trains=False)
@@ -92,7 +103,7 @@ def test_the_memory_limit_comes_from_the_budget(store_path):
     summary = runner.execute(cells, store.put, workers=2)
     assert summary.ok == 1
     hog = store.get(summary.failed[0])
-    assert hog["algorithm"] == "hog" and _last_line(hog) == "cell exceeded its memory limit of 1536 MB"
+    assert hog["algorithm"] == "hog" and _last_line(hog) == f"cell exceeded its memory limit of {limit} MB"
 
 
 def test_a_worker_killed_by_sigkill_is_reported_as_the_oom_killer_s_doing(store_path):
