@@ -19,7 +19,6 @@ Landlock the process runs unconfined, and `available` says so.
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 import errno
 import os
 import socket
@@ -42,6 +41,7 @@ TCP = 0b11  # bind, connect (ABI 4); handled without a rule: both denied
 
 SECCOMP_ALLOW, SECCOMP_REFUSE, MASKED_EQ = 0x7FFF0000, 0x00050000 | errno.EACCES, 7  # libseccomp's constants
 INTERNET = (socket.AF_INET, socket.AF_INET6, socket.AF_PACKET)
+LIBSECCOMP = "libseccomp.so.2"  # its soname since libseccomp 2.0
 
 
 class _Ruleset(ctypes.Structure):
@@ -117,10 +117,10 @@ def confine(temporary: Path, writable: Sequence[Path] = ()) -> int:
 def _refuse_network_sockets() -> None:
     """A seccomp filter: `socket` of an internet or packet family, and io_uring, fail with EACCES. The family
     is compared on its low 32 bits, the int the kernel reads. Nothing where libseccomp is not installed."""
-    name = ctypes.util.find_library("seccomp")
-    if name is None:
+    try:
+        lib = ctypes.CDLL(LIBSECCOMP, use_errno=True)  # by its soname: find_library would run ldconfig each cell
+    except OSError:
         return
-    lib = ctypes.CDLL(name, use_errno=True)
     lib.seccomp_init.restype, lib.seccomp_init.argtypes = ctypes.c_void_p, [ctypes.c_uint32]
     lib.seccomp_rule_add_array.argtypes = [ctypes.c_void_p, ctypes.c_uint32, ctypes.c_int, ctypes.c_uint,
                                            ctypes.POINTER(_Compare)]
