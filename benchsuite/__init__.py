@@ -1,7 +1,7 @@
 """benchsuite: a plugin-based benchmark suite for RL agents that must adapt.
 
 What a plugin author needs is importable from here; the rest lives in submodules. The names load on first
-use (PEP 562), so that `import benchsuite` is light: the command starts loading the plugins before the rest.
+use (PEP 562), so that `import benchsuite` (and the command, which imports it first) stays light.
 """
 
 import importlib
