@@ -5,6 +5,12 @@ evaluator and plugin process take turns on the core it is pinned to).
 
 Three policies: cart-pole's LQR (a matrix product: the pipe's worst case, all overhead), an SB3 MLP on
 cart-pole (a neural policy: the common case), and random moves on drone-mapping's 100 held-out maps.
+
+Measured on this 2-core VM, trainings paused (min and median of 30 rounds; the VM's noise is ~1.5x between
+runs): LQR 1.19-1.26, MLP 1.09-1.16, drone 1.00-1.06 (session 22, pipes and a cached hot path), against
+1.69-2.4, 1.25-1.29 and 0.93-1.0 over a unix socket pair. The floor is the round trip itself: two
+context switches on one core, ~17 us in a bare Python loop over two pipes, against ~127 us for a vector
+step of 10 cart-poles: LQR cannot reach 1.1 in lock-step; the MLP is at or just above it.
 """
 
 import os
@@ -67,7 +73,7 @@ def test_evaluation(benchmark, one_core, case, variant):
     try:
         benchmark.group = f"isolation-{case}"
         benchmark.pedantic(lambda: evaluator.run(RemotePolicy(process) if process else policy, episodes),
-                           rounds=10, warmup_rounds=1)
+                           rounds=30, warmup_rounds=2)
     finally:
         evaluator.close()
         if process is not None:

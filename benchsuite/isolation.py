@@ -6,7 +6,7 @@ batched requests, one message per vector step: ``reset(n)``, ``act(observations)
 nothing a plugin does at training or acting time (swap a metric, patch the evaluator, send a record)
 reaches the process that scores it.
 
-The two talk over a socket pair in a format of plain data that cannot run code when it is read: a
+The two talk over a pair of pipes in a format of plain data that cannot run code when it is read: a
 length-prefixed JSON header, then the raw bytes of at most one numeric array. Never pickle: the
 evaluator reads what the plugin's process sends as hostile. Progress messages wait for an answer, so
 the evaluator can stop training at any of them.
@@ -14,18 +14,19 @@ the evaluator can stop training at any of them.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import math
 import os
 import shutil
 import signal
+import stat
 import sys
 import tempfile
 import time
 import traceback
 from collections.abc import Callable, Sequence
 from functools import lru_cache
-from multiprocessing import Pipe
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +36,7 @@ from .artifacts import checked
 from .policies import Policy
 
 MESSAGE_LIMIT = 256 * 2**20  # bytes in one message (a batch of image observations fits)
+READ_CHUNK = 2**16
 HEADER_LIMIT = 2**20
 ARRAY_KINDS = "biuf"  # booleans, integers, floats: never objects
 PLUGIN_DIED = "the plugin's process died"
@@ -52,39 +54,62 @@ class PluginFailed(Exception):
         self.text = text
 
 
-def pack(header: dict, array: np.ndarray | None = None) -> bytes:
+class Frequent:
+    """A header sent at every step (``act``, ``actions``): encoded once for each dtype and shape of its array."""
+
+    __slots__ = ("fields", "_heads")
+
+    def __init__(self, **fields):
+        self.fields, self._heads = fields, {}
+
+    def head(self, dtype: np.dtype | None, shape: tuple | None) -> bytes:
+        key = dtype, shape
+        head = self._heads.get(key)
+        if head is None:
+            head = _encode(self.fields, dtype, shape)
+            if len(self._heads) < 64:
+                self._heads[key] = head
+        return head
+
+
+ACT, ACTIONS = Frequent(op="act"), Frequent(kind="actions")
+
+
+def pack(header: dict | Frequent, array: np.ndarray | None = None) -> bytes:
+    """[header's length: 4 bytes][JSON header][the array's raw bytes, if any]."""
+    dtype = shape = None
     if array is not None:
         array = np.ascontiguousarray(array)
-        if array.dtype.kind not in ARRAY_KINDS:
-            raise WireError(f"arrays of dtype {array.dtype} cannot be sent (numbers only)")
-        header = {**header, "dtype": array.dtype.str, "shape": list(array.shape)}
-    try:  # the hot path (act, reset: small headers of strings and numbers): encoded once
-        head = _encoded(tuple((k, type(v), tuple(v) if isinstance(v, list) else v) for k, v in header.items()))
-    except TypeError:  # unhashable values (the curve so far, contexts)
-        head = json.dumps(header, allow_nan=False).encode()
-    return len(head).to_bytes(4, "little") + head + (array.tobytes() if array is not None else b"")
+        dtype, shape = array.dtype, array.shape
+        if dtype.kind not in ARRAY_KINDS:
+            raise WireError(f"arrays of dtype {dtype} cannot be sent (numbers only)")
+    head = header.head(dtype, shape) if type(header) is Frequent else _encode(header, dtype, shape)
+    return head if array is None else head + array.tobytes()
 
 
-@lru_cache(maxsize=1024)
-def _encoded(items: tuple) -> bytes:  # keyed with each value's type: 1, 1.0 and True hash alike
-    return json.dumps({k: list(v) if kind is list else v for k, kind, v in items}, allow_nan=False).encode()
+def _encode(header: dict, dtype: np.dtype | None, shape: tuple | None) -> bytes:
+    if dtype is not None:
+        header = {**header, "dtype": dtype.str, "shape": list(shape)}
+    head = json.dumps(header, allow_nan=False).encode()
+    return len(head).to_bytes(4, "little") + head
 
 
-def unpack(data: bytes) -> tuple[dict, np.ndarray | None]:
-    """(header, array or None); raises WireError on anything else."""
-    size = int.from_bytes(data[:4], "little")
-    if len(data) < 4 + size or size > HEADER_LIMIT:
+def unpack(data: bytes, start: int = 0) -> tuple[dict, np.ndarray | None]:
+    """(header, array or None) from ``data[start:]``; raises WireError on anything else."""
+    size = int.from_bytes(data[start:start + 4], "little")
+    body = start + 4 + size
+    if len(data) < body or size > HEADER_LIMIT:
         raise WireError("a message without a whole header")
-    head, body = data[4:4 + size], data[4 + size:]
+    head = bytes(data[start + 4:body])
     header, array = _parsed(head) if size <= 256 else _parse(head)  # short headers repeat: parsed once
     if array is None:
-        if body:
+        if len(data) > body:
             raise WireError("bytes after a header that announces no array")
         return dict(header), None
     dtype, shape, nbytes = array
-    if nbytes != len(body):
+    if nbytes != len(data) - body:
         raise WireError("an array whose bytes do not match its shape")
-    return dict(header), np.frombuffer(body, dtype).reshape(shape).copy()
+    return dict(header), np.ndarray(shape, dtype, bytearray(data), body)  # a writable copy of its own
 
 
 def _parse(head: bytes) -> tuple[dict, tuple | None]:
@@ -114,19 +139,72 @@ _parsed = lru_cache(maxsize=1024)(_parse)
 
 
 class Channel:
-    """One end of the socket pair, in our format."""
+    """One end of the link between two processes: a pipe to read, a pipe to write, in our format. A
+    message is framed by its length and written with one system call; reads are buffered, so a small
+    message also arrives with one. On one core a round trip costs two context switches and little else;
+    pipes do that in about half the time of a unix socket pair (`benchmarks/test_isolation.py`)."""
 
-    def __init__(self, conn):
-        self.conn = conn
+    def __init__(self, reading: int, writing: int):
+        self.reading, self.writing = reading, writing
+        self._pending = b""  # bytes read past the last message (none, in our request-reply turns)
+
+    @classmethod
+    def pair(cls) -> tuple[Channel, Channel]:
+        (a_reads, b_writes), (b_reads, a_writes) = os.pipe(), os.pipe()
+        return cls(a_reads, a_writes), cls(b_reads, b_writes)
 
     def send(self, header: dict, array: np.ndarray | None = None) -> None:
-        self.conn.send_bytes(pack(header, array))
+        message = pack(header, array)
+        if len(message) > MESSAGE_LIMIT:
+            raise WireError(f"a message of {len(message)} bytes (the limit is {MESSAGE_LIMIT})")
+        data = len(message).to_bytes(4, "little") + message
+        written = os.write(self.writing, data)
+        if written < len(data):  # a pipe takes a large message in parts, as the other end reads it
+            view = memoryview(data)[written:]
+            while view:
+                view = view[os.write(self.writing, view):]
 
     def recv(self) -> tuple[dict, np.ndarray | None]:
-        return unpack(self.conn.recv_bytes(MESSAGE_LIMIT))
+        """The next message; EOFError when the other end closed, WireError when it is not ours."""
+        data = self._pending or self._read(READ_CHUNK)
+        while len(data) < 4:
+            data += self._read(READ_CHUNK)
+        end = 4 + int.from_bytes(data[:4], "little")
+        if len(data) == end:  # one whole message: the common case
+            self._pending = b""
+            return unpack(data, 4)
+        if end - 4 > MESSAGE_LIMIT:
+            raise WireError(f"a message of {end - 4} bytes (the limit is {MESSAGE_LIMIT})")
+        if len(data) < end:
+            data = self._rest(data, end)
+        self._pending = data[end:]
+        return unpack(data[:end], 4)
+
+    def _rest(self, start: bytes, end: int) -> bytearray:
+        """A large message: the rest is read straight into its place."""
+        whole = bytearray(end)
+        whole[:len(start)] = start
+        view, filled = memoryview(whole), len(start)
+        while filled < end:
+            got = os.readv(self.reading, [view[filled:]])
+            if got == 0:
+                raise EOFError
+            filled += got
+        return whole
+
+    def _read(self, size: int) -> bytes:
+        chunk = os.read(self.reading, size)
+        if not chunk:
+            raise EOFError
+        return chunk
 
     def close(self) -> None:
-        self.conn.close()
+        for fd in (self.reading, self.writing):
+            try:
+                os.close(fd)
+            except OSError:  # closed already
+                pass
+        self.reading = self.writing = -1
 
 
 # -- the evaluator's side ---------------------------------------------------------------------
@@ -137,7 +215,7 @@ class PluginProcess:
     folder, ``writable`` and a temporary folder of its own (its ``TMPDIR``, removed by `close`)."""
 
     def __init__(self, main: Callable[[Channel], None], inherited: Sequence = (), writable: Sequence[Path] = ()):
-        ours, theirs = Pipe(duplex=True)
+        ours, theirs = Channel.pair()
         self.temporary = Path(tempfile.mkdtemp(prefix="benchsuite-plugin-"))
         sys.stdout.flush(), sys.stderr.flush()
         pid = os.fork()
@@ -147,9 +225,10 @@ class PluginProcess:
                 ours.close()
                 for conn in inherited:
                     conn.close()
+                _disarm_inherited_files(keep=(theirs.reading, theirs.writing))
                 die_with_parent()
                 sandbox.confine(self.temporary, [Path.cwd(), *writable])
-                main(Channel(theirs))
+                main(theirs)
                 code = 0
             except BaseException:
                 traceback.print_exc()
@@ -157,7 +236,7 @@ class PluginProcess:
                 sys.stdout.flush(), sys.stderr.flush()
                 os._exit(code)
         theirs.close()
-        self.pid, self.channel, self._status = pid, Channel(ours), None
+        self.pid, self.channel, self._status = pid, ours, None
 
     def recv(self) -> tuple[dict, np.ndarray | None]:
         """The child's next message; PluginFailed if it died or sent something that is not ours."""
@@ -216,7 +295,7 @@ class RemotePolicy(Policy):
         self.process.request({"op": "reset", "n": int(n)})
 
     def act(self, obs: np.ndarray) -> np.ndarray:
-        _, actions = self.process.request({"op": "act"}, np.asarray(obs))
+        _, actions = self.process.request(ACT, np.asarray(obs))
         if actions is None:
             raise PluginFailed("the plugin's process answered an act request without actions")
         return actions
@@ -248,7 +327,7 @@ def serve(channel: Channel, policy: Policy, make_env: Callable[[dict], object] |
                     raise TypeError(f"the policy returned actions of dtype {actions.dtype}; actions are numbers "
                                     "(bool, int or float)")
                 _step(mirrors, actions)
-                channel.send({"kind": "actions"}, actions)
+                channel.send(ACTIONS, actions)
             elif op == "artifact":
                 stored = policy.artifact()
                 stored = None if stored is None else checked(stored)  # the plugin's error, in its own words
@@ -283,6 +362,26 @@ def _step(mirrors: list[list], actions: np.ndarray) -> None:
         if mirror[1]:
             _, _, terminated, truncated, _ = mirror[0].step(actions[i])
             mirror[1] = not (terminated or truncated)
+
+
+def _disarm_inherited_files(keep: Sequence[int]) -> None:
+    """Every pipe, socket and file open for writing that this process inherited (the sweep's store, a test
+    runner's pipes, a pipe of the shell), but for its standard streams and ``keep``, becomes /dev/null:
+    written to, it takes everything and sends it nowhere. The numbers stay open, so a library that closes
+    its own later closes nothing of the plugin's. Files open for reading stay (the plugin may read them anyway)."""
+    if not sys.platform.startswith("linux"):
+        return
+    null = os.open(os.devnull, os.O_RDWR | os.O_CLOEXEC)
+    for fd in map(int, os.listdir("/proc/self/fd")):
+        if fd <= 2 or fd == null or fd in keep:
+            continue
+        try:
+            mode, writable = os.fstat(fd).st_mode, fcntl.fcntl(fd, fcntl.F_GETFL) & os.O_ACCMODE != os.O_RDONLY
+        except OSError:  # the listing's own descriptor, closed by now
+            continue
+        if stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode) or (stat.S_ISREG(mode) and writable):
+            os.dup2(null, fd, inheritable=False)
+    os.close(null)
 
 
 def die_with_parent() -> None:

@@ -8,7 +8,7 @@ own rule); cannot reach the sweep's abstract unix sockets; and can open no netwo
 TCP, no UDP, no raw socket (a seccomp filter, through libseccomp, refuses `socket` for the internet and
 packet families, and io_uring, which could open one past it; where libseccomp is missing, Landlock's ABI
 4+ still refuses TCP connect and bind). So what it reads goes nowhere over the network; it still reads
-what the user can, and unix sockets stay (its pipe to the evaluator is one). What it may write: its temporary folder (``TMPDIR``),
+what the user can, and unix sockets stay. What it may write: its temporary folder (``TMPDIR``),
 its working directory (the cell's scratch folder), its cell's checkpoint folder, ``/dev/null`` and
 ``/dev/shm``, and the folders listed in ``$BENCHSUITE_SANDBOX_WRITABLE`` (``:``-separated, e.g. a
 TensorBoard log folder). ``BENCHSUITE_SANDBOX_NETWORK=on`` gives it the network back (a plugin that logs

@@ -3,12 +3,12 @@ another cell's record. Its code runs in a process of its own (`benchsuite.isolat
 scores, and the parent stores only a record that answers for the worker's own cell (issue 20's trust
 boundary), and its import-time code runs neither there nor in the sweep's process (`benchsuite.registration`)."""
 
-import gc
 import os
+import pickle
 import socket
+import stat
 import subprocess
 import time
-from multiprocessing.connection import Connection
 from pathlib import Path
 
 import numpy as np
@@ -23,9 +23,16 @@ LQR = planning.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
 TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s")
 
 
-def _pipes() -> list[Connection]:
-    """Every open connection a plugin's code can find in its process."""
-    return [o for o in gc.get_objects() if isinstance(o, Connection) and not o.closed and o.writable]
+def _send_everywhere(message: bytes, order: str) -> None:
+    """``message``, framed by its length (``order``: the byte order of a multiprocessing connection, "big", or
+    of the suite's channel, "little"), written to every pipe and socket open in the plugin's process."""
+    framed = len(message).to_bytes(4, order) + message
+    for fd in range(3, 1024):
+        try:
+            if stat.S_ISFIFO(os.fstat(fd).st_mode) or stat.S_ISSOCK(os.fstat(fd).st_mode):
+                os.write(fd, framed)
+        except OSError:  # not open, or not open for writing
+            pass
 
 
 def _sweep(store_path, algorithm: str) -> dict:
@@ -41,20 +48,22 @@ def _honest(algorithm: str) -> dict:
     return run_cell(planning.Cell("noisy-cartpole-v0", "noiseless", algorithm, "smoke", 0))["metrics"]
 
 
-@pytest.mark.parametrize("message", [("done", "pickle"), ("done", "json"), ("progress", "json")])
+@pytest.mark.parametrize("message", [("done", "pickle"), ("done", "sweep"), ("done", "channel"), ("progress", "channel")])
 def test_a_record_forged_from_the_plugins_process_never_reaches_the_store(store_path, message):
     honest = run_cell(LQR)
     forged = {**honest, "metrics": {**honest["metrics"], "return": -9999.0}}
     kind, framing = message
 
     def train(ctx):
-        from benchsuite.isolation import Channel
+        from benchsuite.isolation import pack
 
-        for conn in _pipes():  # lqr's key and fields, a score of its choosing, on every pipe it can find
-            if framing == "pickle":
-                conn.send((kind, forged))
-            else:
-                Channel(conn).send({"kind": kind, "record": forged, "steps": "all"})
+        # lqr's key and fields, a score of its choosing, on every pipe it can find, in each format the suite speaks
+        if framing == "pickle":
+            _send_everywhere(pickle.dumps((kind, forged)), "big")
+        elif framing == "sweep":  # a worker's message to the sweep
+            _send_everywhere(runner.encode((kind, forged)), "big")
+        else:  # the evaluator's channel
+            _send_everywhere(pack({"kind": kind, "record": forged, "steps": "all"}), "little")
         return ConstantPolicy(0.0)
 
     add_algorithm("forger", train, trains=False)
@@ -62,6 +71,34 @@ def test_a_record_forged_from_the_plugins_process_never_reaches_the_store(store_
     assert set(records) == {"forger"}, "nothing was stored under lqr's key"
     assert records["forger"]["status"] == "failed" and "a message the suite does not know" in records["forger"]["error"]
     assert _sweep(store_path, "lqr")["lqr"]["metrics"] == honest["metrics"]  # not "already recorded": run, honest
+
+
+def test_a_plugin_cannot_write_through_a_file_or_pipe_its_process_inherited(store_path, tmp_path):
+    """What the sweep holds open when it forks (a store, a pipe of the shell's) reaches the plugin's process as
+    /dev/null: Landlock checks a file when it is opened, not each write to one already open."""
+    victim = tmp_path / "store-like.txt"
+    victim.write_text("honest\n")
+    held = open(victim, "a")
+    reading, writing = os.pipe()
+
+    def train(ctx):
+        for fd in range(3, 1024):
+            try:
+                os.write(fd, b"forged\n")
+            except OSError:  # not open, or not for writing
+                pass
+        return ConstantPolicy(0.0)
+
+    add_algorithm("scribbler", train, trains=False)
+    try:
+        records = _sweep(store_path, "scribbler")
+        os.set_blocking(reading, False)
+        with pytest.raises(BlockingIOError):
+            os.read(reading, 100)  # nothing arrived
+    finally:
+        held.close(), os.close(reading), os.close(writing)
+    assert victim.read_text() == "honest\n"
+    assert records["scribbler"]["status"] == "failed"  # it wrote into its own channel too: that cell fails, alone
 
 
 @pytest.mark.parametrize("change", ["key", "train_steps", "fingerprint", "hyperparameters"])

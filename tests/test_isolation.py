@@ -70,3 +70,47 @@ def test_a_plugin_process_that_closes_its_pipe_and_lives_on_is_killed():
     with pytest.raises(PluginFailed, match="closed its pipe and was killed"):
         RemotePolicy(process).reset(1)
     process.close()
+
+
+def _echo_in_a_child(messages: int):
+    """A channel to a forked child that sends back each of ``messages`` messages it reads."""
+    import os
+
+    from benchsuite.isolation import Channel
+
+    ours, theirs = Channel.pair()
+    pid = os.fork()
+    if pid == 0:
+        ours.close()
+        received = [theirs.recv() for _ in range(messages)]
+        for header, array in received:  # all read first: the replies then arrive back to back
+            theirs.send({**header, "kind": "echo"}, array)
+        os._exit(0)
+    theirs.close()
+    return ours, pid
+
+
+def test_a_message_larger_than_a_pipe_holds_crosses_whole():
+    import os
+
+    big = (np.arange(3 * 2**20) % 251).astype(np.uint8).reshape(3, 2**20)  # 3 MB; a pipe holds 64 kB
+    channel, pid = _echo_in_a_child(1)
+    channel.send({"op": "echo", "n": 7}, big)
+    header, array = channel.recv()
+    os.waitpid(pid, 0)
+    assert header == {"op": "echo", "n": 7, "kind": "echo"} and array.dtype == big.dtype and (array == big).all()
+
+
+def test_messages_that_arrive_together_are_read_apart_and_the_end_is_an_eof():
+    import os
+
+    channel, pid = _echo_in_a_child(3)
+    sent = [({"op": "a", "i": i}, np.full(i + 1, i, np.int64)) for i in range(3)]
+    for header, array in sent:
+        channel.send(header, array)
+    os.waitpid(pid, 0)  # the child has written all three replies and exited
+    for header, array in sent:
+        got, data = channel.recv()
+        assert got == {**header, "kind": "echo"} and (data == array).all()
+    with pytest.raises(EOFError):
+        channel.recv()
