@@ -5,7 +5,7 @@ raw team env, and ppo-shared through the suite against the same SB3 PPO over the
 adapter on raw team envs (target: >= 0.95x the rate; steps are team steps).
 """
 
-from benchsuite_ppo_shared import agents_as_envs
+from benchsuite_ppo_shared.shared import agents_as_envs
 from speed import pair, raw_env
 
 TASK = "drone-mapping-multi-v0"

@@ -4,7 +4,8 @@ in-place resized geoms that collide, the protocols, and smoke runs through the C
 import mujoco
 import numpy as np
 import pytest
-from benchsuite_tasks.course.course import BODIES, HIGH, LOW, STATIC, generate
+from benchsuite_tasks.course.bodies import BODIES, HIGH, LOW, STATIC
+from benchsuite_tasks.course.course import generate
 from benchsuite_tasks.course.env import ObstacleCourseEnv, distance_traveled, look_at_target, match_speed
 from gymnasium.utils.env_checker import check_env
 from helpers import run_cli

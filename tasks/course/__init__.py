@@ -10,7 +10,7 @@ from benchsuite.metrics import final_trace
 from benchsuite.specs import (Budget, Claim, ContextSpace, MetricSpec, Parameter, Protocol, Published, Reference, Side,
                               TaskSpec)
 
-from .course import BODIES
+from .bodies import BODIES
 
 SOURCE = "001 (Obstacle overcoming with a 3-D humanoid), Sec. 4.4.2"
 COURSES_PER_SPLIT = 1e9  # training courses have seeds in [0, 1e9), evaluation courses in [1e9, 2e9)

@@ -42,7 +42,8 @@ from gymnasium.wrappers import TimeLimit
 
 from benchsuite.specs import load_object
 
-from .course import BODIES, STATIC, Body, Course, generate
+from .bodies import BODIES, STATIC, Body
+from .course import Course, generate
 
 HEIGHTS = ("low_height", "bar_clearance")  # context parameters only evaluation grids set
 

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-import numpy as np
-
-from benchsuite.metrics import final_trace
+from benchsuite.metrics import final_trace, mean
 from benchsuite.specs import Budget, ContextSpace, Claim, MetricSpec, Parameter, Protocol, Published, Reference, Side, TaskSpec
 
 SOURCE = "002 (Online Informative Path Planning), Sec. V-C"
@@ -73,7 +71,7 @@ random's 35.54 but far above the expert's 29.11: it re-measures 10.3% of its ste
 METRICS = (
     MetricSpec("final_map_error", final_trace("map_error"), higher_is_better=False,
                summary="the map error L after the episode's last step, mean over evaluation episodes"),
-    MetricSpec("reward_per_step", lambda eps: float(np.mean([e.ret / e.length for e in eps])),
+    MetricSpec("reward_per_step", lambda eps: mean([e.ret / e.length for e in eps]),
                summary="episode return over episode length, mean over evaluation episodes"),
 )
 

@@ -4,7 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from benchsuite_imitation import beta, train_bc, train_dagger
+from benchsuite_imitation.loops import beta, train_bc, train_dagger
 
 from benchsuite import plugins
 from benchsuite.contexts import context_sets

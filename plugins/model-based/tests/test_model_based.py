@@ -2,7 +2,7 @@
 
 import dataclasses
 
-import benchsuite_model_based as mb
+from benchsuite_model_based import agent as mb
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -113,7 +113,7 @@ def test_training_lowers_the_prediction_error_on_held_out_transitions():
                        interface="discrete", curve_steps=(500, 1000, 1500, 2000),
                        on_curve_point=lambda steps, policy: points.append((steps, policy)))
     untrained = mb.DynamicsModel(ctx.observation_space, ctx.action_space, hp["net_arch"], seed=0)
-    planner = spec.train(ctx)
+    planner = mb.train(ctx)
     assert [s for s, _ in points] == [500, 1000, 1500, 2000]
     assert all(p is planner for _, p in points)
     obs, actions, delta = held_out(ctx, 1000, seed=12345)

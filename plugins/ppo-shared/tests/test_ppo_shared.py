@@ -1,7 +1,7 @@
 """ppo-shared: each drone is an SB3 environment with its own reward; one policy acts for the whole team."""
 
 import numpy as np
-from benchsuite_ppo_shared import SharedPolicy, agents_as_envs
+from benchsuite_ppo_shared.shared import SharedPolicy, agents_as_envs
 from benchsuite_tasks.drone.multi import make_team
 
 from benchsuite import plugins
