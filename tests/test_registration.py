@@ -115,3 +115,21 @@ def test_a_plugin_that_ends_the_registration_process_is_one_error(tmp_path, monk
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(tmp_path), os.environ.get("PYTHONPATH")])))
     with pytest.raises(BenchsuiteError, match=r"died \(exit code 3\)"):
         plugins.load()
+
+
+def test_the_registration_process_imports_no_numpy_torch_or_simulator(tmp_path):
+    """Every command waits for it: the installed plugins register from modules that name their code by
+    reference, so it starts in a fraction of a second (`evaluate --dry-run`'s answer time, issue 18)."""
+    import subprocess
+    import sys
+
+    probe = ("import json, runpy, sys; out, modules = sys.argv[1:]; sys.argv = ['registration', out]\n"
+             "try:\n    runpy.run_module('benchsuite.registration', run_name='__main__')\n"
+             "finally:\n    open(modules, 'w').write(json.dumps(sorted(sys.modules)))")
+    out, modules = tmp_path / "registered.json", tmp_path / "modules.json"
+    done = subprocess.run([sys.executable, "-c", probe, str(out), str(modules)], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    heavy = {"numpy", "torch", "mujoco", "gymnasium", "stable_baselines3"}
+    assert heavy.isdisjoint(json.loads(modules.read_text()))
+    assert {p["name"] for p in json.loads(out.read_text())["plugins"]} >= {"ppo", "imitation", "model-based"}
