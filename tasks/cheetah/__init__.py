@@ -5,7 +5,7 @@ from benchsuite.specs import Budget, ContextSpace, Parameter, Protocol, Claim, P
 SOURCE = "000 (Active Information Gathering), Table 2"
 MAIN = "000 Main Results (environmental variations)"
 PRIVILEGED_WHY = "Why privileged PPO does not clearly beat PPO"
-INTRINSIC_WHY = "Why the intrinsic-reward row is above 000's (two seeds so far)"
+INTRINSIC_WHY = "Why the intrinsic-reward row is above 000's"
 SEED = 1000  # train-to-test, train-to-train and the non-stationary protocol share their 15 training contexts
 GRIDS = (  # the generalization maps' evaluation grids (issue 22): train ranges and test ranges both covered
     {"gravity": (-30, -25, -20, -15, -10, -7, -5, -3, -1), "friction": (0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9)},
@@ -100,23 +100,26 @@ the other way round so far, at 8M steps: PPO trained and evaluated in the test r
   range (gravity -6.88, friction 0.26) lowest (811-960, 1154-1177, 1413-1433).
 - Provisional: seeds 3 and 4 of `test-to-test` and 1 to 4 of `train-to-train` are still to record.
 
-### Why the intrinsic-reward row is above 000's (two seeds so far)
+### Why the intrinsic-reward row is above 000's
 
 000 gives the RMA-like agent with the intrinsic reward ~1500 at 4M samples, below the state
 representation's ~2000: the intrinsic reward "somewhat hampers the performance at convergence". Our
-two seeds at 4M score 3357.58 and 2611.18 (mean 2984.38), above 000's number and above rma's
-five-seed 2415.33 [1731.04, 3099.61] (P(rma better) 0.40): both lines are "not reproduced", on two seeds.
+three seeds at 4M score 3357.58, 2611.18 and 3730.22 (mean 3232.99), above 000's number and above
+rma's five-seed 2415.33 [1731.04, 3099.61] (P(rma better) 0.27): both lines are "not reproduced", on
+three seeds.
 - **Where training stopped.** Seed 0's curve (40 points, one episode per context) peaked at 3824 at
   2.2M steps; at 3.5M to 4M it reads 210, 2382, 283, -50, 361 and 3303. Its final policy landed on a
   high point of that swing: 100k steps earlier it would have scored near 361. Seed 1's is steadier:
-  its peak, 2946, came at 2.9M, and its last eight points lie between 2276 and 2846.
+  its peak, 2946, came at 2.9M, and its last eight points lie between 2276 and 2846. Seed 2's last
+  ten points lie between 1907 and 3768, its highest at the end.
 - **Per context.** Seed 0 scores 2021 to 3828 per context, seed 1 687 to 3044; in both, one episode
-  of the same context falls far below its pair (2021 and 3293; 687 and 2006).
+  of the same context falls far below its pair (2021 and 3293; 687 and 2006). Seed 2 scores 2895 to
+  4201, its two episodes of a context never more than 230 apart.
 - **What ours adds.** Phase 1's PPO optimizes the normalized reward plus 0.1 times the adaptation
   module's information gain, I_t = H(q(z | h_{t-1})) - H(q(z | h_t)) in nats (the rma plugin's
   docstring; `intrinsic_scale` in its table). 000 gives the gain's form, I = H(s) - H(s | o), not
   its weight.
-- Provisional: seeds 2 to 4 are still to record.
+- Provisional: seeds 3 and 4 are still to record.
 """
 
 SPEC = TaskSpec(
