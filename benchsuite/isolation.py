@@ -371,13 +371,17 @@ def _disarm_inherited_files(keep: Sequence[int]) -> None:
     its own later closes nothing of the plugin's. Files open for reading stay (the plugin may read them anyway)."""
     if not sys.platform.startswith("linux"):
         return
+    try:
+        numbers = [int(fd) for fd in os.listdir("/proc/self/fd")]
+    except OSError:  # no /proc mounted: the numbers a process is likely to hold
+        numbers = range(min(os.sysconf("SC_OPEN_MAX"), 1 << 16))
     null = os.open(os.devnull, os.O_RDWR | os.O_CLOEXEC)
-    for fd in map(int, os.listdir("/proc/self/fd")):
+    for fd in numbers:
         if fd <= 2 or fd == null or fd in keep:
             continue
         try:
             mode, writable = os.fstat(fd).st_mode, fcntl.fcntl(fd, fcntl.F_GETFL) & os.O_ACCMODE != os.O_RDONLY
-        except OSError:  # the listing's own descriptor, closed by now
+        except OSError:  # not open (the listing's own descriptor, closed by now)
             continue
         if stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode) or (stat.S_ISREG(mode) and writable):
             os.dup2(null, fd, inheritable=False)
