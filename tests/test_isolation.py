@@ -114,3 +114,32 @@ def test_messages_that_arrive_together_are_read_apart_and_the_end_is_an_eof():
         assert got == {**header, "kind": "echo"} and (data == array).all()
     with pytest.raises(EOFError):
         channel.recv()
+
+
+@pytest.mark.parametrize("proc", ["mounted", "missing"])
+def test_inherited_pipes_and_writable_files_become_dev_null_and_the_rest_stays(tmp_path, monkeypatch, proc):
+    import os
+
+    from benchsuite import isolation
+
+    kept_r, kept_w = os.pipe()
+    stray_r, stray_w = os.pipe()
+    written, read = open(tmp_path / "w.txt", "w"), open(tmp_path / "w.txt")
+    pid = os.fork()
+    if pid == 0:  # the check runs in a child: the disarming is for good
+        code = 1
+        try:
+            if proc == "missing":
+                monkeypatch.setattr(os, "listdir", lambda path: (_ for _ in ()).throw(FileNotFoundError(path)))
+            isolation._disarm_inherited_files(keep=(kept_r, kept_w))
+            target = lambda fd: os.readlink(f"/proc/self/fd/{fd}")  # noqa: E731
+            null = {target(fd) for fd in (stray_r, stray_w, written.fileno())} == {os.devnull}
+            stays = target(read.fileno()) == str(tmp_path / "w.txt") and target(kept_w).startswith("pipe:")
+            code = 0 if null and stays else 3
+        finally:
+            os._exit(code)
+    _, status = os.waitpid(pid, 0)
+    for fd in (kept_r, kept_w, stray_r, stray_w):
+        os.close(fd)
+    written.close(), read.close()
+    assert os.waitstatus_to_exitcode(status) == 0
