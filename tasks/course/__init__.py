@@ -92,7 +92,8 @@ def _heights_grid(layout) -> Protocol:
                     "clearance at 4 values each (16 courses)", context_seed=4002, grid=values)
 
 
-def _spec(body: str, random: dict[str, float], version: int = 0, **card) -> TaskSpec:
+def _spec(body: str, random: dict[str, float], version: int = 0, notes: str = "", **card) -> TaskSpec:
+    """``card``: the card's table entries; ``notes``: Markdown after the table (the why-paragraphs of `reproduce`)."""
     profile = BODIES[body]
     layout = profile.layout
     frame, obstacle_line, obstacle_source = OBSTACLE_OBS[version]
@@ -129,7 +130,7 @@ def _spec(body: str, random: dict[str, float], version: int = 0, **card) -> Task
         card=CARD.format(obstacle_line=obstacle_line, obstacle_source=obstacle_source, final_x=layout.final_x, goal_x=layout.goal_x, low=layout.low, high=layout.high,
                          width=layout.width, final_height=layout.final[1], target_speed=profile.target_speed,
                          episode_steps=profile.episode_steps,
-                         eval_line="5 episodes per evaluation course (5 static, 100 randomized per run)", **card),
+                         eval_line="5 episodes per evaluation course (5 static, 100 randomized per run)", **card) + notes,
     )
 
 
