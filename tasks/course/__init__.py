@@ -13,6 +13,24 @@ from benchsuite.specs import (Budget, Claim, ContextSpace, MetricSpec, Parameter
 from .bodies import BODIES
 
 SOURCE = "001 (Obstacle overcoming with a 3-D humanoid), Sec. 4.4.2"
+HUMANOID_WHY = "Why the humanoid's 5M row is below 001's ~500 (one seed so far)"
+HUMANOID_NOTES = f"""
+### {HUMANOID_WHY}
+
+001 reports ~500 on its static course after 5M steps with obstacle observations. Ours, one seed of
+`obstacle-course-humanoid-v1` `static` at `paper` (5M steps), scores **197.07** (its 5 evaluation
+episodes: 188.8 to 210.8).
+- **What it learned.** In every evaluation episode it clears 9 of the 11 obstacles (`obstacles_cleared`
+  9.00) and falls after 609 to 683 of its 1000 steps, 15.6 m along the track, before the goal: each
+  step it stays up adds at most 1 to the return (the reward is a product of three terms in [0, 1]).
+  At 1M steps (`cpu`, v0) the humanoid fell before the first obstacle.
+- **Where training stopped.** Its curve (40 points, one episode each) rose unevenly: 9.5 at 1.1M
+  steps, 22 at 2.1M, 101 at 2.6M, 41 at 3.1M and at 3.6M, 143 at 4.1M, 198 at 4.6M and 147 at 5M.
+- **Comparable in kind only.** 001's humanoid is Unity's (39 actions, 26 degrees of freedom) with its
+  own episode length and course; ours is gymnasium's `Humanoid-v5` (17 actuators) on our rebuild of the
+  course (the table above). The reward has 001's form, not its scale.
+- Provisional: more seeds, and the `no-obstacle-obs` cell at 13M, are still to record.
+"""
 COURSES_PER_SPLIT = 1e9  # training courses have seeds in [0, 1e9), evaluation courses in [1e9, 2e9)
 CARD = """\
 Source: `shared/seeds/001_0ced9115f97385f7.txt` (a thesis: a Unity ML-Agents humanoid learns an
@@ -144,7 +162,9 @@ def _humanoid(version: int, reported: bool) -> TaskSpec:
         speed_source="001 Sec. 4.3.1 (5 m/s)",
         fall="torso z outside (0.7, 2.5) m (Humanoid-v5: below 1.0 m, which forbids crouching; the thesis's humanoid moved on its knees)",
         published=(Published("static", "ppo", 500, None, None, SOURCE,
-                             note="~500 after 5M steps with obstacle observations (13M without); Unity's humanoid"),),
+                             note="~500 after 5M steps with obstacle observations (13M without); Unity's humanoid",
+                             why=HUMANOID_WHY if reported else ""),),
+        notes=HUMANOID_NOTES if reported else "",
         claims=(Claim("this level of proficiency can be achieved after only 5 million steps ..., whereas without these "
                       "improvements, it required approximately 13 million steps", "001 Sec. 4.4.2", "better",
                       Side("ppo", "static"), Side("ppo", "static", regime="no-obstacle-obs")),),
