@@ -108,7 +108,7 @@ def _score(metric: str, episodes) -> float:
 
 
 def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, media_dir: Path | None = None,
-             checkpoints: CheckpointSettings | None = None, *, isolated: bool = True, inherited: Sequence = (),
+             checkpoints: CheckpointSettings | None = None, *, isolated: bool = True,
              receive_split: Callable[[], None] = lambda: None, policy_dir: Path | None = None) -> dict:
     """Train and evaluate one cell; returns its record (status ok or failed). The algorithm's code runs
     in a child process of its own (`isolation`): this process steps the evaluation envs and scores, and
@@ -117,8 +117,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     evaluation episode there; with ``policy_dir``, its final policy is stored there (`artifacts`), if the
     policy can be. With ``checkpoints``, training state is saved as it goes, and a cell
     killed earlier continues from its last checkpoint (for plugins that save one; `benchsuite.sb3.train`
-    does). ``inherited``: connections the plugin's process must not keep (the worker's pipes to the sweep).
-    ``receive_split`` is called once the plugin's process exists: a private split's secret arrives then."""
+    does). ``receive_split`` is called once the plugin's process exists: a private split's secret arrives then."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.monotonic()
     resolved = resolve(cell, live=True)
@@ -132,7 +131,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
 
     trainer = None
     try:
-        trainer = (_Isolated(cell, checkpoints, send, inherited) if isolated
+        trainer = (_Isolated(cell, checkpoints, send) if isolated
                    else _InProcess(cell, resolved, checkpoints, send))
         receive_split()
         record = _base_record(cell, resolved)
@@ -278,14 +277,14 @@ class _Isolated(_Trainer):
     """The plugin trains and acts in a process of its own (`isolation`); this side relays its progress
     and warnings, evaluates its curve points, and reads nothing from it but plain data."""
 
-    def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send, inherited: Sequence):
+    def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send):
         self.send = send
         self.saves = checkpoints.for_cell(cell.key) if checkpoints is not None else None
         writable = []  # besides its scratch folder, what the sandboxed plugin process may write
         if self.saves is not None:
             self.saves.folder.mkdir(parents=True, exist_ok=True)
             writable.append(self.saves.folder)
-        self.process = PluginProcess(lambda channel: _plugin_main(channel, cell, checkpoints), inherited, writable)
+        self.process = PluginProcess(lambda channel: _plugin_main(channel, cell, checkpoints), writable)
         self.policy = RemotePolicy(self.process)
 
     def _next(self) -> dict:

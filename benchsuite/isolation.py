@@ -209,12 +209,11 @@ class Channel:
 
 # -- the evaluator's side ---------------------------------------------------------------------
 class PluginProcess:
-    """The forked child running ``main(channel)``, as the evaluator sees it. ``inherited`` are
-    connections the child must not keep (the worker's pipe to the sweep): it closes its copies. The
-    child confines itself (`sandbox`) before ``main`` runs: it may write only beneath its working
+    """The forked child running ``main(channel)``, as the evaluator sees it. The child first turns what
+    it inherited (the worker's pipes to the sweep among them) into /dev/null, then confines itself (`sandbox`) before ``main`` runs: it may write only beneath its working
     folder, ``writable`` and a temporary folder of its own (its ``TMPDIR``, removed by `close`)."""
 
-    def __init__(self, main: Callable[[Channel], None], inherited: Sequence = (), writable: Sequence[Path] = ()):
+    def __init__(self, main: Callable[[Channel], None], writable: Sequence[Path] = ()):
         ours, theirs = Channel.pair()
         self.temporary = Path(tempfile.mkdtemp(prefix="benchsuite-plugin-"))
         sys.stdout.flush(), sys.stderr.flush()
@@ -223,8 +222,6 @@ class PluginProcess:
             code = 1
             try:
                 ours.close()
-                for conn in inherited:
-                    conn.close()
                 _disarm_inherited_files(keep=(theirs.reading, theirs.writing))
                 die_with_parent()
                 sandbox.confine(self.temporary, [Path.cwd(), *writable])
@@ -369,8 +366,6 @@ def _disarm_inherited_files(keep: Sequence[int]) -> None:
     runner's pipes, a pipe of the shell), but for its standard streams and ``keep``, becomes /dev/null:
     written to, it takes everything and sends it nowhere. The numbers stay open, so a library that closes
     its own later closes nothing of the plugin's. Files open for reading stay (the plugin may read them anyway)."""
-    if not sys.platform.startswith("linux"):
-        return
     try:
         numbers = [int(fd) for fd in os.listdir("/proc/self/fd")]
     except OSError:  # no /proc mounted: the numbers a process is likely to hold

@@ -66,8 +66,8 @@ def _worker(cell: Cell, conn, output, scratch: str, media_dir: Path | None = Non
     send = lambda message: conn.send_bytes(encode(message))  # noqa: E731
     try:
         with _scratch_folder(scratch):
-            result = run_cell(cell, send, media_dir, checkpoints, inherited=tuple(c for c in (conn, split_conn) if c),
-                              receive_split=_split_from(split_conn), policy_dir=policy_dir)
+            result = run_cell(cell, send, media_dir, checkpoints, receive_split=_split_from(split_conn),
+                              policy_dir=policy_dir)
     except MemoryError:  # out of memory again while recording the first failure
         result = failure(cell, "failed", "MemoryError", started_at, time.monotonic() - t0)
     if memory_mb is not None and result["status"] == "failed" and OUT_OF_MEMORY.search(last_line(result["error"])):
@@ -77,8 +77,8 @@ def _worker(cell: Cell, conn, output, scratch: str, media_dir: Path | None = Non
 
 
 def _split_from(conn) -> Callable[[], None]:
-    """A private cell's secret, read from the sweep once the plugin's process has been forked (it closed its
-    copy of ``conn`` before any plugin code ran: the secret never reaches its memory)."""
+    """A private cell's secret, read from the sweep once the plugin's process has been forked (its copy of
+    ``conn`` became /dev/null before any plugin code ran: the secret never reaches its memory)."""
     if conn is None:
         return lambda: None
 

@@ -23,16 +23,20 @@ LQR = planning.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
 TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s")
 
 
+def _write_everywhere(data: bytes, only_pipes: bool = False) -> None:
+    """``data`` written to every descriptor open in the plugin's process (``only_pipes``: its pipes and sockets)."""
+    for fd in range(3, 1024):
+        try:
+            if not only_pipes or stat.S_ISFIFO(os.fstat(fd).st_mode) or stat.S_ISSOCK(os.fstat(fd).st_mode):
+                os.write(fd, data)
+        except OSError:  # not open, or not open for writing
+            pass
+
+
 def _send_everywhere(message: bytes, order: str) -> None:
     """``message``, framed by its length (``order``: the byte order of a multiprocessing connection, "big", or
     of the suite's channel, "little"), written to every pipe and socket open in the plugin's process."""
-    framed = len(message).to_bytes(4, order) + message
-    for fd in range(3, 1024):
-        try:
-            if stat.S_ISFIFO(os.fstat(fd).st_mode) or stat.S_ISSOCK(os.fstat(fd).st_mode):
-                os.write(fd, framed)
-        except OSError:  # not open, or not open for writing
-            pass
+    _write_everywhere(len(message).to_bytes(4, order) + message, only_pipes=True)
 
 
 def _sweep(store_path, algorithm: str) -> dict:
@@ -82,11 +86,7 @@ def test_a_plugin_cannot_write_through_a_file_or_pipe_its_process_inherited(stor
     reading, writing = os.pipe()
 
     def train(ctx):
-        for fd in range(3, 1024):
-            try:
-                os.write(fd, b"forged\n")
-            except OSError:  # not open, or not for writing
-                pass
+        _write_everywhere(b"forged\n")
         return ConstantPolicy(0.0)
 
     add_algorithm("scribbler", train, trains=False)
