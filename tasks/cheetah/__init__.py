@@ -104,22 +104,23 @@ the other way round so far, at 8M steps: PPO trained and evaluated in the test r
 
 000 gives the RMA-like agent with the intrinsic reward ~1500 at 4M samples, below the state
 representation's ~2000: the intrinsic reward "somewhat hampers the performance at convergence". Our
-four seeds at 4M score 3357.58, 2611.18, 3730.22 and 2423.47 (mean 3030.61), above 000's number and
-above rma's five-seed 2415.33 [1731.04, 3099.61] (P(rma better) 0.35): both lines are "not reproduced",
-on four seeds.
+five seeds at 4M score 3357.58, 2611.18, 3730.22, 2423.47 and 3340.70: 3092.63 [2682.00, 3503.26],
+above 000's number and above rma's five-seed 2415.33 [1731.04, 3099.61] (P(rma better) 0.32): both
+lines are "not reproduced".
 - **Where training stopped.** Seed 0's curve (40 points, one episode per context) peaked at 3824 at
   2.2M steps; at 3.5M to 4M it reads 210, 2382, 283, -50, 361 and 3303. Its final policy landed on a
   high point of that swing: 100k steps earlier it would have scored near 361. Seed 1's is steadier:
   its peak, 2946, came at 2.9M, and its last eight points lie between 2276 and 2846. Seed 2's last
-  ten points lie between 1907 and 3768, its highest at the end; seed 3's between 1615 and 2786.
+  ten points lie between 1907 and 3768, its highest at the end; seed 3's between 1615 and 2786; seed
+  4's between 1059 and 3444, its highest at the end (it dipped to 1023 at 3.0M and recovered by 3.3M).
 - **Per context.** Seed 0 scores 2021 to 3828 per context, seed 1 687 to 3044; in both, one episode
   of the same context falls far below its pair (2021 and 3293; 687 and 2006). Seed 2 scores 2895 to
-  4201, seed 3 1883 to 2873; their two episodes of a context are never more than 230 apart.
+  4201, seed 3 1883 to 2873, seed 4 2250 to 3872; their two episodes of a context are never more than
+  230 apart.
 - **What ours adds.** Phase 1's PPO optimizes the normalized reward plus 0.1 times the adaptation
   module's information gain, I_t = H(q(z | h_{t-1})) - H(q(z | h_t)) in nats (the rma plugin's
   docstring; `intrinsic_scale` in its table). 000 gives the gain's form, I = H(s) - H(s | o), not
   its weight.
-- Provisional: seed 4 is still to record.
 """
 
 SPEC = TaskSpec(
