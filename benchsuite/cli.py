@@ -519,6 +519,8 @@ def cmd_reproduce(args) -> int:
 
     folder = _results_folder(args)
     records = leaderboard.load_records(folder, _stored_runs(args.store))
+    if args.missing:
+        return _plan_missing(args.source, records)
     with snapshot.using(snapshot.for_records(records, folder)):
         report = reproduction.lines(leaderboard.build_rows(records), records)
     sources = sorted({line.source for line in report})
@@ -531,6 +533,45 @@ def cmd_reproduce(args) -> int:
                       escape(line.verdict + (f" (why: {line.why})" if line.why else "")))
     out.print(table)
     out.print(", ".join(f"{n} {verdict}" for verdict, n in reproduction.counts(report).items()) + f" ({len(report)} lines)")
+    return 0
+
+
+def _plan_missing(source: str | None, records: list[dict]) -> int:
+    """`reproduce --missing`: the cells the report's rows still lack at their budget's seeds, with `--dry-run`'s
+    estimates, and the `evaluate` commands that run them (a command run twice skips what it recorded)."""
+    from .leaderboard import reproduction
+    from .planning import plan
+    from .results import identity
+
+    reported = {t.id: t.source.split("_")[0] for t in plugins.suite().tasks if t.reported and (t.published or t.claims)}
+    if source is not None and source not in reported.values():
+        raise UnknownIdError("source", source, sorted(set(reported.values())), "the reproduction report")
+    done, cells, commands = {identity(r) for r in records}, [], []
+    for need in reproduction.needs([t for t, of in reported.items() if source in (None, of)]):
+        try:
+            planned = plan([need.algorithm], [need.task], protocols=[need.protocol], budget=need.budget,
+                           interfaces=[need.interface] if need.interface else None,
+                           regimes=[need.regime] if need.regime else None, done=done)
+        except UnknownIdError as exc:  # a row of an algorithm (or a name) this installation lacks
+            err.print(f"[yellow]skipped[/] {escape(need.algorithm)} on {escape(need.task)}: {escape(str(exc))}")
+            continue
+        for algorithm, task, reason in planned.incompatible:
+            err.print(f"[yellow]skipped[/] {escape(algorithm)} on {escape(task)}: {escape(reason)}")
+        missing = planned.cells
+        cells += missing
+        if missing:  # the cells' own interface and regime: "" where it is the algorithm's
+            first = missing[0]
+            flags = "".join(f" --{flag} {value}" for flag, value in (("interface", first.interface),
+                                                                     ("regime", first.regime)) if value)
+            commands.append(f"benchsuite evaluate -p {need.algorithm} -t {need.task} --protocol {need.protocol} "
+                            f"-b {need.budget}{flags}" + "".join(f" --seed {c.seed}" for c in missing))
+    if not cells:
+        out.print("every row the report reads has its budget's seeds recorded")
+        return 0
+    _print_plan(cells, [r for r in records if not r.get("rescored_from")], 1)
+    out.print("to run them (add --checkpoint-every 10 for long cells):")
+    for command in commands:
+        out.print("  " + escape(command), soft_wrap=True)
     return 0
 
 
@@ -694,6 +735,8 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--source", help="only this source document's lines (000, 001, 002 or 003)")
     c.add_argument("--results", default=str(RESULTS_DIR), help=f"recorded JSON lines (default {RESULTS_DIR})")
     c.add_argument("--store", help="also include this store's successful runs")
+    c.add_argument("--missing", action="store_true", help="instead: the cells its rows still lack at their budget's "
+                                                         "seeds, their estimated time, and the commands that run them")
 
     c = command("new-plugin", cmd_new_plugin, "scaffold a third-party algorithm (or --task) plugin package")
     c.add_argument("name", nargs="?", help="algorithm id, e.g. my-algo")

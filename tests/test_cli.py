@@ -139,7 +139,7 @@ def test_incompatible_pairs_are_reported_not_crashed(store_path):
 
 def test_show_prints_the_card_with_source_numbers():
     card = run_cli("show", "noisy-cartpole-v0").stdout
-    assert "| `paper` | noiseless: 100000, noisy: 200000 | 3 | 10 |" in card
+    assert "| `paper` | noiseless: 100000, noisy: 200000 | 5 | 10 |" in card
     assert "| noisy | pd-sac | 165.6 | 46.9 | 3 |" in card
 
 

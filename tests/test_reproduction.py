@@ -95,6 +95,21 @@ def test_the_reproduce_command_filters_by_source_and_counts(tmp_path, capsys):
     assert "did you mean" in capsys.readouterr().err
 
 
+def test_reproduce_missing_plans_the_seeds_the_reports_rows_lack(base, tmp_path, capsys):
+    from benchsuite.cli import _plan_missing
+
+    command = "benchsuite evaluate -p lqr -t noisy-cartpole-v1 --protocol noisy -b paper"
+    assert main(["reproduce", "--missing", "--source", "003", "--results", str(tmp_path)]) == 0  # nothing recorded
+    printed = capsys.readouterr().out
+    assert f"{command} --seed 0 --seed 1 --seed 2 --seed 3 --seed 4\n" in printed
+    assert "-p pd-sac -t noisy-cartpole-v1 --protocol noisy -b paper --interface pd" not in printed  # pd: its own
+    assert "-p pd-sac -t noisy-cartpole-v1 --protocol noisy -b paper --seed 0" in printed
+    assert "-t cheetah-v0" not in printed  # another source's
+    assert _plan_missing("003", _runs(base, "noisy-cartpole-v1", "noisy", "lqr", "direct", [199.0] * 4)) == 0
+    printed = capsys.readouterr().out
+    assert f"{command} --seed 4\n" in printed  # seeds 0 to 3 are recorded
+
+
 def test_the_readme_quotes_the_committed_reports_counts():
     report = (ROOT / "leaderboard/REPRODUCTION.md").read_text()
     counts = re.search(r"\*\*(\d+) lines:\*\* (.*)\.", report)

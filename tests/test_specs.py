@@ -34,7 +34,7 @@ def test_unknown_protocol_and_budget_are_did_you_mean_errors():
 def test_budget_steps_per_protocol():
     budget = plugins.get_task("noisy-cartpole-v0").budget("paper")
     assert (budget.steps_for("noiseless"), budget.steps_for("noisy"), budget.seeds, budget.eval_episodes) == (
-        100_000, 200_000, 3, 10)
+        100_000, 200_000, 5, 10)
     with pytest.raises(BenchsuiteError, match="no steps for protocol"):
         budget.steps_for("other")
 

@@ -55,6 +55,29 @@ def lines(rows: Sequence[Row], records: Sequence[dict]) -> list[Line]:
     return out
 
 
+@dataclass(frozen=True, order=True)
+class Need:
+    """A row the report reads: what `benchsuite reproduce --missing` plans the missing seeds of."""
+
+    task: str
+    algorithm: str
+    protocol: str
+    interface: str
+    regime: str  # "": the algorithm's own
+    budget: str
+
+
+def needs(task_ids: Sequence[str]) -> list[Need]:
+    """Every row the report's lines of these tasks read, once each."""
+    out = set()
+    for task in filter(None, map(registered_task, task_ids)):
+        if task.reported:
+            out |= {Need(task.id, p.algorithm, p.protocol, p.interface, "", _budget(task)) for p in task.published}
+            out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, c.budget)
+                    for c in task.claims for s in (c.a, c.b)}
+    return sorted(out)
+
+
 def counts(report: Sequence[Line]) -> dict[str, int]:
     return {v: sum(line.verdict == v for line in report) for v in VERDICTS}
 

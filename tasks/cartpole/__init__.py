@@ -30,7 +30,7 @@ using policy modulated PD controller*).
 | observation | [x, x_dot, theta, theta_dot], theta wrapped to [-pi, pi) | wrapping is our choice |
 | noise (`noisy`) | N(0, 0.05^2) added to all four observed states, every step; reward uses the true state | 003 III-B |
 | evaluation grid | `map-noise`: the noise std at 0, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15 and 0.2, the only context parameter (`obs_noise_std`) | issue 22 (003 evaluates each policy at its training level only); the values are ours: 003's 0 and 0.05, between them, and up to 4x beyond. Its policies come from `noiseless` and `noisy` by `benchsuite rescore` |
-| `paper` budget | 100k steps noiseless, 200k noisy, 3 seeds, 10 evaluation episodes | 003 III-B |
+| `paper` budget | 100k steps noiseless, 200k noisy, 5 seeds, 10 evaluation episodes | 003 III-B (its steps and episodes; it ran 3 seeds, we run 5) |
 | SAC | stable-baselines3's SAC (two Q networks with Polyak-averaged targets, no V network, alpha tuned to a target entropy), two 64-unit hidden layers for the Qs and pi, otherwise SB3's defaults | 003 III-A: "four neural networks to approximate V, Q [two] and pi", "two 64-neuron fully connected hidden layers", alpha "some scaling constant"; it cites [6], whose SAC is SB3's (no V, tuned alpha); we run that |
 
 Evaluation: each run's policy is scored by the suite on 10 episodes (initial states and noise
@@ -82,7 +82,7 @@ SPEC = TaskSpec(
                summary="seconds; exercises every code path, learns nothing"),
         Budget("default", steps=15_000, seeds=1, eval_episodes=10, curve_points=5, curve_episodes=3, timeout=3600,
                summary="CPU scale: a couple of minutes per SAC cell"),
-        Budget("paper", steps={"noiseless": 100_000, "noisy": 200_000}, seeds=3, eval_episodes=10,
+        Budget("paper", steps={"noiseless": 100_000, "noisy": 200_000}, seeds=5, eval_episodes=10,
                curve_points=20, curve_episodes=3, timeout=6 * 3600, summary="003 III-B"),
     ),
     metrics=("return", "episode_length"),

@@ -36,7 +36,7 @@ Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planni
 | metrics | `final_map_error` (primary, lower is better), `reward_per_step`, `return`; per-step traces of reward and map error | 002 Figs. 2-9 |
 | pseudo-reward | 002 eq. 5 for the model-based agent: the grid mean of mu - sigma^2 of a (predicted) observation, on the belief's scale ([0, 1]) | 002 Sec. IV-C |
 | expert | 002's Perfect agent: the candidate cell centre whose visit lowers L most (ground truth, noise-free look-ahead) | 002 Sec. IV-D |
-| budgets | 002's per agent: PPO 300k, DQN 100k, TD3 300k, model-based 400k (40 x 10k random steps), BC 50k expert steps, DAgger 10k | 002 Sec. V-A |
+| budgets | 002's per agent: PPO 300k, DQN 100k, TD3 300k, model-based 400k (40 x 10k random steps), BC 50k expert steps, DAgger 10k; 5 seeds | 002 Sec. V-A; the seeds are ours |
 | DAgger's mixture | 002: "rollouts of step size 2000 were collected by the expert", with the imitation library's DAgger. Ours: in round k (from 0) the expert acts with probability beta = max(0, 1 - k/15), the library's default LinearBetaSchedule(15), else the learner; the expert labels every state. So 002's 5 rounds of 2000 steps run at beta 1, 14/15, ..., 11/15. Rows recorded before this (the learner acting from round 0) keep their own fingerprint; `beta_rampdown_rounds: 0` runs that variant | 002 Sec. V-A; imitation's `DAggerTrainer` |
 
 ### Why 002's map errors compare only in order
@@ -132,7 +132,7 @@ SPEC = TaskSpec(
     budgets=(
         Budget("smoke", steps=200, seeds=1, eval_episodes=1, curve_points=1, curve_episodes=1, timeout=600,
                summary="seconds; exercises every code path"),
-        Budget("paper", steps=300_000, seeds=3, eval_episodes=1, curve_points=10, curve_episodes=1, timeout=6 * 3600,
+        Budget("paper", steps=300_000, seeds=5, eval_episodes=1, curve_points=10, curve_episodes=1, timeout=6 * 3600,
                algorithm_steps={"dqn": 100_000, "model-based": 400_000, "bc": 50_000, "dagger": 10_000},
                summary="002's budget per agent (PPO, TD3 300k; DQN 100k; ...)"),
     ),
