@@ -29,7 +29,9 @@ episodes: 188.8 to 210.8).
 - **Comparable in kind only.** 001's humanoid is Unity's (39 actions, 26 degrees of freedom) with its
   own episode length and course; ours is gymnasium's `Humanoid-v5` (17 actuators) on our rebuild of the
   course (the table above). The reward has 001's form, not its scale.
-- Provisional: more seeds, and the `no-obstacle-obs` cell at 13M, are still to record.
+- Provisional: seeds 1 and 2 are still to record, and so is the `no-obstacle-obs` row. The claim's
+  line reads that row at the same 5M steps (with the observation against without it). 001's 13M steps
+  without the observation would need a budget of their own, which the task does not have yet.
 """
 COURSES_PER_SPLIT = 1e9  # training courses have seeds in [0, 1e9), evaluation courses in [1e9, 2e9)
 CARD = """\
