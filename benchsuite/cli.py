@@ -415,7 +415,6 @@ def cmd_leaderboard(args) -> int:
     from . import leaderboard
     from .leaderboard import snapshot
     from .results import read_folder
-    from .store import Store
 
     folder = _results_folder(args)
     stored = _stored_runs(args.store)  # the store's errors first, as `load_records` gives them
@@ -457,7 +456,6 @@ def cmd_compare(args) -> int:
     """Two algorithms' recorded seeds on one task x protocol x budget: intervals, difference, P(A > B)."""
     from . import leaderboard, stats
     from .leaderboard.rows import seeds_claim
-    from .store import Store
 
     task = plugins.get_task(args.task)
     protocol = task.protocol(args.protocol or task.main_protocol or task.protocols[0].name).name

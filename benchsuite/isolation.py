@@ -209,9 +209,10 @@ class Channel:
 
 # -- the evaluator's side ---------------------------------------------------------------------
 class PluginProcess:
-    """The forked child running ``main(channel)``, as the evaluator sees it. The child first turns what
-    it inherited (the worker's pipes to the sweep among them) into /dev/null, then confines itself (`sandbox`) before ``main`` runs: it may write only beneath its working
-    folder, ``writable`` and a temporary folder of its own (its ``TMPDIR``, removed by `close`)."""
+    """The forked child running ``main(channel)``, as the evaluator sees it. Before ``main`` runs, the
+    child turns what it inherited (the worker's pipes to the sweep among them) into /dev/null and confines
+    itself (`sandbox`): it may write only beneath its working folder, ``writable`` and a temporary folder
+    of its own (its ``TMPDIR``, removed by `close`)."""
 
     def __init__(self, main: Callable[[Channel], None], writable: Sequence[Path] = ()):
         ours, theirs = Channel.pair()

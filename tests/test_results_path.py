@@ -3,8 +3,6 @@ paths. Records come back as validated JSON (nothing unpickled or evaluated), med
 leave `media/`, and what a hostile record says is escaped on every page it reaches through import."""
 
 import ast
-import csv
-import io
 import json
 from pathlib import Path
 

@@ -15,9 +15,8 @@ import dataclasses
 import math
 import statistics
 from collections import defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from .. import plugins, stats
 from ..results import identity, load_records, record_fingerprint  # noqa: F401 (load_records: the package's API)
