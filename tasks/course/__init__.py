@@ -59,7 +59,7 @@ obstacle course with PPO). We rebuild its course in MuJoCo around a gymnasium bo
 | protocols | `static`: one fixed course; `randomized`: each training episode draws one of 20 000 courses (nearly every episode new at our budgets), evaluation on 20 held-out courses from disjoint seeds | 001 Sec. 4.4, 4.5 |
 | evaluation | {eval_line}, deterministic actions | ours |
 | `cpu` budget | 1M steps (SAC 200k: it trains at ~150 steps/s here), 3 seeds | ours |
-| `paper` budget | 5M steps static, 80M randomized | 001 Sec. 4.4.2 (5M to ~500 reward with obstacle observations, 13M without), Sec. 4.3.2 (80M, its longest run) |
+| `paper` budget | 5M steps static, 80M randomized; 3 seeds | 001 Sec. 4.4.2 (5M to ~500 reward with obstacle observations, 13M without), Sec. 4.3.2 (80M, its longest run); 3 seeds, not 5: a 5M humanoid cell takes ~2.2 h of one core here (issue 19 allows 3 where 5 do not fit) |
 | published | ~500 reward on the static course after 5M (obstacle observations) and 13M steps (without) | 001 Sec. 4.4.2, Figs. 4.9-4.10; Unity's humanoid, Unity's episode length: comparable only in kind |
 """
 
