@@ -541,7 +541,7 @@ def _plan_missing(source: str | None, records: list[dict]) -> int:
     from .planning import plan
     from .results import identity
 
-    reported = {t.id: t.source.split("_")[0] for t in plugins.suite().tasks if t.reported and (t.published or t.claims)}
+    reported = {t.id: reproduction.source_of(t) for t in plugins.suite().tasks if reproduction.reports(t)}
     if source is not None and source not in reported.values():
         raise UnknownIdError("source", source, sorted(set(reported.values())), "the reproduction report")
     done, cells, commands = {identity(r) for r in records}, [], []

@@ -46,13 +46,23 @@ def lines(rows: Sequence[Row], records: Sequence[dict]) -> list[Line]:
     out = []
     for task_id in sorted({r.task for r in rows} | {r["task"] for r in records} | set(snapshot.described())):
         task = registered_task(task_id)
-        if task is None or not task.reported or not (task.published or task.claims):
+        if task is None or not reports(task):
             continue
-        number_of = task.source.split("_")[0] or task_id
+        number_of = source_of(task)
         finder = _Finder(task, rows, records)
         out += [_figure_line(task, number_of, finder, p) for p in task.published]
         out += [_claim_line(task, number_of, finder, c) for c in task.claims]
     return out
+
+
+def reports(task) -> bool:
+    """Whether the task (its spec or snapshot) has lines in the report."""
+    return bool(task.reported and (task.published or task.claims))
+
+
+def source_of(task) -> str:
+    """The number of the task's source document ("000"), its lines' source in the report."""
+    return task.source.split("_")[0] or task.id
 
 
 @dataclass(frozen=True, order=True)
@@ -71,7 +81,7 @@ def needs(task_ids: Sequence[str]) -> list[Need]:
     """Every row the report's lines of these tasks read, once each."""
     out = set()
     for task in filter(None, map(registered_task, task_ids)):
-        if task.reported:
+        if reports(task):
             out |= {Need(task.id, p.algorithm, p.protocol, p.interface, "", _budget(task)) for p in task.published}
             out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, c.budget)
                     for c in task.claims for s in (c.a, c.b)}
