@@ -195,12 +195,13 @@ class Published:
 @dataclass(frozen=True)
 class Side:
     """One of the two rows a `Claim` compares: an algorithm on a protocol ("" interface: the algorithm's
-    default; "" regime: its own, not one of the task's observation ablations)."""
+    default; "" regime: its own, not one of the task's observation ablations; "" budget: the claim's)."""
 
     algorithm: str
     protocol: str
     interface: str = ""
     regime: str = ""
+    budget: str = ""  # where a source gives the two sides different samples (001: 5M with, 13M without)
 
 
 @dataclass(frozen=True)
@@ -376,8 +377,8 @@ class TaskSpec:
                     raise UnknownIdError("protocol", side.protocol, protocols, f"task {self.id!r} (a claim)")
                 if side.interface and side.interface not in self.interfaces:
                     raise UnknownIdError("interface", side.interface, self.interfaces, f"task {self.id!r} (a claim)")
-            if claim.budget not in budgets:
-                raise UnknownIdError("budget", claim.budget, budgets, f"task {self.id!r} (a claim)")
+                if (side.budget or claim.budget) not in budgets:
+                    raise UnknownIdError("budget", side.budget or claim.budget, budgets, f"task {self.id!r} (a claim)")
             if claim.measure == "steps" and self.threshold is None:
                 raise BenchsuiteError(f"task {self.id!r}: a claim on steps needs the task's threshold")
         for why in [c.why for c in self.claims] + [p.why for p in self.published]:

@@ -86,6 +86,26 @@ def test_a_ratio_outside_our_interval_but_on_its_side_of_one_is_ordering_only(ba
     assert "(under 5 seeds: provisional)" in _line(_report(few), "ppo on train-to-test").ours
 
 
+def test_a_claims_side_reads_its_own_budget(base):
+    """001: the humanoid with the obstacle observation at 5M (paper) against without it at 13M (paper-13m)."""
+    task = "obstacle-course-humanoid-v1"
+    seen = _runs(base, task, "static", "ppo", "direct", [190, 200, 210], curve=[(2_000_000, 50), (3_000_000, 120)])
+    blind = _runs(base, task, "static", "ppo", "direct", [150, 160, 170], budget="paper-13m",
+                  curve=[(5_000_000, 40), (8_000_000, 110)])
+    for r in seen + blind:
+        r["metrics"] |= {"success_rate": 0.0, "obstacles_cleared": 9.0}  # the course's shown metrics
+    for r in blind:
+        r["regime"] = "no-obstacle-obs"
+    faster = "By providing information about obstacles"
+    line = _line(_report(seen + blind), faster)
+    assert "b over a 2.67 [2.67, 2.67]" in line.ours  # 8M over 3M steps to a return of 100, in every seed
+    assert line.verdict == "ordering only"  # faster, but 001's 2.6 lies outside
+    assert "(paper-13m, 3 seeds): mean 8000000 steps to 100" in line.ours
+    at_5m = [{**r, "budget": "paper", "key": r["key"].replace("paper-13m", "paper")} for r in blind]
+    line = _line(_report(seen + at_5m), faster)  # the same seeds at paper's budget are not the row it reads
+    assert line.verdict == "not run" and line.ours == "no paper-13m row of ppo on static (no-obstacle-obs)"
+
+
 def test_the_reproduce_command_filters_by_source_and_counts(tmp_path, capsys):
     assert main(["reproduce", "--source", "003"]) == 0
     printed = capsys.readouterr().out

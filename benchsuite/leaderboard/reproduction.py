@@ -83,7 +83,7 @@ def needs(task_ids: Sequence[str]) -> list[Need]:
     for task in filter(None, map(registered_task, task_ids)):
         if reports(task):
             out |= {Need(task.id, p.algorithm, p.protocol, p.interface, "", _budget(task)) for p in task.published}
-            out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, c.budget)
+            out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, s.budget or c.budget)
                     for c in task.claims for s in (c.a, c.b)}
     return sorted(out)
 
@@ -144,12 +144,12 @@ def _figure_line(task, source: str, finder: _Finder, p) -> Line:
 
 
 def _claim_line(task, source: str, finder: _Finder, c) -> Line:
-    a, b = (finder.row(s.algorithm, s.protocol, s.interface, s.regime, c.budget) for s in (c.a, c.b))
+    a, b = (finder.row(s.algorithm, s.protocol, s.interface, s.regime, s.budget or c.budget) for s in (c.a, c.b))
     published = "" if c.value is None else f"{c.value}x"
     if a is None or b is None:
-        missing = ", ".join(f"{s.algorithm} on {s.protocol}" + (f" ({s.regime})" if s.regime else "")
-                            for s, r in ((c.a, a), (c.b, b)) if r is None)
-        return Line(source, task.id, c.text, c.source, published, f"no {c.budget} row of {missing}", "not run")
+        missing = ", ".join(f"{s.budget or c.budget} row of {s.algorithm} on {s.protocol}"
+                            + (f" ({s.regime})" if s.regime else "") for s, r in ((c.a, a), (c.b, b)) if r is None)
+        return Line(source, task.id, c.text, c.source, published, f"no {missing}", "not run")
     (x, x_bound), (y, y_bound) = finder.values(a, c.measure), finder.values(b, c.measure)
     if x is None or y is None:
         return Line(source, task.id, c.text, c.source, published, "a row it needs has no learning curve", "not run")

@@ -83,6 +83,7 @@ class SideInfo(_Data):
     protocol: Name
     interface: Name  # resolved, as a published row's
     regime: Name | Literal[""]
+    budget: Name | Literal[""] = ""  # resolved: its own, else its claim's ("" in snapshots made before sides had one)
 
 
 class ClaimInfo(_Data):
@@ -286,7 +287,7 @@ def _published(task_spec, p, defaults: Mapping[str, str]) -> PublishedInfo:
 
 
 def _claim(task_spec, c, defaults: Mapping[str, str]) -> ClaimInfo:
-    sides = {k: SideInfo(algorithm=s.algorithm, protocol=s.protocol, regime=s.regime,
+    sides = {k: SideInfo(algorithm=s.algorithm, protocol=s.protocol, regime=s.regime, budget=s.budget or c.budget,
                          interface=_interface(task_spec, s.algorithm, s.interface, defaults))
              for k, s in (("a", c.a), ("b", c.b))}
     return ClaimInfo(text=c.text, source=c.source, kind=c.kind, value=c.value, measure=c.measure, budget=c.budget,

@@ -29,9 +29,13 @@ episodes: 188.8 to 210.8).
 - **Comparable in kind only.** 001's humanoid is Unity's (39 actions, 26 degrees of freedom) with its
   own episode length and course; ours is gymnasium's `Humanoid-v5` (17 actuators) on our rebuild of the
   course (the table above). The reward has 001's form, not its scale.
-- Provisional: seeds 1 and 2 are still to record, and so is the `no-obstacle-obs` row. The claim's
-  line reads that row at the same 5M steps (with the observation against without it). 001's 13M steps
-  without the observation would need a budget of their own, which the task does not have yet.
+- Provisional: seeds 1 and 2 are still to record, and so is the `no-obstacle-obs` row.
+- **001's "three times faster", as a ratio of steps.** 001 reaches its level after 5M steps with the
+  obstacle observation and after ~13M without (Figs. 4.9-4.10). The claim's line reads the `paper` row
+  (5M) against the `no-obstacle-obs` row at `paper-13m` (13M steps, 3 seeds, a curve point every 125k
+  steps as `paper`'s), each seed's steps to the task's threshold, a return of 100 (ours: about half of
+  what our 5M seed 0 reaches; 001's ~500 is on another body's scale). A seed that never reaches it
+  counts its whole budget, and the line says so.
 """
 COURSES_PER_SPLIT = 1e9  # training courses have seeds in [0, 1e9), evaluation courses in [1e9, 2e9)
 CARD = """\
@@ -79,7 +83,7 @@ PROTOCOLS = (
 )
 
 
-def _budgets(eval_episodes: int) -> tuple[Budget, ...]:
+def _budgets(eval_episodes: int, *extra: Budget) -> tuple[Budget, ...]:
     return (
         Budget("smoke", steps=300, seeds=1, eval_episodes=1, curve_points=1, curve_episodes=1, timeout=600,
                summary="seconds; exercises every code path"),
@@ -89,7 +93,14 @@ def _budgets(eval_episodes: int) -> tuple[Budget, ...]:
         Budget("paper", steps={"static": 5_000_000, "randomized": 80_000_000}, seeds=3, eval_episodes=eval_episodes,
                curve_points=40, curve_episodes=1, timeout=7 * 24 * 3600,
                summary="001: 5M steps on the static course (Sec. 4.4.2), 80M its longest run (Sec. 4.3.2)"),
+        *extra,
     )
+
+
+PAPER_13M = Budget("paper-13m", steps={"static": 13_000_000}, seeds=3, eval_episodes=5, curve_points=104,
+                   curve_episodes=1, timeout=7 * 24 * 3600,
+                   summary="001 Sec. 4.4.2: 13M steps, what its humanoid needed without the obstacle observation "
+                           "(static course; a curve point every 125k steps, as paper's)")
 
 
 OBSTACLE_OBS = {  # per task version: the obstacle observation (env option obstacle_frame), as the card says it
@@ -112,8 +123,10 @@ def _heights_grid(layout) -> Protocol:
                     "clearance at 4 values each (16 courses)", context_seed=4002, grid=values)
 
 
-def _spec(body: str, random: dict[str, float], version: int = 0, notes: str = "", **card) -> TaskSpec:
-    """``card``: the card's table entries; ``notes``: Markdown after the table (the why-paragraphs of `reproduce`)."""
+def _spec(body: str, random: dict[str, float], version: int = 0, notes: str = "", budgets: tuple[Budget, ...] = (),
+          threshold: float | None = None, **card) -> TaskSpec:
+    """``card``: the card's table entries; ``notes``: Markdown after the table (the why-paragraphs of `reproduce`);
+    ``budgets``: the body's own, after smoke, cpu and paper."""
     profile = BODIES[body]
     layout = profile.layout
     frame, obstacle_line, obstacle_source = OBSTACLE_OBS[version]
@@ -132,7 +145,8 @@ def _spec(body: str, random: dict[str, float], version: int = 0, notes: str = ""
                       doc="every bar's clearance but the final one's (the course's own when unset)"),
         )),
         protocols=protocols,
-        budgets=_budgets(eval_episodes=5),
+        budgets=_budgets(5, *budgets),
+        threshold=threshold,
         default_budget="cpu",
         metrics=("return", "success_rate", "obstacles_cleared", "cleared_fraction", "distance"),
         shown=("success_rate", "obstacles_cleared"),
@@ -167,9 +181,13 @@ def _humanoid(version: int, reported: bool) -> TaskSpec:
                              note="~500 after 5M steps with obstacle observations (13M without); Unity's humanoid",
                              why=HUMANOID_WHY if reported else ""),),
         notes=HUMANOID_NOTES if reported else "",
-        claims=(Claim("this level of proficiency can be achieved after only 5 million steps ..., whereas without these "
-                      "improvements, it required approximately 13 million steps", "001 Sec. 4.4.2", "better",
-                      Side("ppo", "static"), Side("ppo", "static", regime="no-obstacle-obs")),),
+        budgets=(PAPER_13M,),
+        threshold=100.0,  # steps to a return of 100: ours (about half our 5M humanoid's; see the card)
+        claims=(Claim("By providing information about obstacles, the training process became approximately three "
+                      "times faster ... this level of proficiency can be achieved after only 5 million steps ..., "
+                      "whereas without these improvements, it required approximately 13 million steps",
+                      "001 Sec. 4.4.2", "ratio", Side("ppo", "static"),
+                      Side("ppo", "static", regime="no-obstacle-obs", budget="paper-13m"), value=2.6, measure="steps"),),
         reported=reported,
     )
 
