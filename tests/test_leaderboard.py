@@ -74,6 +74,19 @@ def test_a_row_says_which_seeds_resumed_from_a_checkpoint():
     assert row.provenance["resumed from a checkpoint"] == "seed 1 at 150, 400"
 
 
+def test_a_row_says_what_share_of_its_wall_time_the_curve_took():
+    records = _records()
+    lqr = [r for r in records if r["algorithm"] == "lqr" and r["budget"] == "smoke"]
+    for r, (spent, wall) in zip(lqr, [(1.0, 10.0), (3.0, 10.0), (None, 50.0)]):
+        r["provenance"] |= {"curve_eval_s": spent, "wall_time_s": wall}
+    row = next(r for r in leaderboard.build_rows(records) if r.algorithm == "lqr" and r.budget == "smoke")
+    assert row.provenance["curve evaluation"] == "20.0% of the wall time (the 2 seeds that timed it)"
+    for r in lqr:
+        r["provenance"]["curve_eval_s"] = 0.0  # no curve evaluated: nothing to say
+    row = next(r for r in leaderboard.build_rows(records) if r.algorithm == "lqr" and r.budget == "smoke")
+    assert "curve evaluation" not in row.provenance
+
+
 def test_output_is_deterministic_and_independent_of_record_order():
     records = _records()
     first = _render(records)

@@ -214,7 +214,18 @@ def _provenance(runs: list[dict]) -> dict[str, str]:
             "hardware": distinct(", ".join(f"{k}={v}" for k, v in sorted(x["hardware"].items())) for x in p),
             "wall time per seed": f"{statistics.fmean(x['wall_time_s'] for x in p):.0f} s",
             "seeds": ", ".join(str(r["seed"]) for r in runs),
-            **_resumed(runs)}
+            **_curve_share(p), **_resumed(runs)}
+
+
+def _curve_share(provenances: list[dict]) -> dict[str, str]:
+    """The share of the wall time the learning curve's evaluations took (issue 18's target: <= 10%), over the
+    seeds that timed them (nothing if none did, or if they evaluated no curve)."""
+    timed = [x for x in provenances if x.get("curve_eval_s") is not None and x["wall_time_s"] > 0]
+    spent = sum(x["curve_eval_s"] for x in timed)
+    if not spent:
+        return {}
+    some = f" (the {len(timed)} seeds that timed it)" if len(timed) < len(provenances) else ""
+    return {"curve evaluation": f"{100 * spent / sum(x['wall_time_s'] for x in timed):.1f}% of the wall time{some}"}
 
 
 def _resumed(runs: list[dict]) -> dict[str, str]:
