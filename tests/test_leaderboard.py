@@ -330,6 +330,13 @@ def test_runs_with_different_fingerprints_land_in_rows_of_their_own_named_by_the
     assert "| lqr (tuned) | smoke |" in table
 
 
+def test_an_outdated_configuration_is_told_apart_by_its_fingerprint_and_todays_keeps_its_name():
+    default = _records()
+    outdated = [_reconfigured(r, None, hyperparameters={"gain": 3.0}) for r in default[:2]]  # no table of today's
+    names = {r.name for r in leaderboard.build_rows(default + outdated) if not r.published and r.algorithm == "lqr"}
+    assert names == {"lqr", f"lqr [{outdated[0]['fingerprint']}]"}
+
+
 def test_a_record_whose_configuration_was_edited_under_its_fingerprint_is_rejected():
     from benchsuite.errors import RecordError
 

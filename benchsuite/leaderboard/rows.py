@@ -84,10 +84,11 @@ CI_SEEDS = 5  # fewer seeds: a row's intervals are its seeds' range, not a 95% C
 ROW_FIELDS = ("task", "protocol", "regime", "budget", "algorithm", "interface")
 
 
-def table_name(record: dict) -> str:
+def table_name(record: dict) -> str | None:
     """The name of the hyper-parameter table the record ran ("" the default): as the record says, or for
     a record made before records named it, the installed algorithm's table that resolves to its
-    hyper-parameters ("" if none does: `names` then tells its row apart by its fingerprint)."""
+    hyper-parameters (None if none does: an outdated configuration, which `names` tells apart by its
+    fingerprint)."""
     if record.get("table") is not None:
         return record["table"]
     task = registered_task(record["task"])
@@ -97,24 +98,31 @@ def table_name(record: dict) -> str:
 
     algorithms = plugins.suite().algorithms
     if record["algorithm"] not in algorithms:
-        return ""
-    return table_of(algorithms.get(record["algorithm"]), record["task"], record["hyperparameters"]) or ""
+        return None
+    return table_of(algorithms.get(record["algorithm"]), record["task"], record["hyperparameters"])
 
 
 def names(records: Sequence[dict]) -> dict[str, str]:
     """Each record's row name by `identity`: its algorithm, with its table's name where that is not the
-    default table (``ppo (zoo)``), with its fingerprint where rows of one cell would share a name."""
-    named = {identity(r): r["algorithm"] + (f" ({t})" if (t := table_name(r)) else "")
+    default table (``ppo (zoo)``). Where rows of one cell would share a name, an outdated configuration's
+    (no table of today's resolves to it) adds its fingerprint, and so do all of them if several are of
+    today's tables (a budget's steps changed: ``lqr [1a2b3c4d]``)."""
+    tables = {identity(r): table_name(r) for r in records}
+    named = {identity(r): r["algorithm"] + (f" ({t})" if (t := tables[identity(r)]) else "")
              + (f" [{r['eval_split']}]" if r.get("eval_split") else "") for r in records}
 
     def place(r: dict) -> tuple:  # where two rows would meet: the same cell but for the algorithm, the same name
         return (*(r[f] for f in ROW_FIELDS if f != "algorithm"), named[identity(r)])
 
-    fingerprints = defaultdict(set)
+    fingerprints, current = defaultdict(set), defaultdict(set)
     for r in records:
         fingerprints[place(r)].add(record_fingerprint(r))
-    return {identity(r): named[identity(r)] + (f" [{record_fingerprint(r)}]" if len(fingerprints[place(r)]) > 1 else "")
-            for r in records}
+        if tables[identity(r)] is not None:
+            current[place(r)].add(record_fingerprint(r))
+
+    def marked(r: dict) -> bool:
+        return len(fingerprints[place(r)]) > 1 and (tables[identity(r)] is None or len(current[place(r)]) > 1)
+    return {identity(r): named[identity(r)] + (f" [{record_fingerprint(r)}]" if marked(r) else "") for r in records}
 
 
 def group_of(record: dict) -> tuple:

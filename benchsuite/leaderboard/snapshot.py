@@ -128,7 +128,8 @@ class TaskSnapshot(_Data):
     # kind, or each one's
     traces: tuple[str, ...]
     default_interfaces: dict[Name, Name]  # algorithm -> the interface it drives here unless a cell names another
-    tables: dict[str, str]  # record identity -> its table's name, for records made before records named it
+    tables: dict[str, str | None]  # record identity -> its table's name, for records made before records named
+    # it (None: none of the tables of the snapshot's plugins resolves to its hyper-parameters)
     episode_scores: dict[str, tuple[float, ...]]  # record identity -> the primary metric of each episode
 
     @property
@@ -302,7 +303,7 @@ def _interface(task_spec, algorithm: str, interface: str, defaults: Mapping[str,
 def _tables(records: Sequence[dict], algorithms) -> dict[str, str]:
     from ..hyperparams import table_of
 
-    return {identity(r): table_of(algorithms.get(r["algorithm"]), r["task"], r["hyperparameters"]) or ""
+    return {identity(r): table_of(algorithms.get(r["algorithm"]), r["task"], r["hyperparameters"])
             for r in records if r.get("table") is None and r["algorithm"] in algorithms}
 
 
