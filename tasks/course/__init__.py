@@ -36,6 +36,8 @@ episodes: 188.8 to 210.8).
   steps as `paper`'s), each seed's steps to the task's threshold, a return of 100 (ours: about half of
   what our 5M seed 0 reaches; 001's ~500 is on another body's scale). A seed that never reaches it
   counts its whole budget, and the line says so.
+- **The randomized course** at 001's 80M steps would take ~35 h of one core per seed here. Its rows are
+  at `5m`: 5M steps, the static course's budget, 3 seeds (none recorded yet).
 """
 COURSES_PER_SPLIT = 1e9  # training courses have seeds in [0, 1e9), evaluation courses in [1e9, 2e9)
 CARD = """\
@@ -97,6 +99,10 @@ def _budgets(eval_episodes: int, *extra: Budget) -> tuple[Budget, ...]:
     )
 
 
+RANDOMIZED_5M = Budget("5m", steps={"randomized": 5_000_000}, seeds=3, eval_episodes=5, curve_points=40,
+                       curve_episodes=1, timeout=7 * 24 * 3600,
+                       summary="ours: the randomized course at the static course's 5M steps, the largest that fits "
+                               "here (001's 80M would take ~35 h of one core per seed)")
 PAPER_13M = Budget("paper-13m", steps={"static": 13_000_000}, seeds=3, eval_episodes=5, curve_points=104,
                    curve_episodes=1, timeout=7 * 24 * 3600,
                    summary="001 Sec. 4.4.2: 13M steps, what its humanoid needed without the obstacle observation "
@@ -181,7 +187,7 @@ def _humanoid(version: int, reported: bool) -> TaskSpec:
                              note="~500 after 5M steps with obstacle observations (13M without); Unity's humanoid",
                              why=HUMANOID_WHY if reported else ""),),
         notes=HUMANOID_NOTES if reported else "",
-        budgets=(PAPER_13M,),
+        budgets=(RANDOMIZED_5M, PAPER_13M),
         threshold=100.0,  # steps to a return of 100: ours (about half our 5M humanoid's; see the card)
         claims=(Claim("By providing information about obstacles, the training process became approximately three "
                       "times faster ... this level of proficiency can be achieved after only 5 million steps ..., "
