@@ -204,6 +204,11 @@ class Side:
     budget: str = ""  # where a source gives the two sides different samples (001: 5M with, 13M without)
 
 
+def paper_budget(names: Sequence[str]) -> str:
+    """Of a task's budgets, the one the reproduction report reads the source's numbers at: ``paper``, else the last."""
+    return "paper" if "paper" in names else names[-1]
+
+
 @dataclass(frozen=True)
 class Claim:
     """A source's ordering or ratio claim, declared beside its published numbers; `benchsuite reproduce`
@@ -310,6 +315,8 @@ class TaskSpec:
     references: tuple[Reference, ...] = ()  # fixed normalization levels (low = 0, high = 1), with sources
     published: tuple[Published, ...] = ()
     claims: tuple[Claim, ...] = ()  # the source's ordering and ratio claims (`benchsuite reproduce`)
+    planned: tuple[Side, ...] = ()  # rows the source runs that no number or claim reads ("" budget: the
+    # task's paper one); `reproduce --missing` plans their seeds with the rest
     reported: bool = True  # False: a variant whose source's published numbers another task reports
     source: str = ""
     card: str = ""  # Markdown: every choice made where the source is silent
@@ -367,23 +374,35 @@ class TaskSpec:
             seen.add(where)
 
     def _check_claims(self) -> None:
-        """Claims name this task's protocols and interfaces, and budgets it has; every ``why`` names a heading
-        of its card, where the explanation is."""
-        protocols, budgets = [p.name for p in self.protocols], [b.name for b in self.budgets]
+        """Claims and planned rows name this task's protocols, interfaces, regimes and budgets; every ``why``
+        names a heading of its card, where the explanation is."""
         headings = card_headings(self.card)
+        for side in self.planned:
+            self._check_side(side, side.budget or self.paper_budget, "a planned row")
         for claim in self.claims:
             for side in (claim.a, claim.b):
-                if side.protocol not in protocols:
-                    raise UnknownIdError("protocol", side.protocol, protocols, f"task {self.id!r} (a claim)")
-                if side.interface and side.interface not in self.interfaces:
-                    raise UnknownIdError("interface", side.interface, self.interfaces, f"task {self.id!r} (a claim)")
-                if (side.budget or claim.budget) not in budgets:
-                    raise UnknownIdError("budget", side.budget or claim.budget, budgets, f"task {self.id!r} (a claim)")
+                self._check_side(side, side.budget or claim.budget, "a claim")
             if claim.measure == "steps" and self.threshold is None:
                 raise BenchsuiteError(f"task {self.id!r}: a claim on steps needs the task's threshold")
         for why in [c.why for c in self.claims] + [p.why for p in self.published]:
             if why and why not in headings:
                 raise UnknownIdError("card heading", why, headings, f"task {self.id!r} (a claim's why)")
+
+    def _check_side(self, side: Side, budget: str, what: str) -> None:
+        where = f"task {self.id!r} ({what})"
+        protocols, budgets = [p.name for p in self.protocols], [b.name for b in self.budgets]
+        if side.protocol not in protocols:
+            raise UnknownIdError("protocol", side.protocol, protocols, where)
+        if side.interface and side.interface not in self.interfaces:
+            raise UnknownIdError("interface", side.interface, self.interfaces, where)
+        if side.regime and side.regime not in self.regimes:
+            raise UnknownIdError("regime", side.regime, self.regimes, where)
+        if budget not in budgets:
+            raise UnknownIdError("budget", budget, budgets, where)
+
+    @property
+    def paper_budget(self) -> str:
+        return paper_budget([b.name for b in self.budgets])
 
     def reference(self, role: str, protocol: str, interface: str) -> Reference | None:
         return pick_reference(self.references, role, protocol, interface)

@@ -130,6 +130,23 @@ def test_reproduce_missing_plans_the_seeds_the_reports_rows_lack(base, tmp_path,
     assert f"{command} --seed 4\n" in printed  # seeds 0 to 3 are recorded
 
 
+def test_reproduce_missing_plans_the_rows_a_task_plans_beyond_its_lines(tmp_path, capsys):
+    import dataclasses
+
+    from benchsuite import plugins
+    from benchsuite.errors import UnknownIdError
+    from benchsuite.specs import Side
+
+    assert main(["reproduce", "--missing", "--source", "000", "--results", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    seeds = " --seed 0 --seed 1 --seed 2 --seed 3 --seed 4\n"
+    assert f"-p ppo -t cheetah-v0 --protocol train-to-test-nonstationary -b paper{seeds}" in printed  # no line reads it
+    assert f"-p rma -t cheetah-v0 --protocol train-to-test -b paper-8m{seeds}" in printed  # its own budget
+    cheetah = plugins.get_task("cheetah-v0")
+    with pytest.raises(UnknownIdError, match="did you mean 'paper-8m'"):
+        dataclasses.replace(cheetah, planned=(Side("rma", "train-to-test", budget="paper-8"),))
+
+
 def test_the_readme_quotes_the_committed_reports_counts():
     report = (ROOT / "leaderboard/REPRODUCTION.md").read_text()
     counts = re.search(r"\*\*(\d+) lines:\*\* (.*)\.", report)

@@ -20,7 +20,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .. import stats
-from ..specs import REGIMES, heading_anchor
+from ..specs import REGIMES, heading_anchor, paper_budget
 from . import snapshot
 from .rows import CI_SEEDS, PAIR_REPS, Row, group_of, number, registered_task
 from .markdown import cell
@@ -67,7 +67,8 @@ def source_of(task) -> str:
 
 @dataclass(frozen=True, order=True)
 class Need:
-    """A row the report reads: what `benchsuite reproduce --missing` plans the missing seeds of."""
+    """A row the report reads, or one its task plans: what `benchsuite reproduce --missing` plans the missing
+    seeds of."""
 
     task: str
     algorithm: str
@@ -78,13 +79,15 @@ class Need:
 
 
 def needs(task_ids: Sequence[str]) -> list[Need]:
-    """Every row the report's lines of these tasks read, once each."""
+    """Every row the report's lines of these tasks read, and every row they plan, once each."""
     out = set()
     for task in filter(None, map(registered_task, task_ids)):
         if reports(task):
             out |= {Need(task.id, p.algorithm, p.protocol, p.interface, "", _budget(task)) for p in task.published}
             out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, s.budget or c.budget)
                     for c in task.claims for s in (c.a, c.b)}
+            out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, s.budget or _budget(task))
+                    for s in task.planned}
     return sorted(out)
 
 
@@ -212,7 +215,7 @@ def _ordered(p, q) -> bool:
 
 
 def _budget(task) -> str:
-    return "paper" if "paper" in task.budgets else task.budgets[-1]
+    return paper_budget(task.budgets)
 
 
 def _why(task, heading: str, verdict: str) -> str:

@@ -121,6 +121,7 @@ class TaskSnapshot(_Data):
     references: tuple[ReferenceInfo, ...]
     published: tuple[PublishedInfo, ...]
     claims: tuple[ClaimInfo, ...]
+    planned: tuple[SideInfo, ...] = ()  # rows the source runs that no number or claim reads (budgets resolved)
     reported: bool  # whether `reproduce` reports its published numbers and claims
     source: str  # the source document's file name, e.g. 000_d4cf2b0ceeeba502.txt
     interfaces: tuple[Name, ...]
@@ -243,7 +244,7 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
     metrics = plugins.suite().metrics
     algorithms = plugins.suite().algorithms
     named = ({r["algorithm"] for r in records} | {p.algorithm for p in task_spec.published}
-             | {s.algorithm for c in task_spec.claims for s in (c.a, c.b)})
+             | {s.algorithm for c in task_spec.claims for s in (c.a, c.b)} | {s.algorithm for s in task_spec.planned})
     defaults = {a: algorithms.get(a).default_interface(task_spec) for a in algorithms.ids()
                 if every_algorithm or a in named}
     protocols = []
@@ -263,6 +264,7 @@ def of(task_spec, records: Sequence[dict], every_algorithm: bool = False) -> Tas
         references=tuple(ReferenceInfo(**dataclasses.asdict(r)) for r in task_spec.references), interfaces=tuple(task_spec.interfaces),
         published=tuple(_published(task_spec, p, defaults) for p in task_spec.published),
         claims=tuple(_claim(task_spec, c, defaults) for c in task_spec.claims), reported=task_spec.reported,
+        planned=tuple(_side(task_spec, s, s.budget or task_spec.paper_budget, defaults) for s in task_spec.planned),
         source=task_spec.source,
         actions=task_spec.actions if isinstance(task_spec.actions, str) else dict(task_spec.actions),
         traces=tuple(task_spec.traces),
@@ -288,11 +290,14 @@ def _published(task_spec, p, defaults: Mapping[str, str]) -> PublishedInfo:
 
 
 def _claim(task_spec, c, defaults: Mapping[str, str]) -> ClaimInfo:
-    sides = {k: SideInfo(algorithm=s.algorithm, protocol=s.protocol, regime=s.regime, budget=s.budget or c.budget,
-                         interface=_interface(task_spec, s.algorithm, s.interface, defaults))
-             for k, s in (("a", c.a), ("b", c.b))}
     return ClaimInfo(text=c.text, source=c.source, kind=c.kind, value=c.value, measure=c.measure, budget=c.budget,
-                     why=c.why, **sides)
+                     why=c.why, a=_side(task_spec, c.a, c.a.budget or c.budget, defaults),
+                     b=_side(task_spec, c.b, c.b.budget or c.budget, defaults))
+
+
+def _side(task_spec, s, budget: str, defaults: Mapping[str, str]) -> SideInfo:
+    return SideInfo(algorithm=s.algorithm, protocol=s.protocol, regime=s.regime, budget=budget,
+                    interface=_interface(task_spec, s.algorithm, s.interface, defaults))
 
 
 def _interface(task_spec, algorithm: str, interface: str, defaults: Mapping[str, str]) -> str:

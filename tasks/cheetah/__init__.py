@@ -194,6 +194,10 @@ SPEC = TaskSpec(
               "000 Table 2", "better", Side("rma", "train-to-test"), Side("rma-intrinsic-reward", "train-to-test"),
               why=INTRINSIC_WHY),
     ),
+    planned=(Side("ppo", "train-to-test-nonstationary"), Side("rma-policy-change", "train-to-test"),
+             Side("rma", "train-to-test", budget="paper-8m"),
+             *(Side("random", p) for p in ("normal", "train-to-test", "train-to-train", "test-to-test",
+                                            "train-to-test-nonstationary"))),  # 000's other systems and protocols
     source="000_d4cf2b0ceeeba502.txt",
     card=CARD,
 )

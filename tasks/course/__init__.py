@@ -130,7 +130,7 @@ def _heights_grid(layout) -> Protocol:
 
 
 def _spec(body: str, random: dict[str, float], version: int = 0, notes: str = "", budgets: tuple[Budget, ...] = (),
-          threshold: float | None = None, **card) -> TaskSpec:
+          threshold: float | None = None, planned: tuple[Side, ...] = (), **card) -> TaskSpec:
     """``card``: the card's table entries; ``notes``: Markdown after the table (the why-paragraphs of `reproduce`);
     ``budgets``: the body's own, after smoke, cpu and paper."""
     profile = BODIES[body]
@@ -165,6 +165,7 @@ def _spec(body: str, random: dict[str, float], version: int = 0, notes: str = ""
         main_protocol="randomized",
         published=card.pop("published", ()),
         claims=card.pop("claims", ()),
+        planned=planned,
         reported=card.pop("reported", True),
         source="001_0ced9115f97385f7.txt",
         card=CARD.format(obstacle_line=obstacle_line, obstacle_source=obstacle_source, final_x=layout.final_x, goal_x=layout.goal_x, low=layout.low, high=layout.high,
@@ -188,6 +189,7 @@ def _humanoid(version: int, reported: bool) -> TaskSpec:
                              why=HUMANOID_WHY if reported else ""),),
         notes=HUMANOID_NOTES if reported else "",
         budgets=(RANDOMIZED_5M, PAPER_13M),
+        planned=(Side("ppo", "randomized", budget="5m"),),
         threshold=100.0,  # steps to a return of 100: ours (about half our 5M humanoid's; see the card)
         claims=(Claim("By providing information about obstacles, the training process became approximately three "
                       "times faster ... this level of proficiency can be achieved after only 5 million steps ..., "
