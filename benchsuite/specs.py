@@ -170,7 +170,8 @@ class Budget:
             return int(self.algorithm_steps[algorithm])
         if isinstance(self.steps, Mapping):
             if protocol not in self.steps:
-                raise BenchsuiteError(f"budget {self.name!r} names no steps for protocol {protocol!r}")
+                raise BenchsuiteError(f"budget {self.name!r} names no steps for protocol {protocol!r}; it is for "
+                                      f"{', '.join(map(repr, self.steps))}: pick one of those, or another budget")
             return int(self.steps[protocol])
         return int(self.steps)
 

@@ -23,6 +23,9 @@
 - args: [evaluate, --plugin, lqr, --task, noisy-cartpole-v0, --budget, smok, --store, "{store}"]
   error: "did you mean 'smoke'?"
   why: an unknown budget
+- args: [evaluate, --plugin, ppo, --task, obstacle-course-humanoid-v1, --protocol, static, --budget, 5m, --store, "{store}"]
+  error: "budget '5m' names no steps for protocol 'static'; it is for 'randomized'"
+  why: a budget for some protocols only, asked for another
 - args: [evaluate, --plugin, ppo, --task, obstacle-course-walker-v0, --regime, no-obstacle, --budget, smoke, --store, "{store}"]
   error: "did you mean 'no-obstacle-obs'?"
   why: an unknown observation regime
