@@ -122,6 +122,7 @@ def names(records: Sequence[dict]) -> dict[str, str]:
 
     def marked(r: dict) -> bool:
         return len(fingerprints[place(r)]) > 1 and (tables[identity(r)] is None or len(current[place(r)]) > 1)
+
     return {identity(r): named[identity(r)] + (f" [{record_fingerprint(r)}]" if marked(r) else "") for r in records}
 
 
@@ -226,7 +227,7 @@ def _provenance(runs: list[dict]) -> dict[str, str]:
 
 
 def _curve_share(provenances: list[dict]) -> dict[str, str]:
-    """The share of the wall time the learning curve's evaluations took (issue 18's target: <= 10%), over the
+    """The share of the wall time the learning curve's evaluations took (the suite aims at <= 10%), over the
     seeds that timed them (nothing if none did, or if they evaluated no curve)."""
     timed = [x for x in provenances if x.get("curve_eval_s") is not None and x["wall_time_s"] > 0]
     spent = sum(x["curve_eval_s"] for x in timed)
