@@ -234,10 +234,13 @@ def _recorded(stored: list[dict], tasks: list[str]) -> list[dict]:
 
 
 def _print_plan(cells, records: list[dict], workers: int | None) -> None:
-    """--dry-run: each cell, its training steps, and its wall time as recorded runs suggest: the mean over
-    runs of the same configuration (algorithm, task, protocol, budget, fingerprint; any seed), else over
-    any protocol, else the rate of runs of the same hyper-parameters at other steps, times the cell's
-    steps. Cells the committed leaderboard already holds are marked: running them reproduces a recorded run."""
+    """--dry-run: each cell, its training steps, and its wall time as recorded runs suggest: the median over
+    runs of the same configuration (algorithm, task, protocol, budget, fingerprint; any seed) where there
+    are 3 of them, else over any protocol (the same env, at about the same rate; a busy machine's run
+    weighs less among more), else the rate of runs of the same hyper-parameters at other steps, times the
+    cell's steps. Cells the committed leaderboard already holds are marked: running them reproduces a
+    recorded run."""
+    import statistics
     from collections import defaultdict
 
     from .planning import train_steps
@@ -262,12 +265,13 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
         same = walls.get(cell.key.rsplit("/", 1)[0])
         similar = walls.get((cell.task, cell.algorithm, cell.budget, cell.fingerprint))
         scaled = rates.get((cell.task, cell.algorithm, json.dumps(cell.hyperparameters(), sort_keys=True)))
-        basis = same or similar or ([rate * steps for rate in scaled] if scaled and steps else None)
+        here = same if same and (len(same) >= 3 or len(same) == len(similar)) else None
+        basis = here or similar or ([rate * steps for rate in scaled] if scaled and steps else None)
         total_steps += steps
         if basis:
-            estimate = sum(basis) / len(basis)
+            estimate = statistics.median(basis)
             total_s += estimate
-            how = "this protocol" if same else "any protocol" if similar else "their rate, at other steps"
+            how = "this protocol" if here else "any protocol" if similar else "their rate, at other steps"
             table.add_row(escape(cell.key), f"{steps:,}", duration(estimate), f"{len(basis)} run(s), {how}", mark)
         else:
             unknown += 1
