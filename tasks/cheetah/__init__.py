@@ -88,9 +88,12 @@ see the next section). What the records and the encoding show:
 000 finds PPO "in test range" remarkably high, the testing domain "comparatively easier". Ours is
 the other way round so far, at 8M steps: PPO trained and evaluated in the test range
 (`test-to-test`, 3 seeds) scores 1559.15, 1971.37 and 2817.17 (mean 2115.90), in the training range
-(`train-to-train`, one seed) 3214.59, and on the nominal model (`normal`, one seed) 10378.17.
-- `train-to-train` scores 2950 to 3883 on its five contexts, the two episodes of each within 53 of
-  each other, and its curve is flat at 3200-3250 over the last points.
+(`train-to-train`, 4 seeds) 3214.59, 2885.18, 1056.45 and 3015.74 (mean 2542.99), and on the nominal
+model (`normal`, 4 seeds: 10378.17, 10021.33, 11111.07, 9863.93) 10343.62.
+- `train-to-train` is steady within each seed: seeds 0, 1 and 3 score 2259 to 4127 on their five
+  contexts, the two episodes of each within 70 of each other, their curves flat over the last ten
+  points (3155-3234, 2855-2923, 2951-3040). Seed 2 settled in a slower gait: 861 to 1280 on every
+  context, its curve at 1027-1055 over its last ten points and never above 1055.
 - `test-to-test` is uneven across its five contexts and unstable within them: seed 0 scores 811 to
   2866 per context, seed 1 1154 to 4050, seed 2 1413 to 6639; in one context each of seeds 0 and 1,
   one episode fails (seed 0: -75 and 1523; seed 1: 1870 and -29, at gravity -1.09). Their curves end
