@@ -553,7 +553,7 @@ def _plan_missing(source: str | None, records: list[dict]) -> int:
         try:
             planned = plan([need.algorithm], [need.task], protocols=[need.protocol], budget=need.budget,
                            interfaces=[need.interface] if need.interface else None,
-                           regimes=[need.regime] if need.regime else None, done=done)
+                           regimes=[need.regime] if need.regime else None, table=need.table, done=done)
         except UnknownIdError as exc:  # a row of an algorithm (or a name) this installation lacks
             err.print(f"[yellow]skipped[/] {escape(need.algorithm)} on {escape(need.task)}: {escape(str(exc))}")
             continue
@@ -564,7 +564,8 @@ def _plan_missing(source: str | None, records: list[dict]) -> int:
         if missing:  # the cells' own interface and regime: "" where it is the algorithm's
             first = missing[0]
             flags = "".join(f" --{flag} {value}" for flag, value in (("interface", first.interface),
-                                                                     ("regime", first.regime)) if value)
+                                                                     ("regime", first.regime), ("table", need.table))
+                            if value)
             commands.append(f"benchsuite evaluate -p {need.algorithm} -t {need.task} --protocol {need.protocol} "
                             f"-b {need.budget}{flags}" + "".join(f" --seed {c.seed}" for c in missing))
     if not cells:

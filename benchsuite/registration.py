@@ -97,7 +97,9 @@ def encode(value: Any) -> Any:
     if type(value).__name__ in TYPES and type(value) is TYPES[type(value).__name__]:
         return {"$": type(value).__name__, "fields": {f.name: encode(getattr(value, f.name))
                                                        for f in dataclasses.fields(value)}}
-    if isinstance(value, (tuple, list, frozenset)):
+    if isinstance(value, frozenset):  # in one order: a set's iteration order varies with insertion and hash seed
+        return {"$": "frozenset", "items": sorted((encode(v) for v in value), key=json.dumps)}
+    if isinstance(value, (tuple, list)):
         return {"$": type(value).__name__, "items": [encode(v) for v in value]}
     if isinstance(value, collections.abc.Mapping):
         return {"$": "dict", "items": [[encode(k), encode(v)] for k, v in value.items()]}

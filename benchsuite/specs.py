@@ -196,13 +196,15 @@ class Published:
 @dataclass(frozen=True)
 class Side:
     """One of the two rows a `Claim` compares: an algorithm on a protocol ("" interface: the algorithm's
-    default; "" regime: its own, not one of the task's observation ablations; "" budget: the claim's)."""
+    default; "" regime: its own, not one of the task's observation ablations; "" budget: the claim's; ""
+    table: the algorithm's default hyper-parameters, else a named table of its, `--table`)."""
 
     algorithm: str
     protocol: str
     interface: str = ""
     regime: str = ""
     budget: str = ""  # where a source gives the two sides different samples (001: 5M with, 13M without)
+    table: str = ""  # where a source compares hyper-parameters (001 Fig. 4.14: three learning rates)
 
 
 def paper_budget(names: Sequence[str]) -> str:

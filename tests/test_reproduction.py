@@ -106,6 +106,30 @@ def test_a_claims_side_reads_its_own_budget(base):
     assert line.verdict == "not run" and line.ours == "no paper-13m row of ppo on static (no-obstacle-obs)"
 
 
+def test_a_claims_side_reads_a_named_hyper_parameter_table(base, capsys):
+    """001 Fig. 4.14: ppo's table (lr 0.00045) against its named table at 0.00099, on the randomized course."""
+    from benchsuite.cli import _plan_missing
+
+    task, fast = "obstacle-course-humanoid-v1", "our fastest learning rate"
+    ours = _runs(base, task, "randomized", "ppo", "direct", [120, 130, 140], budget="5m")
+    tabled = _runs(base, task, "randomized", "ppo", "direct", [40, 50, 60], budget="5m")
+    for r in ours + tabled:
+        r["metrics"] |= {"success_rate": 0.0, "obstacles_cleared": 5.0}  # the course's shown metrics
+    cells = planning.plan(["ppo"], [task], protocols=["randomized"], budget="5m").cells  # today's default table
+    for r, cell in zip(ours, cells):
+        r.update(fingerprint=cell.fingerprint, key=cell.key)
+    for r in tabled:
+        r.update(table="lr-9.9e-4", fingerprint="0123abcd", key=r["key"].replace(base["fingerprint"], "0123abcd"))
+    line = _line(_report(ours + tabled), fast)
+    assert "b = ppo (lr-9.9e-4) on randomized (5m, 3 seeds): 50.00" in line.ours and "P(a better) 1.00" in line.ours
+    line = _line(_report(ours), fast)  # the default table's row alone is not the named one
+    assert line.verdict == "not run" and line.ours == "no 5m row of ppo (lr-9.9e-4) on randomized"
+    assert _plan_missing("001", ours) == 0
+    printed = capsys.readouterr().out
+    assert "--protocol randomized -b 5m --table lr-9.9e-4 --seed 0 --seed 1 --seed 2\n" in printed
+    assert "--protocol randomized -b 5m --seed" not in printed  # the default table's seeds are recorded
+
+
 def test_the_reproduce_command_filters_by_source_and_counts(tmp_path, capsys):
     assert main(["reproduce", "--source", "003"]) == 0
     printed = capsys.readouterr().out

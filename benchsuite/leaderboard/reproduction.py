@@ -76,6 +76,7 @@ class Need:
     interface: str
     regime: str  # "": the algorithm's own
     budget: str
+    table: str = ""  # "": the algorithm's default
 
 
 def needs(task_ids: Sequence[str]) -> list[Need]:
@@ -84,9 +85,9 @@ def needs(task_ids: Sequence[str]) -> list[Need]:
     for task in filter(None, map(registered_task, task_ids)):
         if reports(task):
             out |= {Need(task.id, p.algorithm, p.protocol, p.interface, "", _budget(task)) for p in task.published}
-            out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, s.budget or c.budget)
+            out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, s.budget or c.budget, s.table)
                     for c in task.claims for s in (c.a, c.b)}
-            out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, s.budget or _budget(task))
+            out |= {Need(task.id, s.algorithm, s.protocol, s.interface, s.regime, s.budget or _budget(task), s.table)
                     for s in task.planned}
     return sorted(out)
 
@@ -102,14 +103,16 @@ class _Finder:
         self.task, self.records = task, records
         self.rows = [r for r in rows if r.task == task.id and not r.published and not r.split]
 
-    def row(self, algorithm: str, protocol: str, interface: str, regime: str, budget: str) -> Row | None:
-        """The default-table row (else the untabled variant with the most seeds) of ``algorithm`` there;
-        "" regime: the algorithm's own, not a task's observation ablation."""
+    def row(self, algorithm: str, protocol: str, interface: str, regime: str, budget: str,
+            table: str = "") -> Row | None:
+        """The row of ``algorithm``'s default table there (else of its outdated configuration with the most
+        seeds), or of its named ``table``; "" regime: the algorithm's own, not a task's observation ablation."""
+        name = algorithm + (f" ({table})" if table else "")
         fits = [r for r in self.rows if (r.algorithm, r.protocol, r.interface, r.budget) == (algorithm, protocol,
                                                                                            interface, budget)
                 and (r.regime == regime if regime else r.regime in REGIMES)
-                and (r.name == algorithm or r.name.startswith(f"{algorithm} ["))]
-        return max(fits, key=lambda r: (r.name == algorithm, r.seeds), default=None)
+                and (r.name == name or r.name.startswith(f"{name} ["))]
+        return max(fits, key=lambda r: (r.name == name, r.seeds), default=None)
 
     def values(self, row: Row, measure: str) -> tuple[list[float] | None, bool]:
         """Each seed's score, or its training steps to the task's threshold (and whether some seed never
@@ -147,11 +150,13 @@ def _figure_line(task, source: str, finder: _Finder, p) -> Line:
 
 
 def _claim_line(task, source: str, finder: _Finder, c) -> Line:
-    a, b = (finder.row(s.algorithm, s.protocol, s.interface, s.regime, s.budget or c.budget) for s in (c.a, c.b))
+    a, b = (finder.row(s.algorithm, s.protocol, s.interface, s.regime, s.budget or c.budget, s.table)
+            for s in (c.a, c.b))
     published = "" if c.value is None else f"{c.value}x"
     if a is None or b is None:
-        missing = ", ".join(f"{s.budget or c.budget} row of {s.algorithm} on {s.protocol}"
-                            + (f" ({s.regime})" if s.regime else "") for s, r in ((c.a, a), (c.b, b)) if r is None)
+        missing = ", ".join(f"{s.budget or c.budget} row of {s.algorithm}" + (f" ({s.table})" if s.table else "")
+                            + f" on {s.protocol}" + (f" ({s.regime})" if s.regime else "")
+                            for s, r in ((c.a, a), (c.b, b)) if r is None)
         return Line(source, task.id, c.text, c.source, published, f"no {missing}", "not run")
     (x, x_bound), (y, y_bound) = finder.values(a, c.measure), finder.values(b, c.measure)
     if x is None or y is None:

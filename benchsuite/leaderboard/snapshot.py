@@ -84,6 +84,7 @@ class SideInfo(_Data):
     interface: Name  # resolved, as a published row's
     regime: Name | Literal[""]
     budget: Name | Literal[""] = ""  # resolved: its own, else its claim's ("" in snapshots made before sides had one)
+    table: Name | Literal[""] = ""  # "": the algorithm's default table
 
 
 class ClaimInfo(_Data):
@@ -296,7 +297,7 @@ def _claim(task_spec, c, defaults: Mapping[str, str]) -> ClaimInfo:
 
 
 def _side(task_spec, s, budget: str, defaults: Mapping[str, str]) -> SideInfo:
-    return SideInfo(algorithm=s.algorithm, protocol=s.protocol, regime=s.regime, budget=budget,
+    return SideInfo(algorithm=s.algorithm, protocol=s.protocol, regime=s.regime, budget=budget, table=s.table,
                     interface=_interface(task_spec, s.algorithm, s.interface, defaults))
 
 

@@ -38,7 +38,36 @@ episodes: 188.8 to 210.8).
   counts its whole budget, and the line says so.
 - **The randomized course** at 001's 80M steps would take ~35 h of one core per seed here. Its rows are
   at `5m`: 5M steps, the static course's budget, 3 seeds (none recorded yet).
+- **001's other claims, as lines of the report.**
+  - "Our learning time has significantly increased" on the randomized course (Sec. 4.5, Fig. 4.12):
+    `static` at `paper` against `randomized` at `5m`, each seed's steps to a return of 100. Both are 5M
+    steps with a curve point every 125k.
+  - Fig. 4.14's learning rates: 0.00099 "rapidly ascend[s] to its peak before undergoing a swift
+    decline", and 0.00005 shows "minimal learning progress". 001 names neither the course nor the steps;
+    we read them on `randomized` at `5m` (Sec. 4.6 tunes for "the evolving problem difficulty"). The lines
+    compare the final scores of ppo's table (0.00045) with the named tables `lr-9.9e-4` and `lr-5e-5`,
+    which change only the learning rate (both linear). The fast rate's early rise is in the curves, not
+    in the verdict.
+  - Not lines, because they state no comparison a record could test:
+    - the drop at ~60M steps of the 80M run (Sec. 4.3.2);
+    - the catastrophic forgetting of two of Fig. 4.12's four sessions;
+    - the behaviours of Ch. 5 (kneeling, jumping before low obstacles).
 """
+HUMANOID_CLAIMS = (  # 001's, on the humanoid; the randomized course's rows are at `5m` (see the card)
+    Claim("By providing information about obstacles, the training process became approximately three times faster "
+          "... this level of proficiency can be achieved after only 5 million steps ..., whereas without these "
+          "improvements, it required approximately 13 million steps", "001 Sec. 4.4.2", "ratio", Side("ppo", "static"),
+          Side("ppo", "static", regime="no-obstacle-obs", budget="paper-13m"), value=2.6, measure="steps"),
+    Claim("It is immediately apparent that our learning time has significantly increased ... our agent's task has "
+          "become notably more challenging with the obstacle course changing in every episode", "001 Sec. 4.5 "
+          "(Fig. 4.12)", "better", Side("ppo", "static"), Side("ppo", "randomized", budget="5m"), measure="steps"),
+    Claim("our fastest learning rate (0.00099), causing our plot to rapidly ascend to its peak before undergoing a "
+          "swift decline", "001 Sec. 4.6 (Fig. 4.14)", "better", Side("ppo", "randomized"),
+          Side("ppo", "randomized", table="lr-9.9e-4"), budget="5m"),
+    Claim("our slowest learning rate [0.00005], where minimal learning progress was evident, even after eight hours "
+          "of training", "001 Sec. 4.6 (Fig. 4.14)", "better", Side("ppo", "randomized"),
+          Side("ppo", "randomized", table="lr-5e-5"), budget="5m"),
+)
 COURSES_PER_SPLIT = 1e9  # training courses have seeds in [0, 1e9), evaluation courses in [1e9, 2e9)
 CARD = """\
 Source: `shared/seeds/001_0ced9115f97385f7.txt` (a thesis: a Unity ML-Agents humanoid learns an
@@ -189,13 +218,8 @@ def _humanoid(version: int, reported: bool) -> TaskSpec:
                              why=HUMANOID_WHY if reported else ""),),
         notes=HUMANOID_NOTES if reported else "",
         budgets=(RANDOMIZED_5M, PAPER_13M),
-        planned=(Side("ppo", "randomized", budget="5m"),),
         threshold=100.0,  # steps to a return of 100: ours (about half our 5M humanoid's; see the card)
-        claims=(Claim("By providing information about obstacles, the training process became approximately three "
-                      "times faster ... this level of proficiency can be achieved after only 5 million steps ..., "
-                      "whereas without these improvements, it required approximately 13 million steps",
-                      "001 Sec. 4.4.2", "ratio", Side("ppo", "static"),
-                      Side("ppo", "static", regime="no-obstacle-obs", budget="paper-13m"), value=2.6, measure="steps"),),
+        claims=HUMANOID_CLAIMS,
         reported=reported,
     )
 

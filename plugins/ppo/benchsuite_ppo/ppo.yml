@@ -55,6 +55,15 @@ obstacle-course-humanoid: &obstacle-course
   normalize: true
   policy_kwargs: {net_arch: [256, 256]}
 obstacle-course-walker: *obstacle-course
+# 001 Fig. 4.14's other learning rates, as named tables (`--table lr-9.9e-4`, rows "ppo (lr-9.9e-4)"): its
+# fastest, 0.00099, "rapidly ascend[s] to its peak before undergoing a swift decline", and its slowest,
+# 0.00005, shows "minimal learning progress ... even after eight hours"; the rest is the table above.
+obstacle-course-humanoid@lr-9.9e-4:
+  <<: *obstacle-course
+  learning_rate: lin_9.9e-4
+obstacle-course-humanoid@lr-5e-5:
+  <<: *obstacle-course
+  learning_rate: lin_5e-5
 maze-course:  # ours (001 gives none for its future-work maze): 8 envs, short rollouts; an unrecorded check solved `static` by 60k steps
   n_envs: 8
   n_steps: 256
