@@ -220,7 +220,8 @@ class Claim:
     ``kind``: ``better``, ``a`` beats ``b``; ``tie``, the two do not differ; ``ratio``, ``a`` over ``b`` is
     ``value`` (000's "2.0x higher final score"). ``measure``: ``score``, each seed's final score; ``steps``,
     each seed's training steps to the task's threshold (fewer is better; a seed that never reaches it counts
-    its whole budget, a bound the report marks).
+    its whole budget, a bound the report marks); ``roughness``, each seed's mean absolute change between
+    consecutive points of its learning curve (lower is smoother: 000's "it smoothes the training curve").
     """
 
     text: str  # the source's own words
@@ -229,13 +230,14 @@ class Claim:
     a: Side
     b: Side
     value: float | None = None  # the claimed ratio (``kind="ratio"``)
-    measure: Literal["score", "steps"] = "score"
+    measure: Literal["score", "steps", "roughness"] = "score"
     budget: str = "paper"  # the budget whose rows test it
     why: str = ""  # a heading of the task's card that explains a non-reproduction
 
     def __post_init__(self):
-        if self.kind not in ("better", "tie", "ratio") or self.measure not in ("score", "steps"):
-            raise BenchsuiteError(f"claim {self.text[:40]!r}: kind must be better, tie or ratio, measure score or steps")
+        if self.kind not in ("better", "tie", "ratio") or self.measure not in ("score", "steps", "roughness"):
+            raise BenchsuiteError(f"claim {self.text[:40]!r}: kind must be better, tie or ratio, measure score, "
+                                  "steps or roughness")
         if (self.kind == "ratio") != (self.value is not None):
             raise BenchsuiteError(f"claim {self.text[:40]!r}: a ratio claim states its value, other kinds none")
 

@@ -86,6 +86,22 @@ def test_a_ratio_outside_our_interval_but_on_its_side_of_one_is_ordering_only(ba
     assert "(under 5 seeds: provisional)" in _line(_report(few), "ppo on train-to-test").ours
 
 
+def test_a_claim_on_roughness_reads_the_mean_change_between_curve_points(base):
+    """000: the intrinsic reward "smoothes the training curve" (lower roughness is better)."""
+    smooth = _runs(base, "cheetah-v0", "train-to-test", "rma-intrinsic-reward", "direct", [3000] * 5,
+                   curve=[(1, 100), (2, 200), (3, 300)])  # |change| 100 a point
+    rough = _runs(base, "cheetah-v0", "train-to-test", "rma", "direct", [3000] * 5,
+                  curve=[(1, 100), (2, 900), (3, 100)])  # 800 a point
+    for r in smooth + rough:
+        r["regime"] = "privileged-training"
+    claim = "directly incorporating the intrinsic reward, although it smoothes"
+    line = _line(_report(smooth + rough), claim)
+    assert "mean curve roughness 100.00" in line.ours and "mean curve roughness 800.00" in line.ours
+    assert "P(a better) 1.00" in line.ours and line.verdict == "reproduced"
+    line = _line(_report([{**r, "curve": r["curve"][:1]} for r in smooth] + rough), claim)
+    assert line.verdict == "not run" and line.ours == "a row it needs has no learning curve"  # one point: no change
+
+
 def test_a_claims_side_reads_its_own_budget(base):
     """001: the humanoid with the obstacle observation at 5M (paper) against without it at 13M (paper-13m)."""
     task = "obstacle-course-humanoid-v1"

@@ -19,6 +19,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from .. import stats
 from ..specs import REGIMES, heading_anchor, paper_budget
 from . import snapshot
@@ -115,15 +117,19 @@ class _Finder:
         return max(fits, key=lambda r: (r.name == name, r.seeds), default=None)
 
     def values(self, row: Row, measure: str) -> tuple[list[float] | None, bool]:
-        """Each seed's score, or its training steps to the task's threshold (and whether some seed never
-        reached it: its whole budget counted, a bound); None: a seed has no learning curve to read it from."""
+        """Each seed's score, its curve's roughness, or its training steps to the task's threshold (and whether
+        some seed never reached it: its whole budget counted, a bound); None: a seed has no learning curve
+        to read it from."""
         if measure == "score":
             return list(row.scores), False
         runs = [r for r in self.records if group_of(r) == row.group]
-        if not all(r["curve"] for r in runs):
+        if not all(len(r["curve"]) >= (2 if measure == "roughness" else 1) for r in runs):
             return None, False
-        steps = [stats.steps_to_threshold([p["step"] for p in r["curve"]], [p["value"] for p in r["curve"]],
-                                          self.task.threshold, row.higher_is_better) for r in runs]
+        curves = [[p["value"] for p in r["curve"]] for r in runs]
+        if measure == "roughness":
+            return [float(np.abs(np.diff(values)).mean()) for values in curves], False
+        steps = [stats.steps_to_threshold([p["step"] for p in r["curve"]], values, self.task.threshold,
+                                          row.higher_is_better) for r, values in zip(runs, curves)]
         return [float(s if s is not None else r["train_steps"]) for s, r in zip(steps, runs)], None in steps
 
 
@@ -162,33 +168,34 @@ def _claim_line(task, source: str, finder: _Finder, c) -> Line:
     if x is None or y is None:
         return Line(source, task.id, c.text, c.source, published, "a row it needs has no learning curve", "not run")
     if c.kind == "better":
-        p = _p_better(x, y, a.higher_is_better if c.measure == "score" else False)  # steps: fewer is better
+        p = _p_better(x, y, a.higher_is_better if c.measure == "score" else False)  # fewer steps, smoother curve
         decides, verdict = f"P(a better) {_iv(p)}", "reproduced" if p.point >= SURE else "not reproduced"
     elif c.kind == "tie":
         d = stats.difference(x, y, reps=PAIR_REPS)
         decides, verdict = f"a − b {_iv(d)}", "reproduced" if d.low <= 0 <= d.high else "not reproduced"
     else:
-        above, below = (y, x) if c.measure == "steps" else (x, y)
+        above, below = (x, y) if c.measure == "score" else (y, x)  # fewer steps, smoother: b over a
         if not sum(below):
             return Line(source, task.id, c.text, c.source, published, "no ratio: its denominator's mean is 0",
                         "not reproduced")
         r = stats.ratio(above, below, reps=PAIR_REPS)
-        decides = f"{'b over a' if c.measure == 'steps' else 'a over b'} {_iv(r)}"
+        decides = f"{'a over b' if c.measure == 'score' else 'b over a'} {_iv(r)}"
         same_side = r.low > 1 if c.value > 1 else r.high < 1
         verdict = "reproduced" if r.low <= c.value <= r.high else "ordering only" if same_side else "not reproduced"
-    steps = c.measure == "steps"
     bound = " (some seed never reached it: its budget counted)" if x_bound or y_bound else ""
-    ours = (f"a = {_describe(a, x if steps else None, task.threshold)}; "
-            f"b = {_describe(b, y if steps else None, task.threshold)}; {decides}{bound}{_provisional(a, b)}")
+    ours = (f"a = {_describe(a, c.measure, x, task.threshold)}; b = {_describe(b, c.measure, y, task.threshold)}; "
+            f"{decides}{bound}{_provisional(a, b)}")
     return Line(source, task.id, c.text, c.source, published, ours, verdict, _why(task, c.why, verdict))
 
 
-def _describe(row: Row, steps: Sequence[float] | None = None, threshold: float | None = None) -> str:
-    """"ppo on normal (paper, 5 seeds): 1976.08 [1100.00, 2600.00]" (a range under 5 seeds); with ``steps``, each
-    seed's steps to ``threshold``: "... mean 20000 steps to 195"."""
-    if steps is not None:
-        return (f"{row.name} on {row.protocol} ({row.budget}, {len(steps)} seeds): mean "
-                f"{number(sum(steps) / len(steps), '.0f')} steps to {threshold:g}")
+def _describe(row: Row, measure: str = "score", values: Sequence[float] = (), threshold: float | None = None) -> str:
+    """"ppo on normal (paper, 5 seeds): 1976.08 [1100.00, 2600.00]" (a range under 5 seeds); on another measure,
+    the mean of each seed's ``values``: "... mean 20000 steps to 195", "... mean curve roughness 310.50"."""
+    if measure != "score":
+        mean = sum(values) / len(values)
+        what = (f"{number(mean, '.0f')} steps to {threshold:g}" if measure == "steps"
+                else f"curve roughness {number(mean)} (mean |change| between curve points)")
+        return f"{row.name} on {row.protocol} ({row.budget}, {len(values)} seeds): mean {what}"
     interval = row.mean_ci
     spread = "" if interval is None else f" {'range ' if row.interval == 'range' else ''}[{number(interval.low)}, " \
                                          f"{number(interval.high)}]"

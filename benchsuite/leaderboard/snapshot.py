@@ -94,7 +94,7 @@ class ClaimInfo(_Data):
     a: SideInfo
     b: SideInfo
     value: float | None
-    measure: Literal["score", "steps"]
+    measure: Literal["score", "steps", "roughness"]
     budget: Name
     why: str
 

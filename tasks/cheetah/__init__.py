@@ -6,6 +6,7 @@ SOURCE = "000 (Active Information Gathering), Table 2"
 MAIN = "000 Main Results (environmental variations)"
 PRIVILEGED_WHY = "Why privileged PPO does not clearly beat PPO"
 INTRINSIC_WHY = "Why the intrinsic-reward row is above 000's"
+SMOOTH_WHY = "Why the intrinsic reward's curves are not smoother here"
 SEED = 1000  # train-to-test, train-to-train and the non-stationary protocol share their 15 training contexts
 GRIDS = (  # the generalization maps' evaluation grids (issue 22): train ranges and test ranges both covered
     {"gravity": (-30, -25, -20, -15, -10, -7, -5, -3, -1), "friction": (0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9)},
@@ -124,6 +125,25 @@ lines are "not reproduced".
   module's information gain, I_t = H(q(z | h_{t-1})) - H(q(z | h_t)) in nats (the rma plugin's
   docstring; `intrinsic_scale` in its table). 000 gives the gain's form, I = H(s) - H(s | o), not
   its weight.
+
+### Why the intrinsic reward's curves are not smoother here
+
+000 says the intrinsic reward "smoothes the training curve" (Table 2's discussion). Its line reads each
+seed's curve roughness: the mean absolute change between consecutive points of its learning curve,
+40 points each (rma's over 2.5M steps, a point every 62.5k; the intrinsic reward's over 4M, every 100k).
+- **The seeds.** rma: 324.3, 706.4, 566.5, 278.0 and 676.2 (mean 510.29). The intrinsic reward:
+  723.7, 290.0, 573.4, 395.5 and 393.7 (mean 475.25). Lower in the mean, but the two sets overlap
+  seed for seed: the line's P(smoother) is 0.48 [0.12, 0.88], far from 0.9, "not reproduced".
+- **Over the second half** of each curve, where the intrinsic reward has trained longer than rma has
+  at all, the intrinsic reward is the rougher one: 547 in the mean against rma's 510. Seeds 0 and 2
+  swing by over 800 a point (seed 0's last points: 210, 2382, 283, -50, 361, 3303).
+- **Not the same curve as 000's.** Ours evaluates the policy on the 5 held-out test contexts, one
+  episode each, deterministic actions. 000's is presumably its training curve, of episodes in the
+  training contexts with the stochastic policy, which averages over more episodes; it does not say.
+
+000's "Possible Extensions" (wind on OmniDrones' drones: "Privilege PPO reaches a similar score as
+Normal PPO, and they both outperform PPO baseline") is not a line: it is another simulator, which this
+task does not build, and 000 gives no number.
 """
 
 SPEC = TaskSpec(
@@ -196,6 +216,9 @@ SPEC = TaskSpec(
         Claim("directly incorporating the intrinsic reward ... somewhat hampers the performance at convergence",
               "000 Table 2", "better", Side("rma", "train-to-test"), Side("rma-intrinsic-reward", "train-to-test"),
               why=INTRINSIC_WHY),
+        Claim("directly incorporating the intrinsic reward, although it smoothes the training curve", "000 Table 2",
+              "better", Side("rma-intrinsic-reward", "train-to-test"), Side("rma", "train-to-test"),
+              measure="roughness", why=SMOOTH_WHY),
     ),
     planned=(Side("ppo", "train-to-test-nonstationary"), Side("rma-policy-change", "train-to-test"),
              Side("rma", "train-to-test", budget="paper-8m"),
