@@ -212,6 +212,10 @@ def paper_budget(names: Sequence[str]) -> str:
     return "paper" if "paper" in names else names[-1]
 
 
+Measure = Literal["score", "steps", "roughness", "spread"]  # what a claim compares of each seed (`Claim`)
+MEASURES = get_args(Measure)
+
+
 @dataclass(frozen=True)
 class Claim:
     """A source's ordering or ratio claim, declared beside its published numbers; `benchsuite reproduce`
@@ -221,7 +225,9 @@ class Claim:
     ``value`` (000's "2.0x higher final score"). ``measure``: ``score``, each seed's final score; ``steps``,
     each seed's training steps to the task's threshold (fewer is better; a seed that never reaches it counts
     its whole budget, a bound the report marks); ``roughness``, each seed's mean absolute change between
-    consecutive points of its learning curve (lower is smoother: 000's "it smoothes the training curve").
+    consecutive points of its learning curve (lower is smoother: 000's "it smoothes the training curve");
+    ``spread``, the standard deviation of each seed's per-episode scores (lower is narrower: 002's "a wider
+    distribution" of map errors over its 100 maps).
     """
 
     text: str  # the source's own words
@@ -230,14 +236,14 @@ class Claim:
     a: Side
     b: Side
     value: float | None = None  # the claimed ratio (``kind="ratio"``)
-    measure: Literal["score", "steps", "roughness"] = "score"
+    measure: Measure = "score"
     budget: str = "paper"  # the budget whose rows test it
     why: str = ""  # a heading of the task's card that explains a non-reproduction
 
     def __post_init__(self):
-        if self.kind not in ("better", "tie", "ratio") or self.measure not in ("score", "steps", "roughness"):
-            raise BenchsuiteError(f"claim {self.text[:40]!r}: kind must be better, tie or ratio, measure score, "
-                                  "steps or roughness")
+        if self.kind not in ("better", "tie", "ratio") or self.measure not in MEASURES:
+            raise BenchsuiteError(f"claim {self.text[:40]!r}: kind must be better, tie or ratio, measure one of "
+                                  f"{', '.join(MEASURES)}")
         if (self.kind == "ratio") != (self.value is not None):
             raise BenchsuiteError(f"claim {self.text[:40]!r}: a ratio claim states its value, other kinds none")
 

@@ -102,6 +102,29 @@ def test_a_claim_on_roughness_reads_the_mean_change_between_curve_points(base):
     assert line.verdict == "not run" and line.ours == "a row it needs has no learning curve"  # one point: no change
 
 
+def test_a_claim_on_spread_reads_the_sd_of_each_seeds_episodes(base):
+    """002: "DQN actually had a wider distribution" of final map errors over the maps than PPO."""
+    def with_errors(records, errors):  # one episode per map, each ending at its map error
+        for r in records:
+            r["episodes"] = [{"context": i, "episode": 0, "ret": 1.0, "length": 1, "trace": {"map_error": [40.0, e]}}
+                             for i, e in enumerate(errors)]
+            r["metrics"] |= {"final_map_error": sum(errors) / len(errors), "reward_per_step": 1.0}
+            r.update(n_eval_contexts=len(errors), eval_episodes=1)
+        return records
+
+    task = "drone-mapping-v0"
+    narrow = with_errors(_runs(base, task, "held-out-maps", "ppo", "discrete", [0] * 5), [33.0, 34.0, 35.0])
+    wide = with_errors(_runs(base, task, "held-out-maps", "dqn", "discrete", [0] * 5), [30.0, 32.0, 34.0])
+    line = _line([l for l in _report(narrow + wide) if "ppo (discrete) on" in l.ours], "DQN actually had a wider")
+    assert "a = ppo (discrete) on held-out-maps (paper, 5 seeds): mean SD of its 3 episodes' scores 1.00" in line.ours
+    assert "dqn (discrete) on held-out-maps (paper, 5 seeds): mean SD of its 3 episodes' scores 2.00" in line.ours
+    assert "P(a better) 1.00" in line.ours and line.verdict == "reproduced"
+    for r in narrow:
+        r["episodes"] = r["episodes"][:1]
+    line = _line([l for l in _report(narrow + wide) if "row it needs" in l.ours], "DQN actually had a wider")
+    assert line.verdict == "not run" and line.ours == "a row it needs has no per-episode scores"  # one episode
+
+
 def test_a_claims_side_reads_its_own_budget(base):
     """001: the humanoid with the obstacle observation at 5M (paper) against without it at 13M (paper-13m)."""
     task = "obstacle-course-humanoid-v1"

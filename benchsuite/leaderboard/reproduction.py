@@ -16,6 +16,7 @@ that explains it, where the card has one.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -117,12 +118,17 @@ class _Finder:
         return max(fits, key=lambda r: (r.name == name, r.seeds), default=None)
 
     def values(self, row: Row, measure: str) -> tuple[list[float] | None, bool]:
-        """Each seed's score, its curve's roughness, or its training steps to the task's threshold (and whether
-        some seed never reached it: its whole budget counted, a bound); None: a seed has no learning curve
-        to read it from."""
+        """Each seed's score, the SD of its episodes' scores, its curve's roughness, or its training steps to
+        the task's threshold (and whether some seed never reached it: its whole budget counted, a bound);
+        None: a seed lacks what it is read from (2 episodes' scores, 2 curve points, a curve)."""
         if measure == "score":
             return list(row.scores), False
         runs = [r for r in self.records if group_of(r) == row.group]
+        if measure == "spread":
+            scores = [snapshot.episode_scores(r) for r in runs]
+            if not all(s is not None and len(s) >= 2 for s in scores):
+                return None, False
+            return [float(np.std(s, ddof=1)) for s in scores], False
         if not all(len(r["curve"]) >= (2 if measure == "roughness" else 1) for r in runs):
             return None, False
         curves = [[p["value"] for p in r["curve"]] for r in runs]
@@ -166,15 +172,16 @@ def _claim_line(task, source: str, finder: _Finder, c) -> Line:
         return Line(source, task.id, c.text, c.source, published, f"no {missing}", "not run")
     (x, x_bound), (y, y_bound) = finder.values(a, c.measure), finder.values(b, c.measure)
     if x is None or y is None:
-        return Line(source, task.id, c.text, c.source, published, "a row it needs has no learning curve", "not run")
+        lacks = "per-episode scores" if c.measure == "spread" else "learning curve"
+        return Line(source, task.id, c.text, c.source, published, f"a row it needs has no {lacks}", "not run")
     if c.kind == "better":
-        p = _p_better(x, y, a.higher_is_better if c.measure == "score" else False)  # fewer steps, smoother curve
+        p = _p_better(x, y, a.higher_is_better if c.measure == "score" else False)  # fewer steps, smoother, narrower
         decides, verdict = f"P(a better) {_iv(p)}", "reproduced" if p.point >= SURE else "not reproduced"
     elif c.kind == "tie":
         d = stats.difference(x, y, reps=PAIR_REPS)
         decides, verdict = f"a − b {_iv(d)}", "reproduced" if d.low <= 0 <= d.high else "not reproduced"
     else:
-        above, below = (x, y) if c.measure == "score" else (y, x)  # fewer steps, smoother: b over a
+        above, below = (x, y) if c.measure == "score" else (y, x)  # fewer steps, smoother, narrower: b over a
         if not sum(below):
             return Line(source, task.id, c.text, c.source, published, "no ratio: its denominator's mean is 0",
                         "not reproduced")
@@ -183,18 +190,25 @@ def _claim_line(task, source: str, finder: _Finder, c) -> Line:
         same_side = r.low > 1 if c.value > 1 else r.high < 1
         verdict = "reproduced" if r.low <= c.value <= r.high else "ordering only" if same_side else "not reproduced"
     bound = " (some seed never reached it: its budget counted)" if x_bound or y_bound else ""
-    ours = (f"a = {_describe(a, c.measure, x, task.threshold)}; b = {_describe(b, c.measure, y, task.threshold)}; "
-            f"{decides}{bound}{_provisional(a, b)}")
+    several = len(task.interfaces) > 1  # name each row's interface
+    ours = (f"a = {_describe(a, c.measure, x, task.threshold, several)}; "
+            f"b = {_describe(b, c.measure, y, task.threshold, several)}; {decides}{bound}{_provisional(a, b)}")
     return Line(source, task.id, c.text, c.source, published, ours, verdict, _why(task, c.why, verdict))
 
 
-def _describe(row: Row, measure: str = "score", values: Sequence[float] = (), threshold: float | None = None) -> str:
-    """"ppo on normal (paper, 5 seeds): 1976.08 [1100.00, 2600.00]" (a range under 5 seeds); on another measure,
-    the mean of each seed's ``values``: "... mean 20000 steps to 195", "... mean curve roughness 310.50"."""
+def _describe(row: Row, measure: str = "score", values: Sequence[float] = (), threshold: float | None = None,
+              interface: bool = False) -> str:
+    """"ppo on normal (paper, 5 seeds): 1976.08 [1100.00, 2600.00]" (a range under 5 seeds; ``interface``:
+    "ppo (discrete) on ..."); on another measure, the mean of each seed's ``values``: "... mean 20000 steps
+    to 195", "... mean curve roughness 310.50"."""
+    if interface:
+        row = dataclasses.replace(row, name=f"{row.name} ({row.interface})")
     if measure != "score":
         mean = sum(values) / len(values)
-        what = (f"{number(mean, '.0f')} steps to {threshold:g}" if measure == "steps"
-                else f"curve roughness {number(mean)} (mean |change| between curve points)")
+        what = {"steps": f"{number(mean, '.0f')} steps to {threshold:g}",
+                "roughness": f"curve roughness {number(mean)} (mean |change| between curve points)",
+                "spread": f"SD of its{f' {row.episodes_per_seed}' if row.episodes_per_seed else ''} "
+                          f"episodes' scores {number(mean)}"}[measure]
         return f"{row.name} on {row.protocol} ({row.budget}, {len(values)} seeds): mean {what}"
     interval = row.mean_ci
     spread = "" if interval is None else f" {'range ' if row.interval == 'range' else ''}[{number(interval.low)}, " \

@@ -25,7 +25,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..errors import RecordError
 from ..results import Name, identity
-from ..specs import Distribution, pick_reference
+from ..specs import Distribution, Measure, pick_reference
 
 SUFFIX = ".snapshot.json"
 
@@ -94,7 +94,7 @@ class ClaimInfo(_Data):
     a: SideInfo
     b: SideInfo
     value: float | None
-    measure: Literal["score", "steps", "roughness"]
+    measure: Measure
     budget: Name
     why: str
 

@@ -65,6 +65,25 @@ model-based agent plans one step on the pseudo-reward after 002's 40 x 10k rando
 it re-measures a cell (a step of zero reward) in 0.2% of its steps, all of them in seed 0 (0.9%). What 002's tuning changed beyond the listed values it does not say. BC, which 002
 finds no better than random, clones 50k expert steps here and ends at 33.42 ± 0.14 (5 seeds), below
 random's 35.54 but far above the expert's 29.11: it re-measures 10.3% of its steps.
+
+### Why 002's map-error distributions compare differently here
+
+002 compares the spread of each agent's final map errors over its 100 maps (Figs. 8-9). Its lines
+read the SD over our 100 held-out maps, one per seed, and compare the seeds.
+- **Most of every spread is the maps'.** The expert's SD is 1.13 on every seed: some maps are harder
+  to map than others, for every agent. Every learner's per-map errors correlate with the expert's
+  (0.67 for DQN, 0.72 PPO, 0.82 the model-based agent, 0.86 TD3), so their SDs differ by
+  tenths: PPO 1.65, DQN 1.65, the model-based agent 1.84 (discrete) and 1.55 (continuous), random
+  1.81 and 1.85, TD3 1.96 (3 seeds).
+- **DQN is not the wider one.** Its SD equals PPO's (1.65 each: P 0.48) and lies below the
+  model-based agent's.
+- **The imitation learners are wider.** DAgger's SD is 2.49 and BC's 3.22, against random's 1.81:
+  they act well on some maps and repeat cells on others (DAgger re-measures in 47.4% of its steps;
+  the paragraph on DAgger and TD3 says so). So DAgger's range is not the base methods', and BC's SD
+  is not smaller than random's.
+- **Discrete against continuous.** The discrete PPO, DQN and model-based agents are narrower than
+  TD3, as 002 says. They are not narrower than the continuous model-based agent (1.55), the narrowest
+  learner here. It is narrower than TD3, where 002 found it wider.
 """
 
 
@@ -78,15 +97,22 @@ METRICS = (
 SCALE = "Why 002's map errors compare only in order"  # the card's headings
 LOSERS = "Why DAgger and TD3 lose to random"
 BEST = "Why the model-based agent, not DQN, does best here"
+SPREAD = "Why 002's map-error distributions compare differently here"
 HELD_OUT = "held-out-maps"
 
 
-def _better(text: str, where: str, pairs, kind: str = "better", why: str = "") -> tuple[Claim, ...]:
-    """One claim of 002's per (a, b) pair of "algorithm" or "algorithm@interface" on the held-out maps."""
+def _better(text: str, where: str, pairs, kind: str = "better", why: str = "", measure: str = "score") -> tuple[Claim, ...]:
+    """One claim of 002's per (a, b) pair of "algorithm" or "algorithm@interface" on the held-out maps
+    (``measure="spread"``: a's map errors over the 100 maps are the narrower)."""
     def side(name: str) -> Side:
         algorithm, _, interface = name.partition("@")
         return Side(algorithm, HELD_OUT, interface)
-    return tuple(Claim(text, where, kind, side(a), side(b), why=why) for a, b in pairs)
+    return tuple(Claim(text, where, kind, side(a), side(b), measure=measure, why=why) for a, b in pairs)
+
+
+DISCRETE_LEARNERS, CONTINUOUS_LEARNERS = ("ppo", "dqn", "model-based", "dagger"), ("model-based@continuous", "td3")
+DISCRETE_MEAN = ("the discrete agents have smaller mean ... error distributions compared to the continuous agents "
+                 "(apart from the behavioural cloning agent)")
 
 
 CLAIMS = (
@@ -111,6 +137,29 @@ CLAIMS = (
              [("ppo", "td3"), ("dqn", "td3"), ("dagger", "td3")]),
     *_better("As expected, the perfect agent has the lowest mean ... final map error", "002 V-C2",
              [("expert", "dqn")]),
+    # 002's distributions of final map errors over its 100 maps (Figs. 8-9), as each seed's SD over ours:
+    *_better("DQN actually had a wider distribution, despite producing the best averaged results", "002 V-C1 (Fig. 8)",
+             [("ppo", "dqn"), ("model-based", "dqn")], why=SPREAD, measure="spread"),
+    *_better("DAgger has a similar distribution range to the base methods", "002 V-C2 (Fig. 8)",
+             [("dagger", "ppo"), ("dagger", "dqn"), ("dagger", "model-based")], "tie", SPREAD, "spread"),
+    *_better("Behavioural Cloning has a similar map error distribution to the random agent, with a smaller standard "
+             "deviation", "002 V-C2 (Fig. 8)", [("bc", "random")], why=SPREAD, measure="spread"),
+    *_better("As expected, the perfect agent has the ... narrowest final map error distribution", "002 V-C2 (Fig. 8)",
+             [("expert", other) for other in ("ppo", "dqn", "model-based", "bc", "dagger", "random")],
+             why=SPREAD, measure="spread"),
+    *_better("the continuous model-based agent has a lower averaged final map error ... compared to TD3",
+             "002 V-C3 (Fig. 9)", [("model-based@continuous", "td3")]),
+    *_better("the continuous model-based agent has ... a wider distribution compared to TD3. The relationship is "
+             "similar to that of the TD3 agent and the random agent", "002 V-C3 (Fig. 9)",
+             [("td3", "model-based@continuous"), ("random@continuous", "td3")], why=SPREAD, measure="spread"),
+    # the discrete agents' smaller mean: the pairs no line above reads (PPO, DQN, DAgger against TD3 and the
+    # model-based agent's two interfaces are there)
+    *_better(DISCRETE_MEAN, "002 V-C3 (Figs. 8-9)", [("dqn", "model-based@continuous"), ("model-based", "td3")]),
+    *_better(DISCRETE_MEAN, "002 V-C3 (Figs. 8-9)", [("ppo", "model-based@continuous")], why=BEST),
+    *_better(DISCRETE_MEAN, "002 V-C3 (Figs. 8-9)", [("dagger", "model-based@continuous")], why=LOSERS),
+    *_better("the discrete agents have ... narrower error distributions compared to the continuous agents (apart "
+             "from the behavioural cloning agent)", "002 V-C3 (Figs. 8-9)",
+             [(d, c) for d in DISCRETE_LEARNERS for c in CONTINUOUS_LEARNERS], why=SPREAD, measure="spread"),
 )
 
 RECORDED = "{}: mean final map error of 3 seeds at `paper` (leaderboard/results)"
