@@ -110,13 +110,20 @@ SPEC = TaskSpec(
     ),
     claims=(
         Claim("The direct RL with SAC showed more efficient convergence to the maximum available reward",
-              "003 V (Fig. 2)", "better", Side("sac", "noiseless"), Side("pd-sac", "noiseless"), measure="steps"),
+              "003 IV (Fig. 2)", "better", Side("sac", "noiseless"), Side("pd-sac", "noiseless"), measure="steps"),
         Claim("The direct RL with SAC performed poorly in the noisy environment ... the RL modulated PD controller "
-              "showed relatively steady improvement", "003 V, Table II", "better", Side("pd-sac", "noisy"),
+              "showed relatively steady improvement", "003 IV, Table II", "better", Side("pd-sac", "noisy"),
               Side("sac", "noisy")),
         *(Claim("The optimal LQR controller showed better performance than all other learning based controllers in "
-                "both the noiseless and the noisy environment", "003 V, Table II", "better", Side("lqr", protocol),
+                "both the noiseless and the noisy environment", "003 IV, Table II", "better", Side("lqr", protocol),
                 Side(learner, protocol)) for protocol in ("noiseless", "noisy") for learner in ("sac", "pd-sac")),
+        Claim("After 70,000 steps, the performance of the two agents converged with similar final performances",
+              "003 IV (Fig. 2), Table II", "tie", Side("sac", "noiseless"), Side("pd-sac", "noiseless")),
+        Claim("the RL modulated PD controller having five times the performance of the agents with direct RL",
+              "003 IV, Table II", "ratio", Side("pd-sac", "noisy"), Side("sac", "noisy"), value=5.0),
+        Claim("[the RL modulated PD controller] showed significant improvement in learning efficiency in noisy "
+              "environment", "003 V (conclusion)", "better", Side("pd-sac", "noisy"), Side("sac", "noisy"),
+              measure="steps"),
     ),
     reported=False,  # v1 reports 003's numbers: v0 is the variant without early termination
     source="003_3c35c13747ffbf41.txt",
@@ -139,7 +146,8 @@ SPEC_V1 = dataclasses.replace(
                     else dataclasses.replace(p, why=NEAR_MAX_WHY) if (p.protocol, p.algorithm) in NEAR_MAX else p
                     for p in SPEC.published),
     claims=tuple(dataclasses.replace(c, why=NOISY_WHY) if (c.a.protocol, c.a.algorithm) in LEARNERS_NOISY
-                 else dataclasses.replace(c, why=CONVERGENCE_WHY) if c.measure == "steps" else c
+                 else dataclasses.replace(c, why=CONVERGENCE_WHY) if c.measure == "steps"
+                 else dataclasses.replace(c, why=NEAR_MAX_WHY) if c.kind == "tie" else c
                  for c in SPEC.claims),
     card=CARD.replace("@EPISODE@", EPISODE[1]) + """
 ### Why the noisy rows do not reproduce 003
@@ -156,6 +164,9 @@ P(pd-sac better) is 0.36 [0.00, 0.76]. The records show how both fall short.
   learners came near 003's PD-SAC level at times and did not hold it.
 - **What the suite scores.** It scores each run's final policy on 10 episodes. 003 does not say
   which policy its numbers are from.
+- **003's "five times the performance" and "improvement in learning efficiency"** follow from the
+  same rows. PD-SAC over SAC is 0.95 [0.83, 1.11], not 5. Neither learner's curve reaches 195 under
+  noise, so every seed counts its whole 200k steps and neither is faster.
 
 ### Why the near-200 rows miss 003's numbers
 
@@ -173,6 +184,9 @@ the verdict rule (003's mean inside our 95% interval of the mean) reads small ga
   with and without noise, which suggests that it acted on the true state. Ours acts on the noisy
   observation, like every learner. `lqg`, the same gain behind a Kalman filter, fails 1 of 50 noisy
   episodes, and its other 49 average 199.16, 003's number.
+- **SAC and PD-SAC, noiseless: 198.91 against 196.90.** 003 says the two "converged with similar
+  final performances" (196.2 and 196.1). Ours differ by 2.00 [1.14, 3.49], 1% of the maximum. The
+  tie's rule (the difference's 95% interval holds 0) calls that a difference: "not reproduced".
 
 ### Why SAC's faster convergence shows in the curves, not in the verdict
 
