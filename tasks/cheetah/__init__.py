@@ -90,7 +90,7 @@ see the next section). What the records and the encoding show:
 the other way round so far, at 8M steps: PPO trained and evaluated in the test range
 (`test-to-test`, 3 seeds) scores 1559.15, 1971.37 and 2817.17 (mean 2115.90), in the training range
 (`train-to-train`, 4 seeds) 3214.59, 2885.18, 1056.45 and 3015.74 (mean 2542.99), and on the nominal
-model (`normal`, 4 seeds: 10378.17, 10021.33, 11111.07, 9863.93) 10343.62.
+model (`normal`, 5 seeds: 10378.17, 10021.33, 11111.07, 9863.93, 10073.40) 10289.58 [9968.78, 10715.06].
 - `train-to-train` is steady within each seed: seeds 0, 1 and 3 score 2259 to 4127 on their five
   contexts, the two episodes of each within 70 of each other, their curves flat over the last ten
   points (3155-3234, 2855-2923, 2951-3040). Seed 2 settled in a slower gait: 861 to 1280 on every
