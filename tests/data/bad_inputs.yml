@@ -549,6 +549,14 @@
   warning: "unknown card heading 'Why our differs' for task 'claim-why-v0' (a claim's why): did you mean 'Why ours differs'?"
   error: "unknown task 'claim-why-v0'"
   why: a task plugin whose claim points its explanation at a heading its card does not have (the plugin is disabled)
+- args: [evaluate, --plugin, random, --task, claim-measure-v0, --store, "{store}"]
+  env: {PYTHONPATH: "{bad_plugins}"}
+  warning: "claim 'a is smoother than b': kind must be better, tie or ratio, measure one of score, steps, roughness, spread"
+  error: "unknown task 'claim-measure-v0'"
+  why: a task plugin whose claim compares a measure the report does not know (the plugin is disabled)
+- args: [evaluate, --plugin, ppo, --task, obstacle-course-humanoid-v1, --table, lr-5e-4, --budget, smoke, --store, "{store}"]
+  error: "did you mean 'lr-5e-5'?"
+  why: an unknown named hyper-parameter table
 - args: [reproduce, --source, "04"]
   error: "unknown source '04' for the reproduction report: did you mean '003'?"
   why: a reproduction report of a source no task reports

@@ -37,3 +37,6 @@ reference_protocol = _TaskPlugin(lambda: _task("reference-protocol-v0", referenc
 claim_why = _TaskPlugin(lambda: _task("claim-why-v0", card="### Why ours differs\n", claims=(
     Claim("a beats b", "a source", "better", Side("ppo", "p"), Side("random", "p"), budget="smoke",
           why="Why our differs"),)))
+claim_measure = _TaskPlugin(lambda: _task("claim-measure-v0", claims=(
+    Claim("a is smoother than b", "a source", "better", Side("ppo", "p"), Side("random", "p"), budget="smoke",
+          measure="smoothness"),)))
