@@ -66,8 +66,8 @@ not across CPU models (floating-point rounding differs), and the first record st
 At 8M steps privileged PPO's five train-to-test seeds score 2370.36, 2771.31, 1025.00, 1355.36 and
 3489.29: 2202.26 [1426.22, 2978.31], ahead of PPO's 1853.66 [1026.26, 2660.86] (6 seeds) by 349 in
 the mean, with P(privileged better) 0.57 [0.20, 0.87], short of the 0.9 the verdict asks. It stays
-behind PPO trained and evaluated in the training range (`train-to-train`, one seed so far: 3214.59;
-see the next section). What the records and the encoding show:
+behind PPO trained and evaluated in the training range (`train-to-train`, 5 seeds: 2762.82
+[1879.94, 3385.62], P(privileged better) 0.28; see the next section). What the records and the encoding show:
 - **The privileged input is never one the policy learned from.** It is the context normalized to
   [0, 1] over the union of each parameter's two ranges. On that scale the training contexts cover
   gravity [0, 0.79], friction [0.25, 1] and stiffness [0.22, 1]; the test contexts lie in [0.79, 1],
@@ -89,11 +89,11 @@ see the next section). What the records and the encoding show:
 000 finds PPO "in test range" remarkably high, the testing domain "comparatively easier". Ours is
 the other way round so far, at 8M steps: PPO trained and evaluated in the test range
 (`test-to-test`, 3 seeds) scores 1559.15, 1971.37 and 2817.17 (mean 2115.90), in the training range
-(`train-to-train`, 4 seeds) 3214.59, 2885.18, 1056.45 and 3015.74 (mean 2542.99), and on the nominal
+(`train-to-train`, 5 seeds) 3214.59, 2885.18, 1056.45, 3015.74 and 3642.17 (2762.82 [1879.94, 3385.62]), and on the nominal
 model (`normal`, 5 seeds: 10378.17, 10021.33, 11111.07, 9863.93, 10073.40) 10289.58 [9968.78, 10715.06].
-- `train-to-train` is steady within each seed: seeds 0, 1 and 3 score 2259 to 4127 on their five
-  contexts, the two episodes of each within 70 of each other, their curves flat over the last ten
-  points (3155-3234, 2855-2923, 2951-3040). Seed 2 settled in a slower gait: 861 to 1280 on every
+- `train-to-train` is steady within each seed: seeds 0, 1, 3 and 4 score 2259 to 4127 on their five
+  contexts, the two episodes of each within 110 of each other, their curves flat over the last ten
+  points (3155-3234, 2855-2923, 2951-3040; seed 4's 2836-3711). Seed 2 settled in a slower gait: 861 to 1280 on every
   context, its curve at 1027-1055 over its last ten points and never above 1055.
 - `test-to-test` is uneven across its five contexts and unstable within them: seed 0 scores 811 to
   2866 per context, seed 1 1154 to 4050, seed 2 1413 to 6639; in one context each of seeds 0 and 1,
@@ -102,7 +102,7 @@ model (`normal`, 5 seeds: 10378.17, 10021.33, 11111.07, 9863.93, 10073.40) 10289
 - Not the low friction alone: the context with the least friction (0.16, gravity -4.65) scores
   highest in all three seeds (2858-2866, 4032-4050, 6601-6639), and the one closest to the training
   range (gravity -6.88, friction 0.26) lowest (811-960, 1154-1177, 1413-1433).
-- Provisional: seeds 3 and 4 of `test-to-test` and 1 to 4 of `train-to-train` are still to record.
+- Provisional: seeds 3 and 4 of `test-to-test` are still to record.
 
 ### Why the intrinsic-reward row is above 000's
 
