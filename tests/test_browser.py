@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from benchsuite import leaderboard, planning
+from benchsuite import leaderboard, planning, plugins
 from benchsuite.cell import run_cell
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -63,7 +63,8 @@ def test_tables_render_the_expected_rows_without_console_errors(page):
     assert {"lqr", "sac", "pd-sac"} <= set(names[3:])  # then the published rows of 003
     assert tab.locator("h2").all_text_contents() == ["Across tasks", "Reproduction", "noisy-cartpole-v0"]  # 003's
     # report comes from noisy-cartpole-v1, v0's relative that reports it (its lines here: not run)
-    assert tab.locator("#reproduction tbody tr").count() == 12
+    v1 = plugins.get_task("noisy-cartpole-v1")
+    assert tab.locator("#reproduction tbody tr").count() == len(v1.published) + len(v1.claims) == 15
     assert "provenance" not in tab.locator("#aggregate th").all_text_contents()  # rows have it, an aggregate has none
     assert "provenance" in tab.locator("table[data-protocol=noisy] th").all_text_contents()
     assert errors == []
