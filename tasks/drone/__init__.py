@@ -71,10 +71,10 @@ random's 35.54 but far above the expert's 29.11: it re-measures 10.3% of its ste
 002 compares the spread of each agent's final map errors over its 100 maps (Figs. 8-9). Its lines
 read the SD over our 100 held-out maps, one per seed, and compare the seeds.
 - **Most of every spread is the maps'.** The expert's SD is 1.13 on every seed: some maps are harder
-  to map than others, for every agent. Every learner's per-map errors correlate with the expert's
-  (0.67 for DQN, 0.72 PPO, 0.82 the model-based agent, 0.86 TD3), so their SDs differ by
-  tenths: PPO 1.65, DQN 1.65, the model-based agent 1.84 (discrete) and 1.55 (continuous), random
-  1.81 and 1.85, TD3 1.96 (3 seeds).
+  to map than others, for every agent. The RL agents' per-map errors correlate with the expert's
+  (0.67 for DQN, 0.72 PPO, 0.82 and 0.78 the discrete and continuous model-based agents, 0.86 TD3;
+  DAgger 0.59, BC 0.37), so their SDs differ by tenths: PPO 1.65, DQN 1.65, the model-based agent
+  1.84 (discrete) and 1.55 (continuous), random 1.81 and 1.85, TD3 1.96 (3 seeds).
 - **DQN is not the wider one.** Its SD equals PPO's (1.65 each: P 0.48) and lies below the
   model-based agent's.
 - **The imitation learners are wider.** DAgger's SD is 2.49 and BC's 3.22, against random's 1.81:
