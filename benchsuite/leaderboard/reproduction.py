@@ -16,7 +16,6 @@ that explains it, where the card has one.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -201,19 +200,18 @@ def _describe(row: Row, measure: str = "score", values: Sequence[float] = (), th
     """"ppo on normal (paper, 5 seeds): 1976.08 [1100.00, 2600.00]" (a range under 5 seeds; ``interface``:
     "ppo (discrete) on ..."); on another measure, the mean of each seed's ``values``: "... mean 20000 steps
     to 195", "... mean curve roughness 310.50"."""
-    if interface:
-        row = dataclasses.replace(row, name=f"{row.name} ({row.interface})")
+    name = f"{row.name} ({row.interface})" if interface else row.name
     if measure != "score":
         mean = sum(values) / len(values)
         what = {"steps": f"{number(mean, '.0f')} steps to {threshold:g}",
                 "roughness": f"curve roughness {number(mean)} (mean |change| between curve points)",
                 "spread": f"SD of its{f' {row.episodes_per_seed}' if row.episodes_per_seed else ''} "
                           f"episodes' scores {number(mean)}"}[measure]
-        return f"{row.name} on {row.protocol} ({row.budget}, {len(values)} seeds): mean {what}"
+        return f"{name} on {row.protocol} ({row.budget}, {len(values)} seeds): mean {what}"
     interval = row.mean_ci
     spread = "" if interval is None else f" {'range ' if row.interval == 'range' else ''}[{number(interval.low)}, " \
                                          f"{number(interval.high)}]"
-    return f"{row.name} on {row.protocol} ({row.budget}, {row.seeds} seed{'s' * (row.seeds != 1)}): {number(row.mean)}{spread}"
+    return f"{name} on {row.protocol} ({row.budget}, {row.seeds} seed{'s' * (row.seeds != 1)}): {number(row.mean)}{spread}"
 
 
 def _provisional(*rows: Row) -> str:
