@@ -66,6 +66,8 @@ def test_tables_render_the_expected_rows_without_console_errors(page):
     v1 = plugins.get_task("noisy-cartpole-v1")
     assert tab.locator("#reproduction tbody tr").count() == len(v1.published) + len(v1.claims) == 15
     assert "provenance" not in tab.locator("#aggregate th").all_text_contents()  # rows have it, an aggregate has none
+    iqms = tab.eval_on_selector_all("#aggregate tbody tr", "rows => rows.map(r => r.cells[4].textContent)")
+    assert len(iqms) == 3 and all(" range [" in c for c in iqms)  # 2-3 seeds on one task: their range, as in the rows
     assert "provenance" in tab.locator("table[data-protocol=noisy] th").all_text_contents()
     assert errors == []
 

@@ -306,6 +306,29 @@ def test_normalized_scores_run_from_the_fixed_low_to_the_fixed_high_reference_an
     assert moved["sac"].normalized == rows["sac"].normalized  # other runs arriving move no row's normalized score
 
 
+def test_the_across_tasks_row_takes_a_larger_budget_only_once_it_has_five_seeds_and_names_what_its_interval_is():
+    def at(budget: str, scores) -> list[dict]:
+        return [dict(r, budget=budget, key=r["key"].replace("/smoke/", f"/{budget}/")) for r in _records(scores)]
+
+    def across(records) -> leaderboard.Aggregate:
+        (lqr,) = leaderboard.aggregate(leaderboard.build_rows(records))
+        return lqr
+
+    five = at("default", (150.0, 170.0, 180.0, 190.0, 199.0))
+    chosen = across([*five, *at("paper", (20.0,))])  # paper's first seed does not stand in for default's five
+    assert chosen.tasks == ("noisy-cartpole-v0 (default)",) and chosen.interval == "95% CI" and chosen.seeds == 5
+    one = across([*five[:3], *at("paper", (20.0,))])  # neither has five: the larger budget, its one seed
+    assert one.tasks == ("noisy-cartpole-v0 (paper)",) and one.interval == "one seed"
+    three = across(five[:3])
+    normalized = sorted((x + 524.76) / (199.2 + 524.76) for x in (150.0, 170.0, 180.0))
+    assert three.interval == "range" and (three.iqm.low, three.iqm.high) == pytest.approx((normalized[0], normalized[-1]))
+    readme = _render([*five[:3], *at("paper", (20.0,))])["README.md"]
+    line = next(x for x in readme.splitlines() if x.startswith("| lqr | proprioceptive | 1 | 1 |"))
+    assert "[" not in line  # one seed: its score alone, no interval
+    line = next(x for x in _render(five[:3])["README.md"].splitlines() if x.startswith("| lqr | proprioceptive | 1 | 3 |"))
+    assert line.count(" range [") == 2
+
+
 def _reconfigured(record: dict, table: str | None, **changes) -> dict:
     """``record`` as a run of another configuration: new fields, the fingerprint and key they give."""
     r = {**copy.deepcopy(record), **changes, "table": table}

@@ -80,12 +80,14 @@ def _aggregate_table(aggregates: Sequence[Aggregate], plots: Sequence[str]) -> l
     if not aggregates:
         return []
     lines = [f"| {cell(a.algorithm)} | {cell('privileged (oracle)' if a.regime == 'privileged' else a.regime)} | "
-             f"{len(a.tasks)} | {a.seeds} | {_interval(a.iqm, None)} | {_interval(a.mean, None)} | "
+             f"{len(a.tasks)} | {a.seeds} | {_interval(a.iqm, None, a.interval)} | {_interval(a.mean, None, a.interval)} | "
              f"{cell(', '.join(a.tasks))} |" for a in aggregates]
     return ["## Across tasks", "",
             "Normalized scores pooled over the tasks an algorithm ran: each task's main protocol, at the largest "
-            "budget the algorithm ran there (tasks are the bootstrap's strata). Tasks differ in what an algorithm can run on, so compare "
-            "rows over the same tasks.", "",
+            "budget at which its row has 5 seeds, else the largest it ran there (tasks are the bootstrap's strata). Under 5 "
+            "seeds on one task the interval is the seeds' range (\"range\"), as in that task's table; over several tasks of which "
+            "one has fewer, it is the stratified bootstrap's (\"bootstrap\"): neither is a 95% CI. Tasks differ in what an "
+            "algorithm can run on, so compare rows over the same tasks.", "",
             *[f"![{_plot_alt(p)}]({p})" for p in plots], "",
             "| algorithm | regime | tasks | seeds | normalized IQM [95% CI] | normalized mean [95% CI] | which |",
             "|---|---|---:|---:|---:|---:|---|", *lines, ""]
@@ -134,7 +136,10 @@ def _interval(interval: stats.Interval | None, mean: float | None, kind: str = "
     alone; no run: empty."""
     if interval is None:
         return "" if mean is None else number(mean)
-    return f"{number(interval.point)} {'range ' if kind == 'range' else ''}[{number(interval.low)}, {number(interval.high)}]"
+    if kind == "one seed":
+        return number(interval.point)
+    named = f"{kind} " if kind in ("range", "bootstrap") else ""
+    return f"{number(interval.point)} {named}[{number(interval.low)}, {number(interval.high)}]"
 
 
 def _mean_pm_sd(mean: float | None, sd: float | None) -> str:

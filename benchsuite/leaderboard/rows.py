@@ -288,13 +288,16 @@ class Aggregate:
     seeds: int
     iqm: stats.Interval
     mean: stats.Interval
+    interval: str = "95% CI"  # "range": one task of 2-4 seeds (their range, as its row); "one seed"; "bootstrap":
+    # several tasks, one of them under CI_SEEDS seeds (the stratified bootstrap's interval, no confidence interval)
 
 
 def main_rows(rows: Sequence[Row]) -> list[Row]:
     """The normalized rows the suite-level score takes: per task and algorithm, the task's main protocol
     (its ``main_protocol``, else its first), the algorithm's own interface, and the largest budget
-    (the task's last-declared) the algorithm has a row at."""
-    best: dict[tuple, tuple[int, Row]] = {}
+    (the task's last-declared) at which its row has CI_SEEDS seeds, else the largest it has a row at (so a
+    larger budget's first seeds do not stand in for a smaller budget's full row)."""
+    best: dict[tuple, tuple[tuple, Row]] = {}
     for r in rows:
         task = registered_task(r.task)
         if r.normalized is None or task is None:
@@ -303,11 +306,25 @@ def main_rows(rows: Sequence[Row]) -> list[Row]:
         if (r.protocol, r.interface) != (task.main_protocol or task.protocols[0].name, own):
             continue
         budgets = list(task.budgets)
-        rank = budgets.index(r.budget) if r.budget in budgets else -1
+        rank = (len(r.scores) >= CI_SEEDS, budgets.index(r.budget) if r.budget in budgets else -1)
         key = (r.task, r.name, r.regime)
         if key not in best or rank > best[key][0]:
             best[key] = (rank, r)
     return [r for _, r in sorted(best.values(), key=lambda x: (x[1].task, x[1].name, x[1].regime))]
+
+
+def _pooled(strata: list[list[float]]) -> tuple[stats.Interval, stats.Interval, str]:
+    """IQM and mean of the strata with their stratified-bootstrap 95% intervals, and what those intervals are
+    (`Aggregate.interval`): one task's are its row's (`spread`)."""
+    iqm, mean = stats.interval(strata, stats.iqm), stats.interval(strata, stats.mean)
+    fewest = min(len(x) for x in strata)
+    if fewest >= CI_SEEDS:
+        return iqm, mean, "95% CI"
+    if len(strata) > 1:
+        return iqm, mean, "bootstrap"
+    if fewest == 1:
+        return iqm, mean, "one seed"
+    return spread(strata[0], stats.iqm), spread(strata[0], stats.mean), "range"
 
 
 PAIR_REPS = 200  # bootstrap resamples of a pairwise comparison (many per task: the improvement plot's too)
@@ -374,8 +391,7 @@ def aggregate(rows: Sequence[Row]) -> list[Aggregate]:
     for (algorithm, regime), of in groups.items():
         strata = [sorted(float(stats.normalize(x, *r.references)) for x in r.scores) for r in of]
         out.append(Aggregate(algorithm, regime, tuple(sorted(f"{r.task} ({r.budget})" for r in of)),
-                             sum(len(x) for x in strata),
-                             stats.interval(strata, stats.iqm), stats.interval(strata, stats.mean)))
+                             sum(len(x) for x in strata), *_pooled(strata)))
     return sorted(out, key=lambda a: (a.regime == "privileged", -a.iqm.point, a.algorithm))
 
 
