@@ -234,28 +234,14 @@ def _recorded(stored: list[dict], tasks: list[str]) -> list[dict]:
 
 
 def _print_plan(cells, records: list[dict], workers: int | None) -> None:
-    """--dry-run: each cell, its training steps, and its wall time as recorded runs suggest: the median over
-    runs of the same configuration (algorithm, task, protocol, budget, fingerprint; any seed) where there
-    are 3 of them, else over any protocol (the same env, at about the same rate; a busy machine's run
-    weighs less among more), else the rate of runs of the same hyper-parameters at other steps, else that of
-    runs whose table differs only in values that cost nothing (`COST_FREE`: a learning rate, a coefficient),
-    times the cell's steps. Cells the committed leaderboard already holds are marked: running them
-    reproduces a recorded run."""
-    import statistics
-    from collections import defaultdict
-
+    """--dry-run: each cell, its training steps, and its wall time as recorded runs suggest (`estimates`).
+    Cells the committed leaderboard already holds are marked: running them reproduces a recorded run."""
+    from .estimates import Estimator
     from .planning import train_steps
     from .reporting import duration
-    from .results import identity, record_fingerprint
+    from .results import identity
 
-    walls, rates, alike = defaultdict(list), defaultdict(list), defaultdict(list)
-    for r in records:
-        wall = r["provenance"]["wall_time_s"]
-        for group in (identity(r).rsplit("/", 1)[0], (r["task"], r["algorithm"], r["budget"], record_fingerprint(r))):
-            walls[group].append(wall)
-        if r["train_steps"]:
-            rates[r["task"], r["algorithm"], json.dumps(r["hyperparameters"], sort_keys=True)].append(wall / r["train_steps"])
-            alike[r["task"], r["algorithm"], _costly(r["hyperparameters"])].append((wall / r["train_steps"], r["hyperparameters"]))
+    estimator = Estimator(records)
     table = _table("cell", "train steps", "estimate", "from", "committed")
     total_steps, total_s, unknown = 0, 0.0, 0
     recorded_keys = {identity(r) for r in records}  # the store's are not among the cells, so these are committed ones
@@ -263,21 +249,12 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     for cell in cells:
         mark = "yes" if cell.key in recorded_keys else ""
         steps = train_steps(cell)
-        same = walls.get(cell.key.rsplit("/", 1)[0])
-        similar = walls.get((cell.task, cell.algorithm, cell.budget, cell.fingerprint))
-        hp = cell.hyperparameters()
-        scaled = rates.get((cell.task, cell.algorithm, json.dumps(hp, sort_keys=True)))
-        other = [] if scaled else alike.get((cell.task, cell.algorithm, _costly(hp)), [])
-        here = same if same and (len(same) >= 3 or len(same) == len(similar)) else None
-        rated = scaled or [rate for rate, _ in other]
-        basis = here or similar or ([rate * steps for rate in rated] if rated and steps else None)
         total_steps += steps
-        if basis:
-            estimate = statistics.median(basis)
-            total_s += estimate
-            how = ("this protocol" if here else "any protocol" if similar else "their rate, at other steps" if scaled
-                   else f"the rate of a table that differs only in {_differing(hp, [table for _, table in other])}")
-            table.add_row(escape(cell.key), f"{steps:,}", duration(estimate), f"{len(basis)} run(s), {how}", mark)
+        estimate = estimator.estimate(cell, steps)
+        if estimate:
+            total_s += estimate.seconds
+            table.add_row(escape(cell.key), f"{steps:,}", duration(estimate.seconds),
+                          f"{estimate.runs} run(s), {estimate.basis}", mark)
         else:
             unknown += 1
             table.add_row(escape(cell.key), f"{steps:,}", "?", "no recorded run alike", mark)
@@ -289,23 +266,6 @@ def _print_plan(cells, records: list[dict], workers: int | None) -> None:
     if committed:
         out.print(f"{len(committed)} of these are in {RESULTS_DIR} already (committed): running them reproduces "
                   "those runs; --seed picks the others")
-
-
-COST_FREE = frozenset({"learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef", "max_grad_norm",
-                       "target_kl", "tau", "intrinsic_scale", "adaptation_lr", "switch_threshold"})
-# hyper-parameters whose values change what a step learns, not what it costs: --dry-run reads a table
-# that differs from recorded ones only in these at the recorded rate
-
-
-def _costly(hyperparameters: dict) -> str:
-    """A table without its `COST_FREE` values, as a key."""
-    return json.dumps({k: v for k, v in hyperparameters.items() if k not in COST_FREE}, sort_keys=True)
-
-
-def _differing(hp: dict, tables: list[dict]) -> str:
-    """'learning_rate': the cost-free values in which recorded ``tables`` differ from ``hp``."""
-    keys = sorted({k for t in tables for k in COST_FREE & (set(t) | set(hp)) if t.get(k) != hp.get(k)})
-    return ", ".join(keys)
 
 
 def cmd_runs(args) -> int:
