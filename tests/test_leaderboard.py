@@ -256,7 +256,10 @@ def test_a_row_of_fewer_than_5_seeds_shows_their_range_and_scores_not_a_ci():
     assert "| lqr | smoke | proprioceptive | 195.00 range [190.00, 199.00] | 195.00 range [190.00, 199.00] |" in table
     assert "| 3: 190.00, 196.00, 199.00 |" in table
     single = leaderboard.build_rows(_records()[:1])
-    assert next(r for r in single if r.budget == "smoke").iqm is None  # one seed: no interval to show
+    one = next(r for r in single if r.budget == "smoke")
+    assert one.iqm is None and one.interval == "one seed"  # one seed: no interval to show
+    normalized = f"{one.normalized.point:.2f}"
+    assert f"| 190.00 | 190.00 | 190.00 | {normalized} |" in leaderboard.render_markdown(single, 1)  # not [x, x]
 
 
 def test_hostile_plugin_text_is_escaped_in_markdown_and_csv():

@@ -61,13 +61,14 @@ class Row:
     name: str = ""  # what the tables call the row: the algorithm, its table's name, its fingerprint if needed
 
     split: str = ""  # the private evaluation split its runs were scored on ("": the public one)
-    interval: str = ""  # what its intervals are: "95% CI", or "range" (the seeds' min and max) under CI_SEEDS seeds
+    interval: str = ""  # what its intervals are: "95% CI", "range" (the seeds' min and max) under CI_SEEDS seeds, "one seed"
 
     def __post_init__(self):
         if not self.name:
             object.__setattr__(self, "name", self.algorithm)
-        if not self.interval and len(self.scores) > 1:
-            object.__setattr__(self, "interval", "95% CI" if len(self.scores) >= CI_SEEDS else "range")
+        if not self.interval and self.scores:
+            kind = "95% CI" if len(self.scores) >= CI_SEEDS else "range" if len(self.scores) > 1 else "one seed"
+            object.__setattr__(self, "interval", kind)
 
     @property
     def group(self) -> tuple:
