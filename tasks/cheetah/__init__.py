@@ -144,6 +144,17 @@ seed's curve roughness: the mean absolute change between consecutive points of i
 000's "Possible Extensions" (wind on OmniDrones' drones: "Privilege PPO reaches a similar score as
 Normal PPO, and they both outperform PPO baseline") is not a line: it is another simulator, which this
 task does not build, and 000 gives no number.
+
+### RMA's runs before rma 0.2.0
+
+The rma plugin built its adaptation module phi before PPO seeded torch, so phi's first weights came
+from torch's global generator, which a fresh process seeds at random. Each such run is a fair run of
+its configuration (phi's initialization is PyTorch's default, whichever the draw), but rerunning its
+cell gives another draw, not its bits. Every rma, rma-intrinsic-reward and rma-policy-change record
+made with rma 0.1.0 (`provenance.algorithm_plugin`) is of that kind. From 0.2.0 phi's first weights
+come from the agent's seed, and a rerun gives the same bits (the plugin's test
+`test_the_same_seed_trains_the_same_weights_whatever_state_torch_was_in`). The two versions share
+their rows: the algorithm and its distribution of outcomes are the same.
 """
 
 SPEC = TaskSpec(

@@ -368,8 +368,10 @@ def train_agent(ctx, settings: Settings, ppo_kwargs: dict, *, steps: int, intrin
     n_envs, normalize = ppo_kwargs.pop("n_envs", 1), ppo_kwargs.pop("normalize", False)
     venv = sb3.vec_env(ctx, n_envs, normalize=normalize, gamma=ppo_kwargs.get("gamma", 0.99))
     n_context = len(ctx.task.context_space.randomized)
-    phi = AdaptationModule(venv.observation_space.shape[0] + venv.action_space.shape[0], settings.history,
-                           settings.z_dim, settings.embedding)
+    with th.random.fork_rng(devices=[]):  # phi's first weights from the agent's seed (PPO seeds torch only when
+        th.manual_seed(seed)              # it is built, after phi), the global stream left as it was
+        phi = AdaptationModule(venv.observation_space.shape[0] + venv.action_space.shape[0], settings.history,
+                               settings.z_dim, settings.embedding)
     optimizer = th.optim.Adam(phi.parameters(), lr=settings.adaptation_lr)
     env = PrivilegedHistory(venv, n_context, settings, phi)
     policy_kwargs = {**ppo_kwargs.pop("policy_kwargs", {}), "features_extractor_class": ContextEncoder,

@@ -138,6 +138,20 @@ def test_rma_needs_privileged_training_information():
     assert "'privileged-training' regime" in reason
 
 
+@pytest.mark.parametrize("algorithm", ["rma", "rma-policy-change"])
+def test_the_same_seed_trains_the_same_weights_whatever_state_torch_was_in(algorithm):
+    """phi is built before PPO seeds torch: its first weights come from the agent's seed, not from the
+    global generator (which a fresh process seeds at random), so a rerun of a cell gives the same bits."""
+    def weights(global_seed: int) -> list:
+        th.manual_seed(global_seed)
+        policy = train(cheetah_ctx(algorithm, steps=1024, table="zoo"))
+        students = [policy] if isinstance(policy, Student) else [policy.task, policy.explore]
+        return [t for s in students for t in [*s.phi.state_dict().values(), *s.policy.state_dict().values()]]
+
+    first, again = weights(1), weights(2)
+    assert len(first) == len(again) and all(th.equal(a, b) for a, b in zip(first, again))
+
+
 def test_cli_records_an_rma_run(tmp_path):
     db = tmp_path / "runs.sqlite"
     result = run_cli("evaluate", "--plugin", "rma", "--task", "cheetah-v0", "--protocol", "train-to-test",
