@@ -317,15 +317,11 @@ def main_rows(rows: Sequence[Row]) -> list[Row]:
 def _pooled(strata: list[list[float]]) -> tuple[stats.Interval, stats.Interval, str]:
     """IQM and mean of the strata with their stratified-bootstrap 95% intervals, and what those intervals are
     (`Aggregate.interval`): one task's are its row's (`spread`)."""
-    iqm, mean = stats.interval(strata, stats.iqm), stats.interval(strata, stats.mean)
     fewest = min(len(x) for x in strata)
-    if fewest >= CI_SEEDS:
-        return iqm, mean, "95% CI"
-    if len(strata) > 1:
-        return iqm, mean, "bootstrap"
-    if fewest == 1:
-        return iqm, mean, "one seed"
-    return spread(strata[0], stats.iqm), spread(strata[0], stats.mean), "range"
+    if len(strata) == 1 and 1 < fewest < CI_SEEDS:
+        return spread(strata[0], stats.iqm), spread(strata[0], stats.mean), "range"
+    kind = "95% CI" if fewest >= CI_SEEDS else "one seed" if len(strata) == 1 else "bootstrap"
+    return stats.interval(strata, stats.iqm), stats.interval(strata, stats.mean), kind
 
 
 PAIR_REPS = 200  # bootstrap resamples of a pairwise comparison (many per task: the improvement plot's too)
