@@ -12,7 +12,7 @@ HYPERPARAMS = "benchsuite_baselines:hyperparams/{}.yml"
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(
         id="random", train="benchsuite_baselines.controllers:random_policy", trains=False,
-        actions={"continuous", "discrete"}, interface=None, deterministic_eval=False,
+        actions={"continuous", "discrete", "multi-discrete"}, interface=None, deterministic_eval=False,
         summary="uniform random actions (the low reference)"))
     register(AlgorithmSpec(
         id="lqr", train="benchsuite_baselines.controllers:lqr", trains=False, requires={"linear_model"},
@@ -24,5 +24,5 @@ def benchsuite_register_algorithms(register):
         summary="the LQR gain behind a steady-state Kalman filter of the observation"))
     register(AlgorithmSpec(
         id="expert", train="benchsuite_baselines.controllers:expert", trains=False, requires={"expert"},
-        regime="privileged", actions={"continuous", "discrete"}, interface=None,
+        regime="privileged", actions={"continuous", "discrete", "multi-discrete"}, interface=None,
         summary="the task's expert on the ground truth (drone mapping: 002's Perfect agent); an oracle"))

@@ -292,6 +292,10 @@ def pick_reference(references: Iterable, role: str, protocol: str, interface: st
     return max(fits, key=lambda r: (bool(r.protocol), bool(r.interface)), default=None)
 
 
+ActionKind = Literal["continuous", "discrete", "multi-discrete"]  # Box, Discrete, MultiDiscrete: a team's joint
+# discrete move is "multi-discrete", which an algorithm made for one Discrete choice (DQN) cannot take
+
+
 @dataclass(frozen=True)
 class TaskSpec:
     """A versioned task: environment factory, contexts, protocols, budgets, metrics and references.
@@ -312,7 +316,7 @@ class TaskSpec:
     shown: tuple[str, ...] = ()  # metrics the leaderboard's tables show beside the primary (success_rate)
     threshold: float | None = None  # a primary-metric level whose first curve point the leaderboard reports
     main_protocol: str | None = None  # the protocol the suite-level aggregate takes (default: the first)
-    actions: Literal["continuous", "discrete"] | Mapping[str, str] = "continuous"
+    actions: ActionKind | Mapping[str, ActionKind] = "continuous"
     interfaces: tuple[str, ...] = ("direct",)
     traces: tuple[str, ...] = ()
     renders: bool = False  # its env takes render_mode="rgb_array", width, height: rollout GIFs (--render)

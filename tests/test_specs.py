@@ -81,6 +81,30 @@ def test_a_budget_that_cannot_run_is_refused_where_it_is_declared(field, value, 
         Budget("cpu", **{"steps": 10, field: value})
 
 
+ACTION_SPACES = {"continuous": "Box", "discrete": "Discrete", "multi-discrete": "MultiDiscrete"}
+
+
+@pytest.mark.parametrize("task_id", plugins.suite().tasks.ids())
+def test_each_interfaces_declared_action_kind_is_its_envs_action_space(task_id):
+    """What planning trusts is what the env takes: drone-mapping-multi-v0's joint discrete move is a
+    MultiDiscrete (it was declared "discrete", so DQN, which takes one Discrete choice, was planned on it
+    and failed in SB3)."""
+    task = plugins.get_task(task_id)
+    for interface in task.interfaces:
+        env = task.make_env(interface=interface)
+        try:
+            assert type(env.action_space).__name__ == ACTION_SPACES[task.action_kind(interface)], interface
+        finally:
+            env.close()
+
+
+def test_an_algorithm_for_one_discrete_choice_is_not_planned_on_a_teams_joint_move():
+    team = plugins.get_task("drone-mapping-multi-v0")
+    assert "multi-discrete actions" in plugins.get_algorithm("dqn").compatible(team, "discrete")
+    for algorithm in ("ppo", "ppo-shared", "bc", "dagger", "random", "expert"):
+        assert plugins.get_algorithm(algorithm).compatible(team, "discrete") is None, algorithm
+
+
 def test_every_registered_task_has_a_benchmark_file():
     """`make bench TASK=...` works for every task: each has benchmarks/test_<task>.py (speed.py's pairs)."""
     from helpers import ROOT

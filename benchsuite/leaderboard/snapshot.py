@@ -25,7 +25,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..errors import RecordError
 from ..results import Name, identity
-from ..specs import Distribution, Measure, pick_reference
+from ..specs import ActionKind, Distribution, Measure, pick_reference
 
 SUFFIX = ".snapshot.json"
 
@@ -126,7 +126,7 @@ class TaskSnapshot(_Data):
     reported: bool  # whether `reproduce` reports its published numbers and claims
     source: str  # the source document's file name, e.g. 000_d4cf2b0ceeeba502.txt
     interfaces: tuple[Name, ...]
-    actions: Literal["continuous", "discrete"] | dict[Name, Literal["continuous", "discrete"]]  # every interface's
+    actions: ActionKind | dict[Name, ActionKind]  # every interface's
     # kind, or each one's
     traces: tuple[str, ...]
     default_interfaces: dict[Name, Name]  # algorithm -> the interface it drives here unless a cell names another

@@ -232,6 +232,7 @@ MULTI_SPEC = dataclasses.replace(
     entry_point="benchsuite_tasks.drone.multi:make_team",
     summary="Three drones map one field with a shared belief (PettingZoo ParallelEnv inside); 002's task, multi-agent",
     budgets=(SPEC.budgets[0], dataclasses.replace(SPEC.budgets[1], algorithm_steps={})),
+    actions={"discrete": "multi-discrete", "continuous": "continuous"},  # the joint move: MultiDiscrete 3 x 49
     capabilities={"expert": "benchsuite_tasks.drone.multi:team_expert",
                   "team": "benchsuite_tasks.drone.multi:MultiDroneMappingEnv"},  # a team task: ParallelEnv inside
     published=(),

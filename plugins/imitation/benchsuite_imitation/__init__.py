@@ -23,6 +23,6 @@ def benchsuite_register_algorithms(register):
     for algorithm_id, summary in (
             ("bc", "behaviour cloning of the task's expert"),
             ("dagger", "DAgger: the learner acts, the task's expert labels, rounds of aggregation")):
-        register(AlgorithmSpec(id=algorithm_id, train=f"benchsuite_imitation.loops:train_{algorithm_id}", actions={"continuous", "discrete"}, interface=None,
+        register(AlgorithmSpec(id=algorithm_id, train=f"benchsuite_imitation.loops:train_{algorithm_id}", actions={"continuous", "discrete", "multi-discrete"}, interface=None,
                                requires={"expert"}, hyperparameters=HYPERPARAMS.format(algorithm_id),
                                summary=summary))

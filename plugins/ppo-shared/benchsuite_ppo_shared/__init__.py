@@ -13,6 +13,6 @@ from benchsuite import AlgorithmSpec, hookimpl
 @hookimpl
 def benchsuite_register_algorithms(register):
     register(AlgorithmSpec(id="ppo-shared", train="benchsuite_ppo_shared.shared:train",
-                           actions={"continuous", "discrete"}, interface=None,
+                           actions={"continuous", "multi-discrete"}, interface=None,
                            requires={"team"}, hyperparameters="benchsuite_ppo_shared:ppo-shared.yml",
                            summary="PPO with one policy shared by every agent of a team (multi-agent tasks)"))

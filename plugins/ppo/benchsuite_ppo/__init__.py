@@ -5,7 +5,7 @@ from benchsuite import AlgorithmSpec, hookimpl
 
 @hookimpl
 def benchsuite_register_algorithms(register):
-    register(AlgorithmSpec(id="ppo", train=train, actions={"continuous", "discrete"}, interface=None,
+    register(AlgorithmSpec(id="ppo", train=train, actions={"continuous", "discrete", "multi-discrete"}, interface=None,
                            hyperparameters="benchsuite_ppo:ppo.yml", accepts="stable_baselines3:PPO",
                            summary="Proximal Policy Optimization (stable-baselines3)"))
 
