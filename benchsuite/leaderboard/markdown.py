@@ -80,7 +80,7 @@ def _aggregate_table(aggregates: Sequence[Aggregate], plots: Sequence[str]) -> l
     if not aggregates:
         return []
     lines = [f"| {cell(a.algorithm)} | {cell('privileged (oracle)' if a.regime == 'privileged' else a.regime)} | "
-             f"{len(a.tasks)} | {a.seeds} | {_interval(a.iqm, None, a.interval)} | {_interval(a.mean, None, a.interval)} | "
+             f"{len(a.tasks)} | {a.seeds} | {interval_text(a.iqm, None, a.interval)} | {interval_text(a.mean, None, a.interval)} | "
              f"{cell(', '.join(a.tasks))} |" for a in aggregates]
     return ["## Across tasks", "",
             "Normalized scores pooled over the tasks an algorithm ran: each task's main protocol, at the largest "
@@ -100,7 +100,7 @@ def _gap_table(task, rows: Sequence[Row]) -> list[str]:
     out = []
     for inside, outside in generalization_pairs(task):
         lines = [f"| {cell(algorithm)} | {cell(budget)} | {cell(regime)} | {number(r.mean)} | {number(r_out.mean)} | "
-                 f"{_interval(stats.difference(sorted(r.scores), sorted(r_out.scores)), None)} |"
+                 f"{interval_text(stats.difference(sorted(r.scores), sorted(r_out.scores)), None)} |"
                  for (protocol, algorithm, budget, regime, interface), r in sorted(by.items())
                  if protocol == inside and (r_out := by.get((outside, algorithm, budget, regime, interface)))]
         if lines:
@@ -119,7 +119,7 @@ def _pairs_table(of: Sequence[Pair]) -> list[str]:
         return []
     first = of[0].a
     lines = [f"| {cell(p.a.name)} ({cell(p.a.budget)}) | {cell(p.b.name)} ({cell(p.b.budget)}) | "
-             f"{_interval(p.difference, None)} | {_interval(p.better, None)} | {p.a.seeds}, {p.b.seeds} | "
+             f"{interval_text(p.difference, None)} | {interval_text(p.better, None)} | {p.a.seeds}, {p.b.seeds} | "
              f"{p.needs()} |" for p in of]
     return [f"### pairwise comparisons on `{cell(first.protocol)}`", "",
             "A − B: the difference of their means over seeds (in the metric's units) with a bootstrap 95% interval "
@@ -131,7 +131,7 @@ def _pairs_table(of: Sequence[Pair]) -> list[str]:
             "|---|---|---:|---:|---:|---:|", *lines, ""]
 
 
-def _interval(interval: stats.Interval | None, mean: float | None, kind: str = "95% CI") -> str:
+def interval_text(interval: stats.Interval | None, mean: float | None, kind: str = "95% CI") -> str:
     """"12.34 [10.00, 14.00]"; a range (under 5 seeds): "12.34 range [10.00, 14.00]"; one seed: its score
     alone; no run: empty."""
     if interval is None:
@@ -166,9 +166,9 @@ def _markdown_row(r: Row, extras: Sequence[str] = ()) -> str:
         reached = r.steps_to_threshold if r.steps_to_threshold is not None else ("not reached" if r.curve else "")
         threshold = f" {reached} |"
     seeds = f"{r.seeds}: {', '.join(number(x) for x in r.scores)}" if r.interval == "range" else r.seeds or ""
-    return (f"| {cell(r.name)} | {budget} | {cell(regime)} | {_interval(r.iqm, None, r.interval)} | "
-            f"{_interval(r.mean_ci, r.mean, r.interval)} | {number(r.median)} | {_mean_pm_sd(r.mean, r.sd)} | "
-            f"{_interval(r.normalized, None, r.interval)} | {number(r.auc)} |{threshold}{shown} {seeds} | "
+    return (f"| {cell(r.name)} | {budget} | {cell(regime)} | {interval_text(r.iqm, None, r.interval)} | "
+            f"{interval_text(r.mean_ci, r.mean, r.interval)} | {number(r.median)} | {_mean_pm_sd(r.mean, r.sd)} | "
+            f"{interval_text(r.normalized, None, r.interval)} | {number(r.auc)} |{threshold}{shown} {seeds} | "
             f"{r.contexts or ''} | {r.episodes_per_seed or ''} | {r.train_steps if r.train_steps is not None else ''} | "
             f"{cell(r.source)} |" + "".join(f" {linked[name]} |" for name in extras))
 

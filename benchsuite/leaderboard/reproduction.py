@@ -25,7 +25,7 @@ from .. import stats
 from ..specs import REGIMES, heading_anchor, paper_budget
 from . import snapshot
 from .rows import CI_SEEDS, PAIR_REPS, Row, group_of, number, registered_task
-from .markdown import cell
+from .markdown import cell, interval_text
 
 VERDICTS = ("reproduced", "ordering only", "not reproduced", "not run")
 SURE = 0.9  # P(improvement) at which an ordering counts as holding
@@ -208,10 +208,8 @@ def _describe(row: Row, measure: str = "score", values: Sequence[float] = (), th
                 "spread": f"SD of its{f' {row.episodes_per_seed}' if row.episodes_per_seed else ''} "
                           f"episodes' scores {number(mean)}"}[measure]
         return f"{name} on {row.protocol} ({row.budget}, {len(values)} seeds): mean {what}"
-    interval = row.mean_ci
-    spread = "" if interval is None else f" {'range ' if row.interval == 'range' else ''}[{number(interval.low)}, " \
-                                         f"{number(interval.high)}]"
-    return f"{name} on {row.protocol} ({row.budget}, {row.seeds} seed{'s' * (row.seeds != 1)}): {number(row.mean)}{spread}"
+    score = interval_text(row.mean_ci, row.mean, row.interval)
+    return f"{name} on {row.protocol} ({row.budget}, {row.seeds} seed{'s' * (row.seeds != 1)}): {score}"
 
 
 def _provisional(*rows: Row) -> str:
