@@ -8,8 +8,8 @@ JSON). The record's ``policy`` holds both files' SHA-256, so a file changed afte
 `benchsuite rescore` evaluates them again on another protocol without retraining.
 
 A policy says how it is stored (`Policy.artifact`); the ``kind`` in its metadata says how it is rebuilt:
-- ``sb3``: a stable-baselines3 policy (an MLP: PPO, SAC, TD3, DQN, a fitted ActorCriticPolicy) and its
-  VecNormalize statistics. Rebuilt here from its class and constructor arguments, without the training
+- ``sb3``: a stable-baselines3 policy (an MLP: PPO, SAC, TD3, DQN, a fitted ActorCriticPolicy), the weights it
+  acts with (its critic is not kept: ``not_stored``), and its VecNormalize statistics. Rebuilt here from its class and constructor arguments, without the training
   plugin's code: classes are named, and only classes of torch and stable-baselines3 are accepted.
 - ``linear``: u = clip(-K x), a fixed controller.
 - ``plugin``: anything else; the algorithm's ``load_policy`` function rebuilds it (in the plugin's process).
@@ -107,12 +107,40 @@ def _sha(data: bytes) -> str:
 # -- stable-baselines3 ------------------------------------------------------------------------------
 def from_sb3(policy, normalizer, deterministic: bool, prefix: str = "") -> Artifact:
     """An SB3 policy (``model.policy``) and its VecNormalize (or None) as an ``sb3`` artifact. ``prefix`` starts
-    its array names: a plugin's policy made of several SB3 policies stores each under its own."""
-    arrays = {f"{prefix}policy.{k}": v.detach().cpu().numpy() for k, v in policy.state_dict().items()}
+    its array names: a plugin's policy made of several SB3 policies stores each under its own.
+
+    Only what acting reads is stored: not the critic (`_critic`: half of a PPO policy's weights), and a
+    module that SB3 registers under several names (PPO's shared features extractor) once."""
+    critic = _critic(policy)
+    arrays, seen = {}, set()
+    for name, tensor in policy.state_dict().items():
+        alias = (tensor.data_ptr(), tuple(tensor.shape), tuple(tensor.stride()))
+        if name.startswith(critic) or (tensor.numel() and alias in seen):
+            continue
+        seen.add(alias)
+        arrays[f"{prefix}policy.{name}"] = tensor.detach().cpu().numpy()
     kwargs = _encode(policy._get_constructor_parameters(), f"{prefix}kwargs", arrays)
     meta = {"kind": "sb3", "prefix": prefix, "class": _class_name(type(policy)), "kwargs": kwargs,
-            "deterministic": bool(deterministic), "normalizer": _normalizer(normalizer, arrays, prefix)}
+            "deterministic": bool(deterministic), "normalizer": _normalizer(normalizer, arrays, prefix),
+            "not_stored": list(critic)}
     return Artifact(arrays, meta)
+
+
+def _critic(policy) -> tuple[str, ...]:
+    """The state-dict prefixes of what an SB3 policy learns with but never acts with: value networks, Q-networks
+    and target networks. Their weights are not stored; the rebuilt policy keeps its fresh ones there."""
+    from stable_baselines3.common.policies import ActorCriticPolicy
+    from stable_baselines3.dqn.policies import DQNPolicy
+    from stable_baselines3.sac.policies import SACPolicy
+    from stable_baselines3.td3.policies import TD3Policy
+
+    for kind, prefixes in ((ActorCriticPolicy, ("mlp_extractor.value_net.", "value_net.", "vf_features_extractor.")),
+                           (SACPolicy, ("critic.", "critic_target.")),
+                           (TD3Policy, ("critic.", "critic_target.", "actor_target.")),
+                           (DQNPolicy, ("q_net_target.",))):
+        if isinstance(policy, kind):
+            return prefixes
+    return ()
 
 
 def sb3_policy(artifact: Artifact, classes: tuple[type, ...] = ()):
@@ -124,9 +152,29 @@ def sb3_policy(artifact: Artifact, classes: tuple[type, ...] = ()):
     allowed = {_class_name(c): c for c in classes}
     policy = _class(meta["class"], allowed)(**_decode(meta["kwargs"], arrays, allowed))
     head = f"{meta['prefix']}policy."
-    policy.load_state_dict({k[len(head):]: torch.as_tensor(v) for k, v in arrays.items() if k.startswith(head)})
+    weights = {k[len(head):]: torch.as_tensor(v) for k, v in arrays.items() if k.startswith(head)}
+    try:
+        unread = policy.load_state_dict(weights, strict=False)
+    except RuntimeError as exc:  # a stored weight whose shape is not the module's
+        raise ArtifactError(f"a stored policy's weights do not fit its class ({str(exc).strip().splitlines()[-1].strip()})") from None
+    _check_complete(policy, set(weights), unread, meta.get("not_stored", []))
     policy.set_training_mode(False)
     return policy, Normalizer.from_meta(meta.get("normalizer"), arrays)
+
+
+def _check_complete(policy, loaded: set[str], unread, not_stored) -> None:
+    """Every weight acting may read was loaded: a missing one is the critic the artifact declares it left out, or
+    another name of a loaded module (SB3's shared extractor); weights the class does not have are refused."""
+    if unread.unexpected_keys:
+        raise ArtifactError(f"a stored policy holds weights its class does not have: {unread.unexpected_keys[:3]}")
+    if not (isinstance(not_stored, list) and all(isinstance(p, str) and p for p in not_stored)):
+        raise ArtifactError("a stored policy's not_stored must be a list of weight-name prefixes")
+    state = policy.state_dict()
+    read = {state[k].data_ptr() for k in loaded}
+    missing = [k for k in unread.missing_keys if not (k.startswith(tuple(not_stored)) or
+                                                      (state[k].numel() and state[k].data_ptr() in read))]
+    if missing:
+        raise ArtifactError(f"a stored policy lacks weights its class acts with: {missing[:3]}")
 
 
 @dataclass

@@ -77,6 +77,45 @@ def test_an_sb3_artifact_names_only_torch_and_sb3_classes(tmp_path):
         artifacts.policy_from(artifacts.read(tmp_path, ref))
 
 
+@pytest.mark.parametrize("algorithm, env_id, critic", [
+    ("PPO", "Pendulum-v1", "value_net."), ("SAC", "Pendulum-v1", "critic."), ("TD3", "Pendulum-v1", "actor_target."),
+    ("DQN", "CartPole-v1", "q_net_target."),
+])
+def test_an_sb3_artifact_stores_what_acting_reads_and_acts_as_the_policy_did(tmp_path, algorithm, env_id, critic):
+    """The critic (value, Q and target networks) and a second name of a shared module are not stored; the
+    rebuilt policy's actions are the original's, bit for bit."""
+    import gymnasium
+    import stable_baselines3
+
+    from benchsuite.sb3 import SB3Policy
+
+    env = gymnasium.make(env_id)
+    model = getattr(stable_baselines3, algorithm)("MlpPolicy", env, seed=0, device="cpu")
+    original = SB3Policy(model)
+    stored = artifacts.read(tmp_path, artifacts.write(original.artifact(), tmp_path, "p"))
+    assert not any(k.startswith(f"policy.{critic}") for k in stored.arrays)
+    weights = sum(v.nbytes for k, v in stored.arrays.items() if k.startswith("policy."))
+    assert weights < sum(t.numel() * t.element_size() for t in model.policy.state_dict().values())
+    rebuilt = artifacts.policy_from(stored)
+    obs = np.stack([env.observation_space.sample() for _ in range(64)])
+    assert np.array_equal(rebuilt.act(obs), original.act(obs))
+
+
+def test_an_sb3_artifact_without_a_weight_its_class_acts_with_is_refused(tmp_path):
+    import gymnasium
+    from stable_baselines3 import PPO
+
+    from benchsuite.sb3 import SB3Policy
+
+    stored = SB3Policy(PPO("MlpPolicy", gymnasium.make("Pendulum-v1"), device="cpu")).artifact()
+    del stored.arrays["policy.action_net.weight"]
+    with pytest.raises(ArtifactError, match="lacks weights its class acts with: \\['action_net.weight'\\]"):
+        artifacts.sb3_policy(stored)
+    stored.meta["not_stored"] = "value_net."
+    with pytest.raises(ArtifactError, match="not_stored must be a list"):
+        artifacts.sb3_policy(stored)
+
+
 @pytest.mark.parametrize("bad, message", [
     ("not an artifact", "must return an Artifact"),
     (Artifact({"w": np.zeros(3, dtype=object)}, {"kind": "plugin"}), "not a numeric numpy array"),
