@@ -33,7 +33,7 @@ def task_card(task: TaskSpec) -> str:
     lines += ["", "## Interfaces, regimes, capabilities", "",
               f"- action interfaces: {', '.join(task.interfaces)}; actions: {task.actions}",
               f"- observation regimes: {', '.join(task.regimes)}",
-              f"- capabilities: {', '.join(sorted(task.capabilities)) or 'none'}",
+              f"- capabilities: {', '.join(_capability(task, c) for c in sorted(task.capabilities)) or 'none'}",
               f"- metrics: {', '.join(task.metrics)} (primary: {task.primary_metric})",
               f"- references: {'; '.join(_reference(r) for r in task.references) or 'none'}"]
     if task.published:
@@ -43,6 +43,11 @@ def task_card(task: TaskSpec) -> str:
             lines.append(f"| {p.protocol} | {p.algorithm} | {p.mean} | {'' if p.sd is None else p.sd} | "
                          f"{p.seeds or ''} | {p.episodes or ''} | {p.source} | {p.note} |")
     return "\n".join(lines) + "\n"
+
+
+def _capability(task, name: str) -> str:
+    served = task.capability_interfaces.get(name)
+    return name if served is None else f"{name} ({'/'.join(served)} interface only)"
 
 
 def _reference(r) -> str:

@@ -327,6 +327,8 @@ class TaskSpec:
     # regimes (listed in ``regimes`` too): name -> env options, in training and evaluation. An ablation of
     # what the policy sees (``no-obstacle-obs``); any proprioceptive algorithm can run under one
     capabilities: Mapping[str, str] = field(default_factory=dict)  # e.g. linear_model -> "module:attr"
+    capability_interfaces: Mapping[str, tuple[str, ...]] = field(default_factory=dict)  # a capability that serves
+    # only some interfaces (cart-pole's expert gives the direct force): an algorithm needing it runs only there
     references: tuple[Reference, ...] = ()  # fixed normalization levels (low = 0, high = 1), with sources
     published: tuple[Published, ...] = ()
     claims: tuple[Claim, ...] = ()  # the source's ordering and ratio claims (`benchsuite reproduce`)
@@ -361,6 +363,11 @@ class TaskSpec:
         if self.default_budget not in {b.name for b in self.budgets}:
             raise UnknownIdError("budget", self.default_budget, [b.name for b in self.budgets],
                                  f"task {self.id!r} (its default_budget)")
+        for name, interfaces in self.capability_interfaces.items():
+            if name not in self.capabilities or not set(interfaces) <= set(self.interfaces):
+                raise BenchsuiteError(f"task {self.id!r}: capability_interfaces names {name!r} with {list(interfaces)}; "
+                                      f"it must be one of its capabilities {sorted(self.capabilities)}, served on "
+                                      f"some of its interfaces {list(self.interfaces)}")
         self._check_disjoint_ranges()
         for protocol in self.protocols:
             for name in (*protocol.grid, *protocol.fixed, *protocol.pool):
@@ -548,6 +555,11 @@ class AlgorithmSpec:
         missing = sorted(self.requires - set(task.capabilities))
         if missing:
             return f"{self.id} needs {', '.join(missing)}, which {task.id} does not offer"
+        for name in sorted(self.requires):
+            served = task.capability_interfaces.get(name, task.interfaces)
+            if interface not in served:
+                return (f"{self.id} needs {task.id}'s {name}, which serves only the {'/'.join(served)} interface, "
+                        f"not {interface!r}")
         return None
 
 

@@ -48,6 +48,13 @@ def test_compatible_gives_a_reason_for_each_mismatch():
     assert "'privileged' regime" in AlgorithmSpec("o", train=print, regime="privileged").compatible(task)
 
 
+def test_a_capability_serves_only_the_interfaces_it_declares():
+    with pytest.raises(BenchsuiteError, match="capability_interfaces names 'expert'"):
+        make_task(capabilities={"expert": "x:y"}, capability_interfaces={"expert": ("pd",)})
+    with pytest.raises(BenchsuiteError, match="must be one of its capabilities"):
+        make_task(capability_interfaces={"expert": ("direct",)})
+
+
 def test_builtin_pairs_on_cartpole():
     task = plugins.get_task("noisy-cartpole-v0")
     for algorithm in ("random", "lqr", "lqg", "ppo", "sac", "pd-sac"):

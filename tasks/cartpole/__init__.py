@@ -89,6 +89,7 @@ SPEC = TaskSpec(
     interfaces=("direct", "pd"),
     capabilities={"linear_model": "benchsuite_tasks.cartpole.env:linear_model",
                   "expert": "benchsuite_tasks.cartpole.env:expert"},
+    capability_interfaces={"linear_model": ("direct",), "expert": ("direct",)},  # both are of the force input
     references=(
         *Reference.per_protocol("low", "random", "random: mean of 3 seeds at `paper` (leaderboard/results)",
                                 {"noiseless": -531.64, "noisy": -524.76}),

@@ -27,8 +27,12 @@ class Learner:
     def update(self, n_updates: int) -> float:
         """``n_updates`` minibatch steps on everything added so far; returns the last loss."""
         import torch as th
+        from gymnasium import spaces
 
-        obs, actions = th.as_tensor(np.stack(self.obs)), th.as_tensor(np.stack(self.actions))
+        obs, actions = th.as_tensor(np.stack(self.obs)), np.stack(self.actions)
+        if isinstance(self.policy.action_space, spaces.Box):  # SB3's Gaussian takes flat action vectors (a
+            actions = actions.reshape(len(actions), -1)      # team's joint (3, 2) move: 6 numbers)
+        actions = th.as_tensor(actions)
         self.policy.set_training_mode(True)
         loss = float("nan")
         for _ in range(n_updates):

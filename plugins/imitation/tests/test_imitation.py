@@ -58,14 +58,20 @@ def test_the_beta_schedule_is_imitations_linear_one():
     assert beta(0, 0) == 0.0
 
 
-@pytest.mark.parametrize("task", ["drone-mapping-v0", "noisy-cartpole-v0"])
-def test_cli_records_bc_and_dagger(task, tmp_path):
+@pytest.mark.parametrize("task, interface", [("drone-mapping-v0", "discrete"), ("noisy-cartpole-v0", "direct"),
+                                             ("drone-mapping-multi-v0", "continuous")])
+def test_cli_records_bc_and_dagger(task, interface, tmp_path):
+    """The team's continuous move is a (3, 2) Box: SB3's Gaussian fits it as 6 numbers (it failed on the shape)."""
     db = tmp_path / "runs.sqlite"
-    result = run_cli("evaluate", "--plugin", "bc,dagger", "--task", task, "--budget", "smoke", "--store", str(db))
+    result = run_cli("evaluate", "--plugin", "bc,dagger", "--task", task, "--interface", interface, "--budget", "smoke",
+                     "--store", str(db))
     assert result.returncode == 0, result.stderr
     assert {r["algorithm"] for r in Store(db).runs(status="ok")} == {"bc", "dagger"}
 
 
-def test_imitation_needs_an_expert():
+def test_imitation_needs_an_expert_on_an_interface_it_serves():
     reason = plugins.get_algorithm("dagger").compatible(plugins.get_task("cheetah-v0"))
     assert "needs expert" in reason
+    cartpole = plugins.get_task("noisy-cartpole-v1")  # its expert gives the force, not PD gains
+    assert plugins.get_algorithm("bc").compatible(cartpole, "direct") is None
+    assert "serves only the direct interface, not 'pd'" in plugins.get_algorithm("bc").compatible(cartpole, "pd")
