@@ -115,7 +115,9 @@ def cmd_evaluate(args) -> int:
         raise BenchsuiteError("a private evaluation split (--eval-secret) runs with --executor local only: Ray's "
                               "workers would need its secret too")
     algorithms = _names("--algorithm", args.algorithm)
-    tasks = _names("--task", args.task) or plugins.suite().tasks.ids()
+    algorithms = plugins.suite().algorithms.ids() if algorithms == [planning.ALL] else algorithms
+    tasks = _names("--task", args.task)
+    tasks = plugins.suite().tasks.ids() if tasks in (None, [planning.ALL]) else tasks
     if args.budget is not None and not args.budget.strip():
         raise BenchsuiteError("--budget '' names no budget: pass one, or leave --budget out for the task's default")
     if args.dry_run and (peeked := store_reader.peek(args.store)) is not None:  # quick, and writes nothing
@@ -623,13 +625,14 @@ def parser() -> argparse.ArgumentParser:
 
     c = command("evaluate", cmd_evaluate, "train and evaluate algorithms on tasks; record every cell")
     c.add_argument("--algorithm", "--plugin", "-p", dest="algorithm", required=True,
-                   help="algorithm id(s), comma-separated (--plugin: the same, as in `evaluate --plugin rma`)")
-    c.add_argument("--task", "-t", help="task id(s), comma-separated (default: every task)")
+                   help="algorithm id(s), comma-separated, or all (--plugin: the same, as in `evaluate --plugin rma`)")
+    c.add_argument("--task", "-t", help="task id(s), comma-separated, or all (default: every task)")
     c.add_argument("--protocol", help="protocol name(s), comma-separated (default: all of the task's)")
     c.add_argument("--budget", "-b", help="budget name (default: the task's default budget)")
     c.add_argument("--seeds", type=int, help="number of seeds 0..N-1 (default: the budget's)")
     c.add_argument("--seed", type=int, action="append", help="run exactly this seed (repeatable)")
-    c.add_argument("--interface", help="action interface(s), comma-separated (default: each algorithm's own)")
+    c.add_argument("--interface", help="action interface(s), comma-separated, or all: each task's every one "
+                                       "(default: each algorithm's own)")
     c.add_argument("--regime", help="observation regime(s), comma-separated: the task's own ablations such as "
                                     "no-obstacle-obs (default: each algorithm's own)")
     c.add_argument("--table", help="a named hyper-parameter table instead of each algorithm's default (e.g. zoo: "

@@ -19,7 +19,7 @@ from .errors import UnknownIdError
 from .hyperparams import hyperparameters, plain
 from .policies import Policy
 from .results import fingerprint, run_key
-from .specs import AlgorithmSpec, Budget, Protocol, TaskSpec, load_object
+from .specs import ALL, AlgorithmSpec, Budget, Protocol, TaskSpec, load_object
 
 
 @dataclass(frozen=True, order=True)
@@ -140,7 +140,8 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
     done, result = set(done), Plan()
     specs = [plugins.get_algorithm(a) for a in algorithms]
     offered = {i for t in tasks for i in plugins.get_task(t).interfaces}
-    for interface in interfaces or ():
+    every_interface = list(interfaces or ()) == [ALL]  # each task's own list: a smoke survey of every pairing
+    for interface in () if every_interface else interfaces or ():
         if interface not in offered:
             raise UnknownIdError("interface", interface, offered, ", ".join(tasks))
     offered = {r for t in tasks for r in plugins.get_task(t).regimes}
@@ -157,7 +158,7 @@ def plan(algorithms: Sequence[str], tasks: Sequence[str], *, protocols: Sequence
         for metric in task.metrics:
             plugins.suite().metrics.get(metric)  # a task naming an unregistered metric fails before any cell
         for spec in specs:
-            for interface in interfaces or [None]:
+            for interface in task.interfaces if every_interface else interfaces or [None]:
                 for regime in regimes or [None]:
                     reason = spec.compatible(task, interface, regime) or _mirrors_evaluation(spec, task, regime, split)
                     if reason:

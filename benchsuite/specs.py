@@ -21,6 +21,7 @@ DISTRIBUTIONS = get_args(Distribution)  # a protocol's train and eval split name
 REGIMES = ("proprioceptive", "privileged", "privileged-training")
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"  # every name that ends up in a record, a path or a page (<= 100)
 NAME = re.compile(NAME_PATTERN)
+ALL = "all"  # `evaluate --plugin all`, `--interface all`: every one, so no algorithm or interface may take the name
 
 
 def check_names(owner: str, kind: str, names) -> None:
@@ -346,6 +347,8 @@ class TaskSpec:
                             ("interface", self.interfaces), ("regime", [*self.regimes, *self.observations]),
                             ("metric", self.metrics)):
             check_names(f"task {self.id!r}", kind, names)
+        if ALL in self.interfaces:
+            raise BenchsuiteError(f"task {self.id!r}: interface name {ALL!r} is reserved (`--interface all`)")
         for kind, items in (("protocol", self.protocols), ("budget", self.budgets)):
             names = [i.name for i in items]
             if len(set(names)) != len(names):
@@ -519,6 +522,8 @@ class AlgorithmSpec:
     def __post_init__(self):
         if not re.fullmatch(r"[a-z0-9][a-z0-9_-]*", self.id):
             raise BenchsuiteError(f"algorithm id {self.id!r}: use lower-case letters, digits, '-' or '_'")
+        if self.id == ALL:
+            raise BenchsuiteError(f"algorithm id {ALL!r} is reserved (`evaluate --plugin all` runs every algorithm)")
         object.__setattr__(self, "actions", frozenset(self.actions))
         object.__setattr__(self, "requires", frozenset(self.requires))
         if self.accepts is not None and not isinstance(self.accepts, str):

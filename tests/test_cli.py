@@ -6,6 +6,8 @@ import re
 import subprocess
 import sys
 
+import pytest
+
 from helpers import ROOT, plugin_distribution, run_cli
 
 from benchsuite import sandbox
@@ -90,6 +92,30 @@ def test_dry_run_lists_the_cells_with_estimates_from_recorded_runs_and_runs_noth
     assert "3 cell(s) to run" in result.stdout and "plus 2 cell(s) with no estimate" in result.stdout
     assert "1 cell(s) already recorded" in result.stderr
     assert [unfingerprinted(r["key"]) for r in Store(store_path).runs()] == ["noisy-cartpole-v0/noisy/lqr/smoke/seed0"]
+
+
+def test_all_plans_every_algorithm_on_every_interface_each_task_offers(store_path):
+    """`-p all --interface all -b smoke`: a survey of every pairing that can run (one such survey found three
+    pairings that were planned and then failed); what cannot run is skipped with its reason."""
+    from benchsuite import AlgorithmSpec, plugins
+    from benchsuite.errors import BenchsuiteError
+
+    task = plugins.get_task("noisy-cartpole-v1")
+    result = run_cli("evaluate", "-p", "all", "-t", task.id, "--interface", "all", "-b", "smoke", "--dry-run",
+                     "--store", str(store_path))
+    assert result.returncode == 0, result.stderr
+    planned = {unfingerprinted(line.split()[0]).split("/")[2] for line in result.stdout.splitlines()
+               if line.startswith(f"{task.id}/noisy/")}
+
+    def label(algorithm, interface):
+        return algorithm if interface == plugins.get_algorithm(algorithm).default_interface(task) else f"{algorithm}@{interface}"
+
+    assert planned == {label(a, i) for a in plugins.suite().algorithms.ids() for i in task.interfaces
+                       if plugins.get_algorithm(a).compatible(task, i) is None}
+    assert {"ppo", "ppo@pd", "lqr", "bc"} <= planned and "bc@pd" not in planned
+    assert f"skipped bc on {task.id}: bc needs {task.id}'s expert, which serves only the direct" in result.stderr
+    with pytest.raises(BenchsuiteError, match="'all' is reserved"):
+        AlgorithmSpec("all", train=print)
 
 
 def test_dry_run_in_a_checkout_marks_the_cells_the_committed_leaderboard_holds(store_path):
