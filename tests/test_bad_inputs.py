@@ -121,6 +121,9 @@ def test_bad_input_gives_one_error_line_exit_2_and_an_unchanged_store(case, file
     errors = [line for line in result.stderr.splitlines() if line.startswith("error:")]
     assert result.returncode == 2, (result.returncode, result.stderr[-2000:])
     assert len(errors) == 1 and case["error"] in errors[0], result.stderr[-2000:]
+    if "skipped" in case:  # an incompatible pairing: the skipped line gives the reason, the error the consequence
+        assert any(case["skipped"] in line for line in result.stderr.splitlines() if line.startswith("skipped")), \
+            result.stderr[-2000:]
     if "warning" in case:  # a disabled plugin: the warning names the problem, the error the consequence
         assert any(case["warning"] in line for line in result.stderr.splitlines() if line.startswith("warning:"))
     assert "Traceback" not in result.stderr

@@ -3,7 +3,8 @@
 # holds one recorded run; {tmp} a fresh folder; {bad_json} / {bad_record} / {bad_yaml} files written by
 # the test; {edited} a results folder whose one record's hyper-parameters were edited under its fingerprint;
 # {legacy} a store of an older schema; {bad_plugins} a folder of broken and hostile plugins (put it on
-# PYTHONPATH with `env:`; `warning:` is then a line the disabled plugin's warning must contain);
+# PYTHONPATH with `env:`; `warning:` is then a line the disabled plugin's warning must contain; `skipped:` a
+# line an incompatible pairing's reason must contain);
 # {hostile}/NAME.jsonl a results file whose one line is wrong in one way (NAME: see `hostile_files` in
 # tests/test_bad_inputs.py), {hostile}/NAME/ a results folder holding only that file, and
 # {hostile}/{nan,not-json,path-task}.sqlite stores whose one record was written past the store's checks.
@@ -59,6 +60,17 @@
 - args: [evaluate, --plugin, rma, --task, noisy-cartpole-v0, --budget, smoke, --store, "{store}"]
   error: "nothing to run: no compatible algorithm x task pair"
   why: an algorithm incompatible with the task (the reason is printed above the error)
+- args: [evaluate, --plugin, dqn, --task, drone-mapping-multi-v0, --budget, smoke, --store, "{store}"]
+  error: "nothing to run: no compatible algorithm x task pair"
+  skipped: "dqn handles discrete actions; drone-mapping-multi-v0's 'discrete' interface has multi-discrete actions"
+  why: an algorithm for one discrete choice on a team's joint move (it was planned, then failed inside SB3)
+- args: [evaluate, --plugin, "bc,dagger", --task, noisy-cartpole-v1, --interface, pd, --budget, smoke, --store, "{store}"]
+  error: "nothing to run: no compatible algorithm x task pair"
+  skipped: "bc needs noisy-cartpole-v1's expert, which serves only the direct interface, not 'pd'"
+  why: imitation on an interface the task's expert does not serve (it was planned, then failed at training)
+- args: [evaluate, --plugin, "all", --task, noisy-cartpole-v1, --interface, "all,pd", --budget, smoke, --store, "{store}"]
+  error: "unknown interface 'all'"
+  why: all mixed with names in --interface (all stands alone)
 - args: [evaluate, --task, noisy-cartpole-v0]
   error: "the following arguments are required: --algorithm/--plugin/-p"
   why: a missing required option
