@@ -13,23 +13,28 @@ from benchsuite.specs import (Budget, Claim, ContextSpace, MetricSpec, Parameter
 from .bodies import BODIES
 
 SOURCE = "001 (Obstacle overcoming with a 3-D humanoid), Sec. 4.4.2"
-HUMANOID_WHY = "Why the humanoid's 5M row is below 001's ~500 (one seed so far)"
+HUMANOID_WHY = "Why the humanoid's 5M row is below 001's ~500 (two seeds so far)"
 HUMANOID_NOTES = f"""
 ### {HUMANOID_WHY}
 
-001 reports ~500 on its static course after 5M steps with obstacle observations. Ours, one seed of
-`obstacle-course-humanoid-v1` `static` at `paper` (5M steps), scores **197.07** (its 5 evaluation
-episodes: 188.8 to 210.8).
-- **What it learned.** In every evaluation episode it clears 9 of the 11 obstacles (`obstacles_cleared`
-  9.00) and falls after 609 to 683 of its 1000 steps, 15.6 m along the track, before the goal: each
-  step it stays up adds at most 1 to the return (the reward is a product of three terms in [0, 1]).
-  At 1M steps (`cpu`, v0) the humanoid fell before the first obstacle.
-- **Where training stopped.** Its curve (40 points, one episode each) rose unevenly: 9.5 at 1.1M
-  steps, 22 at 2.1M, 101 at 2.6M, 41 at 3.1M and at 3.6M, 143 at 4.1M, 198 at 4.6M and 147 at 5M.
+001 reports ~500 on its static course after 5M steps with obstacle observations. Ours, two seeds of
+`obstacle-course-humanoid-v1` `static` at `paper` (5M steps), score **197.07** and **140.94** (mean
+169.00, range [140.94, 197.07]; 5 evaluation episodes each).
+- **What they learned.** Seed 0 clears 9 of the 11 obstacles in every evaluation episode
+  (`obstacles_cleared` 9.00) and falls after 609 to 683 of its 1000 steps, 15.6 m along the track,
+  before the goal. Seed 1 clears 6, 6, 6, 8 and 11: its first episode reaches the goal (19.0 m in 698
+  steps, return 182.5: `success_rate` 0.20) and the others fall after 410 to 552 steps. Each step the
+  humanoid stays up adds at most 1 to the return (the reward is a product of three terms in [0, 1]),
+  and reaching the goal ends the episode: seed 1's one success (182.5) scores below each of seed 0's
+  five falls (188.8 to 210.8). At 1M steps (`cpu`, v0) the humanoid fell before the first obstacle.
+- **Where training stopped.** The curves (40 points, one episode each) rose unevenly. Seed 0: 9.5 at
+  1.1M steps, 22 at 2.1M, 101 at 2.6M, 41 at 3.1M and at 3.6M, 143 at 4.1M, 198 at 4.6M and 147 at 5M.
+  Seed 1: 8.6 at 1.1M, 27 at 2.1M, 95 at 2.6M, 70 at 3.1M, 79 at 3.6M, 58 at 4.1M, 92 at 4.6M, 202
+  at 4.75M and 175 at 5M. Neither had levelled off.
 - **Comparable in kind only.** 001's humanoid is Unity's (39 actions, 26 degrees of freedom) with its
   own episode length and course; ours is gymnasium's `Humanoid-v5` (17 actuators) on our rebuild of the
   course (the table above). The reward has 001's form, not its scale.
-- Provisional: seeds 1 and 2 are still to record, and so is the `no-obstacle-obs` row.
+- Provisional: seed 2 is still to record, and so is the `no-obstacle-obs` row.
 - **001's "three times faster", as a ratio of steps.** 001 reaches its level after 5M steps with the
   obstacle observation and after ~13M without (Figs. 4.9-4.10). The claim's line reads the `paper` row
   (5M) against the `no-obstacle-obs` row at `paper-13m` (13M steps, 3 seeds, a curve point every 125k
