@@ -9,8 +9,9 @@ JSON). The record's ``policy`` holds both files' SHA-256, so a file changed afte
 
 A policy says how it is stored (`Policy.artifact`); the ``kind`` in its metadata says how it is rebuilt:
 - ``sb3``: a stable-baselines3 policy (an MLP: PPO, SAC, TD3, DQN, a fitted ActorCriticPolicy), the weights it
-  acts with (its critic is not kept: ``not_stored``), and its VecNormalize statistics. Rebuilt here from its class and constructor arguments, without the training
-  plugin's code: classes are named, and only classes of torch and stable-baselines3 are accepted.
+  acts with (its critic is not kept: ``not_stored``), and its VecNormalize statistics. Rebuilt here from its
+  class and constructor arguments, without the training plugin's code: classes are named, and only classes
+  of torch and stable-baselines3 are accepted.
 - ``linear``: u = clip(-K x), a fixed controller.
 - ``plugin``: anything else; the algorithm's ``load_policy`` function rebuilds it (in the plugin's process).
 """
@@ -156,7 +157,8 @@ def sb3_policy(artifact: Artifact, classes: tuple[type, ...] = ()):
     try:
         unread = policy.load_state_dict(weights, strict=False)
     except RuntimeError as exc:  # a stored weight whose shape is not the module's
-        raise ArtifactError(f"a stored policy's weights do not fit its class ({str(exc).strip().splitlines()[-1].strip()})") from None
+        why = str(exc).strip().splitlines()[-1].strip()
+        raise ArtifactError(f"a stored policy's weights do not fit its class ({why})") from None
     _check_complete(policy, set(weights), unread, meta.get("not_stored", []))
     policy.set_training_mode(False)
     return policy, Normalizer.from_meta(meta.get("normalizer"), arrays)

@@ -114,6 +114,9 @@ def test_an_sb3_artifact_without_a_weight_its_class_acts_with_is_refused(tmp_pat
     stored.meta["not_stored"] = "value_net."
     with pytest.raises(ArtifactError, match="not_stored must be a list"):
         artifacts.sb3_policy(stored)
+    stored.arrays["policy.action_net.weight"] = np.zeros((3, 3), np.float32)
+    with pytest.raises(ArtifactError, match="weights do not fit its class .*size mismatch for action_net.weight"):
+        artifacts.sb3_policy(stored)
 
 
 @pytest.mark.parametrize("bad, message", [
