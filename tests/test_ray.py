@@ -52,7 +52,8 @@ def test_a_ray_sweep_gives_the_records_of_the_local_pool(local_ray, tmp_path):
     on_ray, local, reporter = Store(tmp_path / "ray.sqlite"), Store(tmp_path / "local.sqlite"), Recorder()
     summary = ray_executor.execute(cells, on_ray.put, workers=2, reporter=reporter)
     runner.execute(cells, local.put, workers=2)
-    assert summary.all_ok and summary.ok == len(cells) == 12
+    failed = {r["key"]: r.get("error") for r in on_ray.runs(status="failed")}  # once seen in CI, not reproduced
+    assert summary.all_ok and summary.ok == len(cells) == 12, failed
     assert [_untimed(r) for r in on_ray.runs()] == [_untimed(r) for r in local.runs()]
     assert {k for kind, k in reporter.calls if kind == "finished"} == {c.key for c in cells}
     assert {k for kind, k in reporter.calls if kind == "progress"} == {c.key for c in cells if c.algorithm == "sac"}
