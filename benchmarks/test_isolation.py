@@ -8,9 +8,17 @@ cart-pole (a neural policy: the common case), and random moves on drone-mapping'
 
 Measured on this 2-core VM, trainings paused (min and median of 30 rounds; the VM's noise is ~1.5x between
 runs): LQR 1.19-1.26, MLP 1.09-1.16, drone 1.00-1.06 (session 22, pipes and a cached hot path), against
-1.69-2.4, 1.25-1.29 and 0.93-1.0 over a unix socket pair. The floor is the round trip itself: two
-context switches on one core, ~17 us in a bare Python loop over two pipes, against ~127 us for a vector
-step of 10 cart-poles: LQR cannot reach 1.1 in lock-step; the MLP is at or just above it.
+1.69-2.4, 1.25-1.29 and 0.93-1.0 over a unix socket pair. On a faster VM (session 28): LQR 1.36-1.38,
+MLP 1.11, drone 1.05.
+
+Why LQR cannot reach 1.1 in lock-step on one core (session 28, same VM): its evaluation is 200 vector steps
+of 10 cart-poles, 165 us each in process, so 1.1 allows 16.5 us per round trip. A bare ping-pong of two
+processes costs 8.8 us over pipes, 7.2 us over semaphores, 7.7 us over eventfds; our framing adds ~4.6 us
+(pack 0.6 us, unpack 1.6 us, each way) and a trivial policy's round trip is 20-22 us. The larger cost is
+the switch itself: each process finds its caches cold after the other ran. In a tight loop LQR's act
+costs 5.2 us in either process; answered over the pipe between env steps, its round trip is 52 us, and
+the evaluator's env step grows by 20 us. A faster transport removes at most the ~6 us of framing and
+syscalls of that ~63 us per step.
 """
 
 import os
