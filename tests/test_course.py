@@ -8,7 +8,7 @@ from benchsuite_tasks.course.bodies import BODIES, HIGH, LOW, STATIC
 from benchsuite_tasks.course.course import generate
 from benchsuite_tasks.course.env import ObstacleCourseEnv, distance_traveled, look_at_target, match_speed
 from gymnasium.utils.env_checker import check_env
-from helpers import run_cli
+from helpers import ROOT, run_cli
 
 from benchsuite import plugins
 from benchsuite.contexts import context_sets
@@ -83,6 +83,42 @@ def test_the_reward_in_the_env_follows_the_torso():
     assert info["match_speed"] == pytest.approx(1.0, abs=1e-6) and info["look_at_target"] == pytest.approx(1.0)
     assert reward == pytest.approx(distance_traveled(info["distance"], walker.layout.goal_x), abs=1e-5)
     assert terminated  # z = 5 m is outside Walker2d's healthy range: a "fall"
+
+
+@pytest.mark.parametrize("body", sorted(BODIES))
+def test_the_course_steps_its_body_bit_for_bit_as_gymnasiums_step_does(body):
+    """The course skips the body's own reward and info (`ObstacleCourseEnv._advance`); what it keeps, the
+    physics and the body's observation, must be exactly what gymnasium's ``step`` gives, falls included."""
+    ours, theirs = (ObstacleCourseEnv({"course": 3}, body=body) for _ in range(2))
+    for env in (ours, theirs):
+        env.reset(seed=5)
+    actions = np.random.default_rng(0).uniform(-1, 1, (300, *ours.action_space.shape))
+    extra = ours.observation_space.shape[0] - theirs.body.observation_space.shape[0]
+    fell = False
+    for action in actions:
+        obs, _, _, _, info = ours.step(action)
+        body_obs, _, _, _, _ = theirs.body.step(action)
+        assert np.array_equal(obs[:-extra], body_obs) and ours.body.is_healthy == theirs.body.is_healthy
+        assert np.array_equal(ours.body.data.qpos, theirs.body.data.qpos)
+        assert set(info) == {"look_at_target", "match_speed", "distance_traveled", "success", "cleared",
+                             "cleared_fraction", "distance"}
+        fell |= not ours.body.is_healthy
+    assert fell  # random torques topple both bodies within 300 steps: the comparison covers a fall
+
+
+def test_a_committed_humanoid_policy_rescored_replays_its_recorded_episodes():
+    """End to end: the recorded static-course humanoid at 5M steps, rescored from its committed policy by
+    today's env, gives its recorded episodes and metrics exactly."""
+    from benchsuite import planning
+    from benchsuite.cell import run_cell
+    from benchsuite.results import read_jsonl
+
+    key = "obstacle-course-humanoid-v1/static/ppo/paper/d46ddf23/seed1"
+    record = next(r for r in read_jsonl(ROOT / "leaderboard/results/obstacle-course-humanoid-v1.jsonl")
+                  if r["key"] == key)
+    again = run_cell(planning.rescore_source(record, "static", ROOT / "leaderboard/policies"))
+    assert again["status"] == "ok", again.get("error")
+    assert again["episodes"] == record["episodes"] and again["metrics"] == record["metrics"]
 
 
 def test_the_obstacle_observation_points_at_the_next_uncleared_obstacle():

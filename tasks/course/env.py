@@ -116,6 +116,7 @@ class ObstacleCourseEnv(gym.Env):
             **{"camera_name": "course", **self.profile.kwargs, **body_kwargs})
         self.render_mode = render_mode
         self._goal_x, self._planar = self.layout.goal_x, self.profile.planar
+        self._dt = self.body.dt  # a property that multiplies on every call
         model = self.body.model
         self._geoms = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"obstacle{i}")
                                 for i in range(N_OBSTACLES)])
@@ -182,14 +183,21 @@ class ObstacleCourseEnv(gym.Env):
         super().reset(seed=seed)
         return self._observation_and_info(*self.body.reset(seed=seed, options=options))
 
+    def _advance(self, action) -> np.ndarray:
+        """The body's step without the reward and info gymnasium computes for it, which the course replaces
+        (its centre of mass twice, its contact forces: about a fifth of a humanoid's step). The physics and
+        the observation are gymnasium's own calls, so they are bit for bit those of ``self.body.step``."""
+        self.body.do_simulation(action, self.body.frame_skip)
+        return self.body._get_obs()
+
     def step(self, action):
         x0, y0 = self._position()
-        body_obs, _, _, _, info = self.body.step(action)
+        body_obs, info = self._advance(action), {}
         x, y = self._position()
         dx, dy = self._goal_x - x, -y
         distance = math.hypot(dx, dy) + 1e-12
         ux, uy = dx / distance, dy / distance  # the horizontal unit vector to the goal
-        velocity = ((x - x0) * ux + (y - y0) * uy) / self.body.dt
+        velocity = ((x - x0) * ux + (y - y0) * uy) / self._dt
         xmat = self.body.data.xmat[self._torso]  # row-major: the torso's forward (local x) axis is 0, 3, 6
         look = look_at_target((xmat.item(0), xmat.item(3), xmat.item(6)), (ux, uy, 0.0))
         speed = match_speed(velocity, self.target_speed)
