@@ -13,28 +13,33 @@ from benchsuite.specs import (Budget, Claim, ContextSpace, MetricSpec, Parameter
 from .bodies import BODIES
 
 SOURCE = "001 (Obstacle overcoming with a 3-D humanoid), Sec. 4.4.2"
-HUMANOID_WHY = "Why the humanoid's 5M row is below 001's ~500 (two seeds so far)"
+HUMANOID_WHY = "Why the humanoid's 5M row is below 001's ~500 (three seeds)"
 HUMANOID_NOTES = f"""
 ### {HUMANOID_WHY}
 
-001 reports ~500 on its static course after 5M steps with obstacle observations. Ours, two seeds of
-`obstacle-course-humanoid-v1` `static` at `paper` (5M steps), score **197.07** and **140.94** (mean
-169.00, range [140.94, 197.07]; 5 evaluation episodes each).
+001 reports ~500 on its static course after 5M steps with obstacle observations. Ours, three seeds of
+`obstacle-course-humanoid-v1` `static` at `paper` (5M steps), score **197.07**, **140.94** and **176.44**
+(mean 171.48, range [140.94, 197.07]; 5 evaluation episodes each).
 - **What they learned.** Seed 0 clears 9 of the 11 obstacles in every evaluation episode
   (`obstacles_cleared` 9.00) and falls after 609 to 683 of its 1000 steps, 15.6 m along the track,
   before the goal. Seed 1 clears 6, 6, 6, 8 and 11: its first episode reaches the goal (19.0 m in 698
-  steps, return 182.5: `success_rate` 0.20) and the others fall after 410 to 552 steps. Each step the
-  humanoid stays up adds at most 1 to the return (the reward is a product of three terms in [0, 1]),
-  and reaching the goal ends the episode: seed 1's one success (182.5) scores below each of seed 0's
-  five falls (188.8 to 210.8). At 1M steps (`cpu`, v0) the humanoid fell before the first obstacle.
+  steps, return 182.5: `success_rate` 0.20) and the others fall after 410 to 552 steps. Seed 2 clears 9,
+  7, 7, 11 and 7: its fourth episode reaches the goal (809 steps, return 251.6, the best episode of the
+  three seeds) and the others fall after 497 to 653 steps. Each step the humanoid stays up adds at most
+  1 to the return (the reward is a product of three terms in [0, 1]), and reaching the goal ends the
+  episode: seed 1's one success (182.5) scores below each of seed 0's five falls (188.8 to 210.8). At 1M
+  steps (`cpu`, v0) the humanoid fell before the first obstacle.
 - **Where training stopped.** The curves (40 points, one episode each) rose unevenly. Seed 0: 9.5 at
   1.1M steps, 22 at 2.1M, 101 at 2.6M, 41 at 3.1M and at 3.6M, 143 at 4.1M, 198 at 4.6M and 147 at 5M.
   Seed 1: 8.6 at 1.1M, 27 at 2.1M, 95 at 2.6M, 70 at 3.1M, 79 at 3.6M, 58 at 4.1M, 92 at 4.6M, 202
-  at 4.75M and 175 at 5M. Neither had levelled off.
+  at 4.75M and 175 at 5M. Seed 2: 8 at 1.1M, 41 at 2.1M, 84 at 2.6M, 131 at 3.1M, 71 at 3.6M, 97 at
+  4.1M, 145 at 4.6M and 184 at 5M. None had levelled off. Steps to a return of 100: 2,625,000,
+  2,750,000 and 2,875,000.
 - **Comparable in kind only.** 001's humanoid is Unity's (39 actions, 26 degrees of freedom) with its
   own episode length and course; ours is gymnasium's `Humanoid-v5` (17 actuators) on our rebuild of the
   course (the table above). The reward has 001's form, not its scale.
-- Provisional: seed 2 is still to record, and so is the `no-obstacle-obs` row.
+- Provisional: 3 of the 5 planned seeds so far (seeds 3 and 4 are queued after the randomized
+  course's rows); the `no-obstacle-obs` row is still to record.
 - **001's "three times faster", as a ratio of steps.** 001 reaches its level after 5M steps with the
   obstacle observation and after ~13M without (Figs. 4.9-4.10). The claim's line reads the `paper` row
   (5M) against the `no-obstacle-obs` row at `paper-13m` (13M steps, 3 seeds, a curve point every 125k
