@@ -10,8 +10,10 @@ from benchsuite_tasks.course.env import ObstacleCourseEnv, distance_traveled, lo
 from gymnasium.utils.env_checker import check_env
 from helpers import ROOT, run_cli
 
-from benchsuite import plugins
+from benchsuite import planning, plugins
+from benchsuite.cell import run_cell
 from benchsuite.contexts import context_sets
+from benchsuite.results import read_jsonl
 from benchsuite.store import Store
 
 TASKS = ("obstacle-course-walker-v0", "obstacle-course-humanoid-v0")
@@ -109,10 +111,6 @@ def test_the_course_steps_its_body_bit_for_bit_as_gymnasiums_step_does(body):
 def test_a_committed_humanoid_policy_rescored_replays_its_recorded_episodes():
     """End to end: the recorded static-course humanoid at 5M steps, rescored from its committed policy by
     today's env, gives its recorded episodes and metrics exactly."""
-    from benchsuite import planning
-    from benchsuite.cell import run_cell
-    from benchsuite.results import read_jsonl
-
     key = "obstacle-course-humanoid-v1/static/ppo/paper/d46ddf23/seed1"
     record = next(r for r in read_jsonl(ROOT / "leaderboard/results/obstacle-course-humanoid-v1.jsonl")
                   if r["key"] == key)
