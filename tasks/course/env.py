@@ -192,7 +192,7 @@ class ObstacleCourseEnv(gym.Env):
 
     def step(self, action):
         x0, y0 = self._position()
-        body_obs, info = self._advance(action), {}
+        body_obs = self._advance(action)
         x, y = self._position()
         dx, dy = self._goal_x - x, -y
         distance = math.hypot(dx, dy) + 1e-12
@@ -202,7 +202,7 @@ class ObstacleCourseEnv(gym.Env):
         look = look_at_target((xmat.item(0), xmat.item(3), xmat.item(6)), (ux, uy, 0.0))
         speed = match_speed(velocity, self.target_speed)
         progress = distance_traveled(x, self._goal_x)
-        info.update(look_at_target=look, match_speed=speed, distance_traveled=progress)
+        info = {"look_at_target": look, "match_speed": speed, "distance_traveled": progress}
         obs, info = self._observation_and_info(body_obs, info)
         terminated = x >= self._goal_x or not self.body.is_healthy
         return obs, look * speed * progress, terminated, False, info
