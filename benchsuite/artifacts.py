@@ -234,6 +234,11 @@ def _class(name: str, allowed: Mapping[str, type] | None = None) -> type:
     found = getattr(importlib.import_module(module), qualname, None)
     if not isinstance(found, type):
         raise ArtifactError(f"a stored policy names class {name!r}, which this installation does not have")
+    import torch
+
+    if not issubclass(found, (torch.nn.Module, torch.optim.Optimizer)):  # what a policy is built of; nothing
+        # else of torch's (data loaders, stores, packages) is ever constructed from a stored policy
+        raise ArtifactError(f"a stored policy names class {name!r}, which is not a torch module or optimizer")
     return found
 
 
@@ -292,6 +297,17 @@ def _decode(encoded: Mapping, arrays: Mapping[str, np.ndarray], allowed: Mapping
 
 
 # -- back to a policy -------------------------------------------------------------------------------
+DATA_KINDS = ("sb3", "linear")  # rebuilt from arrays by the suite's own code: no plugin's code runs
+
+
+def data_policy(artifact: Artifact):
+    """The `Policy` a trained policy's artifact (not read from files) holds, rebuilt here if it is of a
+    kind the suite rebuilds from its arrays alone (`DATA_KINDS`); else None."""
+    if artifact.meta.get("kind") not in DATA_KINDS:
+        return None
+    return policy_from(Artifact(artifact.arrays, {**artifact.meta, "format": FORMAT}))
+
+
 def policy_from(artifact: Artifact, load_policy=None):
     """The `Policy` an artifact stores: ``sb3`` and ``linear`` rebuilt here, ``plugin`` by ``load_policy``
     (the algorithm's function, called with the artifact)."""

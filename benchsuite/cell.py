@@ -24,11 +24,11 @@ from .artifacts import Artifact
 from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved
 from .envs import evaluation_regime
 from .errors import BenchsuiteError
-from .evaluation import Evaluator
+from .evaluation import Evaluator, attaches
 from .isolation import Channel, PluginFailed, PluginProcess, RemotePolicy, serve
 from .media import flat_name
 from .planning import Cell, RescoreCell, Resolved, resolve, resolved_train_steps
-from .policies import Policy
+from .policies import Policy, acts_as_stored
 from .specs import AlgorithmSpec, load_object
 from .training import TrainContext
 
@@ -131,7 +131,7 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
 
     trainer = None
     try:
-        trainer = (_Isolated(cell, checkpoints, send) if isolated
+        trainer = (_Isolated(cell, checkpoints, send, rebuilds=not attaches(task, resolved.regime)) if isolated
                    else _InProcess(cell, resolved, checkpoints, send))
         receive_split()
         record = _base_record(cell, resolved)
@@ -275,10 +275,16 @@ class _InProcess(_Trainer):
 
 class _Isolated(_Trainer):
     """The plugin trains and acts in a process of its own (`isolation`); this side relays its progress
-    and warnings, evaluates its curve points, and reads nothing from it but plain data."""
+    and warnings, evaluates its curve points, and reads nothing from it but plain data.
 
-    def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send):
-        self.send = send
+    A policy that acts with nothing but its stored form (`policies.acts_as_stored`: a linear controller, a
+    deterministic SB3 network) is evaluated here, rebuilt from that form by the suite's own code
+    (`artifacts.DATA_KINDS`): no round trip per step, and its process never sees an evaluation observation.
+    Any other policy, or a stored form this process does not rebuild, acts in the plugin's process over the
+    pipe. ``rebuilds=False``: always over the pipe (an oracle the evaluator attaches to its envs)."""
+
+    def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send, rebuilds: bool = True):
+        self.key, self.send, self.rebuilds, self.stored, self.warned = cell.key, send, rebuilds, None, False
         self.saves = checkpoints.for_cell(cell.key) if checkpoints is not None else None
         writable = []  # besides its scratch folder, what the sandboxed plugin process may write
         if self.saves is not None:
@@ -313,22 +319,42 @@ class _Isolated(_Trainer):
         while True:
             header = self._next()
             if header.get("kind") == "curve" and _is_count(header.get("steps")):
-                self.process.channel.send({"op": "continue", "suite": curve_point(header["steps"], self.policy)})
+                policy = self._acting(header)
+                self.process.channel.send({"op": "continue", "suite": curve_point(header["steps"], policy)})
             elif header.get("kind") == "trained":
-                return self.policy
+                return self._acting(header)
             else:
                 raise self._unknown(header)
 
+    def _acting(self, header: dict) -> Policy:
+        """The policy to evaluate now: rebuilt here from its stored form where it can be, else the remote one."""
+        self.stored = None
+        if not (self.rebuilds and header.get("acts_as_stored") is True):
+            return self.policy
+        try:
+            stored = self.policy.artifact()
+            local = None if stored is None else artifacts.data_policy(stored)
+        except PluginFailed:  # its process died: the pipe says so
+            return self.policy
+        except Exception as exc:  # a form this process does not rebuild (it names a plugin's class, say)
+            self._warn_once(f"{self.key}: its policy acts in the plugin's process: its stored form was not rebuilt "
+                            f"here ({type(exc).__name__}: {exc})")
+            return self.policy
+        if local is None:
+            return self.policy
+        if "torch" in sys.modules:  # one thread, as in a cell's worker (`runner._worker`) and the plugin's process;
+            sys.modules["torch"].set_num_threads(1)  # a pool of threads used here would hang a later fork's torch
+        self.stored = stored
+        return local
+
+    def _warn_once(self, text: str) -> None:
+        if not self.warned:
+            self.warned = True
+            self.send(("warning", text.splitlines()[0][:1000]))
+
     def artifact(self, policy: Policy) -> Artifact | None:
-        """The policy's arrays and metadata, read from the plugin's process as plain data and checked."""
-        header, _ = self.process.request({"op": "artifact"})
-        names = header.get("arrays")
-        if header.get("meta") is None:
-            return None
-        if not (isinstance(names, list) and len(names) <= 10_000 and all(isinstance(n, str) for n in names)):
-            raise PluginFailed("the plugin's process described its stored policy without a list of array names")
-        arrays = {name: self.process.request({"op": "array", "name": name})[1] for name in names}
-        return artifacts.checked(Artifact(arrays, header["meta"]))
+        """The stored form the plugin's process sent (for a policy rebuilt here: the form it was rebuilt from)."""
+        return self.stored if policy is not self.policy else super().artifact(policy)
 
     @staticmethod
     def _unknown(header: dict) -> PluginFailed:
@@ -360,7 +386,7 @@ def _plugin_main(channel: Channel, cell: Cell, checkpoints: CheckpointSettings |
         channel.recv()  # the evaluator's "continue": it may stop training at any progress message
 
     def on_curve_point(steps: int, policy: Policy) -> None:
-        channel.send({"kind": "curve", "steps": int(steps)})
+        channel.send({"kind": "curve", "steps": int(steps), "acts_as_stored": acts_as_stored(policy)})
         reply = serve(channel, policy, make_env)
         if saves is not None:
             saves.suite.update(reply["suite"])
@@ -371,7 +397,7 @@ def _plugin_main(channel: Channel, cell: Cell, checkpoints: CheckpointSettings |
         except Exception:
             channel.send({"kind": "failed", "error": traceback.format_exc(limit=20)})
             return
-        channel.send({"kind": "trained"})
+        channel.send({"kind": "trained", "acts_as_stored": acts_as_stored(policy)})
         serve(channel, policy, make_env)
 
 

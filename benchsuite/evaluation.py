@@ -76,6 +76,11 @@ def _checked(actions, shape: tuple[int, ...], step: int) -> np.ndarray:
     return actions
 
 
+def attaches(task: TaskSpec, regime: str) -> bool:
+    """Whether the evaluator hands its envs to the policy (`Policy.attach`): an oracle reading the ground truth."""
+    return evaluation_regime(regime) == "privileged" and task.privileged == "env"
+
+
 class Evaluator:
     """Holds the evaluation envs of one run (built once, reused at every curve point)."""
 
@@ -96,7 +101,7 @@ class Evaluator:
     def _attach(self, policy: Policy, envs: Sequence, contexts: Sequence[Context], seeds: Sequence[int]) -> None:
         """An oracle reading the ground truth (its row is marked as one) gets the envs, or, in the plugin's
         process, copies of them (`RemotePolicy.mirror`)."""
-        if self.regime == "privileged" and self.task.privileged == "env":
+        if attaches(self.task, self.regime):
             policy.mirror(contexts, seeds) if isinstance(policy, RemotePolicy) else policy.attach(envs)
 
     def run(self, policy: Policy, episodes: int) -> list[Episode]:

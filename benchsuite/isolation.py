@@ -4,7 +4,9 @@ A cell's worker (the evaluator: it steps the evaluation envs, computes the metri
 record) forks one child for the algorithm's code. The child trains, then answers the evaluator's
 batched requests, one message per vector step: ``reset(n)``, ``act(observations) -> actions``. So
 nothing a plugin does at training or acting time (swap a metric, patch the evaluator, send a record)
-reaches the process that scores it.
+reaches the process that scores it. (A policy that acts with nothing but its stored form, a linear
+controller or a deterministic SB3 network, is rebuilt from that form and acts in the evaluator instead:
+`RemotePolicy.artifact`, `cell._Isolated`.)
 
 The two talk over a pair of pipes in a format of plain data that cannot run code when it is read: a
 length-prefixed JSON header, then the raw bytes of at most one numeric array. Never pickle: the
@@ -32,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from . import sandbox
-from .artifacts import checked
+from .artifacts import Artifact, checked
 from .policies import Policy
 
 MESSAGE_LIMIT = 256 * 2**20  # bytes in one message (a batch of image observations fits)
@@ -297,6 +299,17 @@ class RemotePolicy(Policy):
         if actions is None:
             raise PluginFailed("the plugin's process answered an act request without actions")
         return actions
+
+    def artifact(self):
+        """The policy's stored form (`Policy.artifact`), read from the plugin's process as plain data and checked."""
+        header, _ = self.process.request({"op": "artifact"})
+        names = header.get("arrays")
+        if header.get("meta") is None:
+            return None
+        if not (isinstance(names, list) and len(names) <= 10_000 and all(isinstance(n, str) for n in names)):
+            raise PluginFailed("the plugin's process described its stored policy without a list of array names")
+        arrays = {name: self.process.request({"op": "array", "name": name})[1] for name in names}
+        return checked(Artifact(arrays, header["meta"]))
 
     def mirror(self, contexts: Sequence[dict], seeds: Sequence[int]) -> None:
         """An oracle on a task whose ground truth is its env: the plugin's process builds envs of its own

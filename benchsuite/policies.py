@@ -7,6 +7,8 @@ keeps its own per-episode history between the two.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 
@@ -55,3 +57,12 @@ class RandomPolicy(Policy):
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         return np.stack([self.space.sample() for _ in range(len(obs))])
+
+
+def acts_as_stored(policy: Policy) -> bool:
+    """Whether ``policy`` acts with nothing but what its artifact stores, so that the evaluator may act with
+    the artifact instead: a LinearPolicy or a deterministic SB3Policy, those classes themselves (a
+    subclass may act otherwise)."""
+    sb3 = sys.modules.get("benchsuite.sb3")  # not imported: the policy is no SB3Policy
+    return type(policy) is LinearPolicy or (sb3 is not None and type(policy) is sb3.SB3Policy
+                                            and policy.deterministic is True)

@@ -77,6 +77,15 @@ def test_an_sb3_artifact_names_only_torch_and_sb3_classes(tmp_path):
         artifacts.policy_from(artifacts.read(tmp_path, ref))
 
 
+@pytest.mark.parametrize("name", ["torch.utils.data:DataLoader", "torch.package:PackageImporter",
+                                  "stable_baselines3.common.buffers:ReplayBuffer"])
+def test_an_sb3_artifact_names_only_modules_and_optimizers(name):
+    stored = Artifact({}, {"kind": "sb3", "prefix": "", "class": name, "kwargs": {"dict": {}}, "deterministic": True,
+                           "normalizer": None})
+    with pytest.raises(ArtifactError, match="which is not a torch module or optimizer"):
+        artifacts.sb3_policy(stored)
+
+
 @pytest.mark.parametrize("algorithm, env_id, critic", [
     ("PPO", "Pendulum-v1", "value_net."), ("SAC", "Pendulum-v1", "critic."), ("TD3", "Pendulum-v1", "actor_target."),
     ("DQN", "CartPole-v1", "q_net_target."),

@@ -173,14 +173,77 @@ def _untimed(record: dict) -> dict:
     ("drone-mapping-v0", "held-out-maps", "random"), ("drone-mapping-v0", "held-out-maps", "expert"),
     ("drone-mapping-v0", "held-out-maps", "dagger"),
 ])
-def test_the_isolated_evaluator_gives_bitwise_the_records_of_the_in_process_one(task, protocol, algorithm):
+def test_the_isolated_evaluator_gives_bitwise_the_records_of_the_in_process_one(task, protocol, algorithm, monkeypatch):
     import json
 
+    from benchsuite import artifacts
+
+    rebuilt = _spy(monkeypatch, artifacts, "data_policy")
     cell = planning.Cell(task, protocol, algorithm, "smoke", 0)
-    isolated, in_process = run_cell(cell), run_cell(cell, isolated=False)
+    isolated = run_cell(cell)
+    evaluations = len(isolated["curve"]) + 1
+    in_process = run_cell(cell, isolated=False)
     assert isolated["status"] == "ok", isolated["error"]
     assert json.dumps(_untimed(isolated), sort_keys=True) == json.dumps(_untimed(in_process), sort_keys=True)
-    assert isolated["curve"] or algorithm in ("lqr", "random", "expert")  # the curve went through the pipe too
+    assert isolated["curve"] or algorithm in ("lqr", "random", "expert")  # curve points were evaluated too
+    # a linear controller and deterministic SB3 networks are evaluated here, from their stored form; the
+    # random moves (sampled in the plugin's process) and the oracle (attached to the envs) over the pipe
+    assert len(rebuilt) == (0 if algorithm in ("random", "expert") else evaluations)
+
+
+def _spy(monkeypatch, module, name: str) -> list:
+    """Calls of ``module.name`` from now on, each as the value it returned."""
+    calls, original = [], getattr(module, name)
+    monkeypatch.setattr(module, name, lambda *args, **kwargs: calls.append(original(*args, **kwargs)) or calls[-1])
+    return calls
+
+
+def _like_lqr(name: str, train) -> planning.Cell:
+    """A cell of an algorithm registered as lqr is (its table, its requirements), training with ``train``."""
+    import dataclasses
+
+    from benchsuite import plugins
+
+    add_algorithm(name, train, **{f.name: getattr(plugins.get_algorithm("lqr"), f.name)
+                                  for f in dataclasses.fields(plugins.get_algorithm("lqr")) if f.name not in ("id", "train")})
+    return dataclasses.replace(LQR, algorithm=name)
+
+
+def test_a_plugin_cannot_change_the_actions_of_a_policy_evaluated_from_its_stored_form():
+    honest = run_cell(LQR)
+
+    def train(ctx):  # returns lqr's own policy, having patched in its process how that class acts
+        from benchsuite import policies
+        from benchsuite_baselines.controllers import lqr
+
+        policies.LinearPolicy.act = lambda self, obs: np.zeros((len(obs), 1))
+        return lqr(ctx)
+
+    record = run_cell(_like_lqr("patched-lqr", train))
+    assert record["status"] == "ok" and record["metrics"] == honest["metrics"]
+    assert record["episodes"] == honest["episodes"]
+
+
+def test_a_stored_form_the_evaluator_does_not_rebuild_is_evaluated_in_the_plugins_process(monkeypatch):
+    from benchsuite import artifacts
+
+    honest, warnings = run_cell(LQR), []
+
+    def train(ctx):  # lqr's policy, whose stored form names a class that is no module: refused here
+        from benchsuite import policies
+        from benchsuite_baselines.controllers import lqr
+
+        policies.LinearPolicy.artifact = lambda self: artifacts.Artifact({}, {
+            "kind": "sb3", "prefix": "", "class": "torch.utils.data:DataLoader", "kwargs": {"dict": {}},
+            "deterministic": True, "normalizer": None})
+        return lqr(ctx)
+
+    cell = _like_lqr("unbuildable-lqr", train)
+    record = run_cell(cell, send=warnings.append)
+    assert record["status"] == "ok" and record["episodes"] == honest["episodes"]
+    assert [text for kind, text in warnings if kind == "warning"] == [
+        f"{cell.key}: its policy acts in the plugin's process: its stored form was not rebuilt here (ArtifactError: a stored "
+        "policy names class 'torch.utils.data:DataLoader', which is not a torch module or optimizer)"]
 
 
 LAUGHS = "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n" + "".join(
