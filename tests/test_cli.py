@@ -128,15 +128,23 @@ def test_dry_run_in_a_checkout_marks_the_cells_the_committed_leaderboard_holds(s
     assert "3 of these are in leaderboard/results already" in result.stdout
 
 
-def test_dry_run_reads_a_table_that_differs_only_in_its_learning_rate_at_the_recorded_rate(store_path):
+def test_dry_run_reads_a_table_that_differs_only_in_its_learning_rate_at_the_recorded_rate(store_path, tmp_path):
+    import json
+
+    results = tmp_path / "leaderboard" / "results"  # the committed runs of the default table on the static course
+    results.mkdir(parents=True)
+    committed = (ROOT / "leaderboard" / "results" / "obstacle-course-humanoid-v1.jsonl").read_text().splitlines()
+    static = [line for line in committed if "/static/ppo/paper/" in json.loads(line)["key"]]
+    (results / "obstacle-course-humanoid-v1.jsonl").write_text("\n".join(static) + "\n")
+
     def estimate(*table):
         result = run_cli("evaluate", "-p", "ppo", "-t", "obstacle-course-humanoid-v1", "--protocol", "randomized",
-                         "-b", "5m", "--seed", "0", *table, "--dry-run", "--store", str(store_path), cwd=ROOT)
+                         "-b", "5m", "--seed", "0", *table, "--dry-run", "--store", str(store_path), cwd=tmp_path)
         assert result.returncode == 0, result.stderr
         return next(line for line in result.stdout.splitlines() if line.startswith("obstacle-course-humanoid-v1/"))
 
     default, named = estimate(), estimate("--table", "lr-5e-5")
-    assert "their rate, at other steps" in default  # the default table, recorded on the static course
+    assert static and "their rate, at other steps" in default  # the default table, recorded on the static course
     assert "the rate of a table that differs only in learning_rate" in named
     assert named.split()[2] == default.split()[2] != "?"  # the same steps at the same rate
 
