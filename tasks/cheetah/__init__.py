@@ -88,7 +88,7 @@ behind PPO trained and evaluated in the training range (`train-to-train`, 5 seed
 
 000 finds PPO "in test range" remarkably high, the testing domain "comparatively easier". Ours is
 the other way round so far, at 8M steps: PPO trained and evaluated in the test range
-(`test-to-test`, 4 seeds) scores 1559.15, 1971.37, 2817.17 and 2011.53 (mean 2089.81), in the training range
+(`test-to-test`, 5 seeds) scores 1559.15, 1971.37, 2817.17, 1651.96 and 2011.53 (2002.24 [1678.72, 2423.00]), in the training range
 (`train-to-train`, 5 seeds) 3214.59, 2885.18, 1056.45, 3015.74 and 3642.17 (2762.82 [1879.94, 3385.62]), and on the nominal
 model (`normal`, 5 seeds: 10378.17, 10021.33, 11111.07, 9863.93, 10073.40) 10289.58 [9968.78, 10715.06].
 - `train-to-train` is steady within each seed: seeds 0, 1, 3 and 4 score 2259 to 4127 on their five
@@ -96,13 +96,13 @@ model (`normal`, 5 seeds: 10378.17, 10021.33, 11111.07, 9863.93, 10073.40) 10289
   points (3155-3234, 2855-2923, 2951-3040; seed 4's 2836-3711). Seed 2 settled in a slower gait: 861 to 1280 on every
   context, its curve at 1027-1055 over its last ten points and never above 1055.
 - `test-to-test` is uneven across its five contexts and unstable within them: seed 0 scores 811 to
-  2866 per context, seed 1 1154 to 4050, seed 2 1413 to 6639, seed 4 917 to 4430; in one context each
+  2866 per context, seed 1 1154 to 4050, seed 2 1413 to 6639, seed 3 649 to 2709, seed 4 917 to 4430; in one context each
   of seeds 0 and 1, one episode fails (seed 0: -75 and 1523; seed 1: 1870 and -29, at gravity -1.09).
-  Their curves end at 1386, 2041, 2459 and 2005 (seed 4's last ten points 1873-2132).
+  Their curves end at 1386, 2041, 2459, 1521 and 2005 (seed 3's last ten points 1460-1835, seed 4's 1873-2132).
 - Not the low friction alone: the context with the least friction (0.16, gravity -4.65) scores
-  highest in all four seeds (2858-2866, 4032-4050, 6601-6639, 4324-4430), and the one closest to the
-  training range (gravity -6.88, friction 0.26) lowest (811-960, 1154-1177, 1413-1433, 1010-1013).
-- Provisional: seed 3 of `test-to-test` is still to record.
+  highest in all five seeds (2858-2866, 4032-4050, 6601-6639, 2462-2709, 4324-4430), and the one closest to the
+  training range (gravity -6.88, friction 0.26) lowest in four (811-960, 1154-1177, 1413-1433, 1010-1013;
+  seed 3 scores 1431-1533 there and 649-699 at gravity -1.09).
 
 ### Why the intrinsic-reward row is above 000's
 
