@@ -329,7 +329,8 @@ def cmd_export(args) -> int:
     for task, new in sorted(by_task.items()):
         path = Path(args.out) / f"{task}.jsonl"
         _copy_media(new, store.media_dir, Path(args.out).parent / "media")
-        _copy_policies(new, store.policy_dir, Path(args.out).parent / "policies")
+        if not args.no_policies:
+            _copy_policies(new, store.policy_dir, Path(args.out).parent / "policies")
         merged = {identity(r): r for r in (read_jsonl(path) if path.exists() else [])}
         merged.update((identity(r), r) for r in new)
         write_jsonl(path, merged.values())
@@ -373,7 +374,7 @@ def _copy_policies(records: list[dict], source: Path, target: Path) -> None:
         total = sum(f.stat().st_size for f in target.iterdir()) / 2**20
         colour = "yellow" if total > POLICIES_MB else "dim"
         err.print(f"[{colour}]{escape(str(target))} holds {total:.1f} MB of stored policies (a repository keeps "
-                  f"under ~{POLICIES_MB} MB: export the main protocols' runs only beyond that)[/]")
+                  f"under ~{POLICIES_MB} MB: beyond that, export the runs nobody will rescore with --no-policies)[/]")
 
 
 def cmd_import(args) -> int:
@@ -688,6 +689,8 @@ def parser() -> argparse.ArgumentParser:
     c = command("export", cmd_export, "write the store's successful runs to JSON lines, one file per task")
     c.add_argument("--out", default=str(RESULTS_DIR), help=f"folder (default {RESULTS_DIR})")
     c.add_argument("--task")
+    c.add_argument("--no-policies", action="store_true", help="leave the runs' stored policies in the store (the "
+                   "exported runs then cannot be rescored from the leaderboard's folder)")
     store_option(c)
     c = command("import", cmd_import, "validate JSON-lines results and add them to the store")
     c.add_argument("files", nargs="+")

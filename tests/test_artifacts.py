@@ -173,6 +173,9 @@ def test_cli_rescore_records_once_exports_policies_and_leaves_rows_alone(tmp_pat
     exported = read_jsonl(out / "noisy-cartpole-v0.jsonl")
     for r in exported:
         artifacts.read(tmp_path / "board" / "policies", r["policy"])  # copied whole
+    bare = tmp_path / "bare" / "results"
+    assert run_cli("export", "--no-policies", "--store", str(store), "--out", str(bare)).returncode == 0
+    assert read_jsonl(bare / "noisy-cartpole-v0.jsonl") == exported and not (tmp_path / "bare" / "policies").exists()
     board = run_cli("leaderboard", "--results", str(out), "--out", str(tmp_path / "board"))
     assert board.returncode == 0, board.stderr
     table = json.loads((tmp_path / "board" / "leaderboard.json").read_text())
