@@ -38,8 +38,9 @@ HUMANOID_NOTES = f"""
 - **Comparable in kind only.** 001's humanoid is Unity's (39 actions, 26 degrees of freedom) with its
   own episode length and course; ours is gymnasium's `Humanoid-v5` (17 actuators) on our rebuild of the
   course (the table above). The reward has 001's form, not its scale.
-- Provisional: 3 of the 5 planned seeds so far (seeds 3 and 4 are queued after the randomized
-  course's rows); the `no-obstacle-obs` row is still to record.
+- Three seeds, not five: the issue allows 3 where 5 do not fit, and on this 2-core machine the
+  randomized course's rows, Fig. 4.14's learning rates and the 13M ablation come first (`paper`
+  declares 3 seeds). The `no-obstacle-obs` row is still to record.
 - **001's "three times faster", as a ratio of steps.** 001 reaches its level after 5M steps with the
   obstacle observation and after ~13M without (Figs. 4.9-4.10). The claim's line reads the `paper` row
   (5M) against the `no-obstacle-obs` row at `paper-13m` (13M steps, 3 seeds, a curve point every 125k
@@ -47,7 +48,11 @@ HUMANOID_NOTES = f"""
   what our 5M seed 0 reaches; 001's ~500 is on another body's scale). A seed that never reaches it
   counts its whole budget, and the line says so.
 - **The randomized course** at 001's 80M steps would take ~35 h of one core per seed here. Its rows are
-  at `5m`: 5M steps, the static course's budget, 3 seeds (none recorded yet).
+  at `5m`: 5M steps, the static course's budget, 3 seeds. Seed 0 scores 138.24 on the 20 held-out
+  courses (5 episodes each): it reaches the goal in 34 of its 100 episodes, all five on 2 courses and
+  none on 6 (there it clears 1 to 6 obstacles), 7.02 of the 11 obstacles on average; its curve was
+  still rising at the end (139 at 4.6M), and it took 4,000,000 steps to a return of 100. Provisional:
+  seeds 1 and 2 are still to record.
 - **001's other claims, as lines of the report.**
   - "Our learning time has significantly increased" on the randomized course (Sec. 4.5, Fig. 4.12):
     `static` at `paper` against `randomized` at `5m`, each seed's steps to a return of 100. Both are 5M
