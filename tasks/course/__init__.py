@@ -62,7 +62,11 @@ HUMANOID_NOTES = f"""
     we read them on `randomized` at `5m` (Sec. 4.6 tunes for "the evolving problem difficulty"). The lines
     compare the final scores of ppo's table (0.00045) with the named tables `lr-9.9e-4` and `lr-5e-5`,
     which change only the learning rate (both linear). The fast rate's early rise is in the curves, not
-    in the verdict.
+    in the verdict. `lr-9.9e-4` seed 0 scores 72.43 (goal in 6 of 100 episodes, 4.00 obstacles cleared),
+    against the table's 138.24: its curve led early (16 against 4 at 1.1M steps, 27 against 18 at 1.6M)
+    and then rose more slowly than the table's (53 against 60 at 3.1M, 97 against 115 at 4.9M), still
+    rising at the end. So the final scores order as 001 says, but its peak and "swift decline" did not
+    show within 5M steps (001 names no steps; its figure may span longer). Provisional: 1 seed of each.
   - Not lines, because they state no comparison a record could test:
     - the drop at ~60M steps of the 80M run (Sec. 4.3.2);
     - the catastrophic forgetting of two of Fig. 4.12's four sessions;
