@@ -116,6 +116,10 @@ def plan_rescore(sources: Iterable[tuple[dict, Path]], protocols: Sequence[str],
             result.incompatible.append((record["algorithm"], record["task"], f"{record['key']} trained on version "
                                         f"{record['task_version']} of the task; this installation has {task.version}"))
             continue
+        if not (Path(folder) / f"{record['policy']['name']}.safetensors").is_file():
+            result.incompatible.append((record["algorithm"], record["task"], f"{record['key']}'s stored policy is "
+                                        f"not in {folder} (exported with --no-policies?)"))
+            continue
         for name in (p for p in protocols if p in {q.name for q in task.protocols}):
             cell = rescore_source(record, name, folder)
             (result.recorded if cell.key in done else result.cells).append(cell)

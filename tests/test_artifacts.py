@@ -176,6 +176,8 @@ def test_cli_rescore_records_once_exports_policies_and_leaves_rows_alone(tmp_pat
     bare = tmp_path / "bare" / "results"
     assert run_cli("export", "--no-policies", "--store", str(store), "--out", str(bare)).returncode == 0
     assert read_jsonl(bare / "noisy-cartpole-v0.jsonl") == exported and not (tmp_path / "bare" / "policies").exists()
+    none = run_cli("rescore", "--protocol", "noiseless", "--results", str(bare), "--store", str(tmp_path / "t.sqlite"))
+    assert none.returncode == 2 and "stored policy is not in" in none.stderr and "nothing to rescore" in none.stderr
     board = run_cli("leaderboard", "--results", str(out), "--out", str(tmp_path / "board"))
     assert board.returncode == 0, board.stderr
     table = json.loads((tmp_path / "board" / "leaderboard.json").read_text())
