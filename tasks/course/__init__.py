@@ -48,11 +48,13 @@ HUMANOID_NOTES = f"""
   what our 5M seed 0 reaches; 001's ~500 is on another body's scale). A seed that never reaches it
   counts its whole budget, and the line says so.
 - **The randomized course** at 001's 80M steps would take ~35 h of one core per seed here. Its rows are
-  at `5m`: 5M steps, the static course's budget, 3 seeds. Seed 0 scores 138.24 on the 20 held-out
-  courses (5 episodes each): it reaches the goal in 34 of its 100 episodes, all five on 2 courses and
-  none on 6 (there it clears 1 to 6 obstacles), 7.02 of the 11 obstacles on average; its curve was
-  still rising at the end (139 at 4.6M), and it took 4,000,000 steps to a return of 100. Provisional:
-  seeds 1 and 2 are still to record.
+  at `5m`: 5M steps, the static course's budget, 3 seeds. Seeds 0 and 1 score 138.24 and 77.22 (mean
+  107.73, range [77.22, 138.24]) on the 20 held-out courses (5 episodes each). Seed 0 reaches the goal
+  in 34 of its 100 episodes, all five on 2 courses and none on 6 (there it clears 1 to 6 obstacles),
+  7.02 of the 11 obstacles on average; its curve was still rising at the end (139 at 4.6M), and it took
+  4,000,000 steps to a return of 100. Seed 1 reaches the goal in 5 episodes (once each on 5 courses),
+  clears 4.04 obstacles on average, and its curve never reached 100 (its peak 88 at 4.25M, 84 at 5M),
+  so the steps-to-100 lines count its whole 5M. Provisional: seed 2 is still to record.
 - **001's other claims, as lines of the report.**
   - "Our learning time has significantly increased" on the randomized course (Sec. 4.5, Fig. 4.12):
     `static` at `paper` against `randomized` at `5m`, each seed's steps to a return of 100. Both are 5M
@@ -63,10 +65,11 @@ HUMANOID_NOTES = f"""
     compare the final scores of ppo's table (0.00045) with the named tables `lr-9.9e-4` and `lr-5e-5`,
     which change only the learning rate (both linear). The fast rate's early rise is in the curves, not
     in the verdict. `lr-9.9e-4` seed 0 scores 72.43 (goal in 6 of 100 episodes, 4.00 obstacles cleared),
-    against the table's 138.24: its curve led early (16 against 4 at 1.1M steps, 27 against 18 at 1.6M)
-    and then rose more slowly than the table's (53 against 60 at 3.1M, 97 against 115 at 4.9M), still
-    rising at the end. So the final scores order as 001 says, but its peak and "swift decline" did not
-    show within 5M steps (001 names no steps; its figure may span longer). Provisional: 1 seed of each.
+    below both of the table's seeds (138.24 and 77.22): its curve led seed 0's early (16 against 4 at 1.1M steps, 27 against 18 at 1.6M)
+    and then rose more slowly than seed 0's (53 against 60 at 3.1M, 97 against 115 at 4.9M), still
+    rising at the end. Against seed 1 the margin is thin: its curve lay above seed 1's at most points
+    after 1M steps (97 against 69 at 4.9M), and its final score is 4.79 below. So the final scores order
+    as 001 says, but its peak and "swift decline" did not show within 5M steps (001 names no steps; its figure may span longer). Provisional: 1 seed of it.
   - Not lines, because they state no comparison a record could test:
     - the drop at ~60M steps of the 80M run (Sec. 4.3.2);
     - the catastrophic forgetting of two of Fig. 4.12's four sessions;
