@@ -69,7 +69,10 @@ HUMANOID_NOTES = f"""
     and then rose more slowly than seed 0's (53 against 60 at 3.1M, 97 against 115 at 4.9M), still
     rising at the end. Against seed 1 the margin is thin: its curve lay above seed 1's at most points
     after 1M steps (97 against 69 at 4.9M), and its final score is 4.79 below. So the final scores order
-    as 001 says, but its peak and "swift decline" did not show within 5M steps (001 names no steps; its figure may span longer). Provisional: 1 seed of it.
+    as 001 says, but its peak and "swift decline" did not show within 5M steps (001 names no steps;
+    its figure may span longer). `lr-5e-5` seed 0 shows the "minimal learning progress": 26.72, no goal
+    in its 100 episodes, 1.29 obstacles cleared, its curve creeping from 7 at 1.1M steps to 27 at 5M
+    (never above 27). Provisional: 1 seed of each rate.
   - Not lines, because they state no comparison a record could test:
     - the drop at ~60M steps of the 80M run (Sec. 4.3.2);
     - the catastrophic forgetting of two of Fig. 4.12's four sessions;
