@@ -64,19 +64,28 @@ def write(artifact: Artifact, folder: Path, name: str) -> dict:
     return {"name": name, "weights_sha256": _sha(weights), "meta_sha256": _sha(meta), "bytes": len(weights) + len(meta)}
 
 
+def files(folder: Path, policy: Mapping) -> dict[str, Path]:
+    """The two files of a record's ``policy`` in ``folder``, by suffix (they may not exist)."""
+    return {suffix: Path(folder) / f"{policy['name']}{suffix}" for suffix in (".safetensors", ".json")}
+
+
+def missing(folder: Path, policy: Mapping) -> Path | None:
+    """The first file of a record's ``policy`` that ``folder`` lacks, or None."""
+    return next((path for path in files(folder, policy).values() if not path.is_file()), None)
+
+
 def read(folder: Path, policy: Mapping) -> Artifact:
     """The artifact a record's ``policy`` names, from ``folder``; ArtifactError if a file is missing or changed."""
     from safetensors.numpy import load
 
-    name = policy["name"]
+    digests = {".safetensors": policy["weights_sha256"], ".json": policy["meta_sha256"]}
     data = {}
-    for suffix, digest in ((".safetensors", policy["weights_sha256"]), (".json", policy["meta_sha256"])):
-        path = folder / f"{name}{suffix}"
+    for suffix, path in files(folder, policy).items():
         if not path.is_file():
             raise ArtifactError(f"stored policy {path} is missing; export the run's store with its policies folder "
                                 "(`benchsuite export`) or rerun the cell")
         data[suffix] = path.read_bytes()
-        if _sha(data[suffix]) != digest:
+        if _sha(data[suffix]) != digests[suffix]:
             raise ArtifactError(f"stored policy {path} changed since its run (SHA-256 differs from the record's); "
                                 "restore the file or rerun the cell")
     arrays = {k: v for k, v in load(data[".safetensors"]).items() if k != "_"}

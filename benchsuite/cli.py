@@ -359,7 +359,7 @@ POLICIES_MB = 50  # what the committed policies may take in a repository
 
 def _copy_policies(records: list[dict], source: Path, target: Path) -> None:
     """The records' stored policies (both files, hash-checked), from the store's policy folder to the leaderboard's."""
-    from .artifacts import ArtifactError, read
+    from .artifacts import ArtifactError, files, read
 
     for policy in {r["policy"]["name"]: r["policy"] for r in records if r.get("policy")}.values():
         try:
@@ -368,8 +368,8 @@ def _copy_policies(records: list[dict], source: Path, target: Path) -> None:
             err.print(f"[yellow]warning[/] {escape(str(exc))}: the committed run cannot be rescored")
             continue
         target.mkdir(parents=True, exist_ok=True)
-        for suffix in (".safetensors", ".json"):
-            shutil.copyfile(source / f"{policy['name']}{suffix}", target / f"{policy['name']}{suffix}")
+        for path in files(source, policy).values():
+            shutil.copyfile(path, target / path.name)
     if target.is_dir():
         total = sum(f.stat().st_size for f in target.iterdir()) / 2**20
         colour = "yellow" if total > POLICIES_MB else "dim"

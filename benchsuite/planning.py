@@ -116,9 +116,9 @@ def plan_rescore(sources: Iterable[tuple[dict, Path]], protocols: Sequence[str],
             result.incompatible.append((record["algorithm"], record["task"], f"{record['key']} trained on version "
                                         f"{record['task_version']} of the task; this installation has {task.version}"))
             continue
-        if not (Path(folder) / f"{record['policy']['name']}.safetensors").is_file():
-            result.incompatible.append((record["algorithm"], record["task"], f"{record['key']}'s stored policy is "
-                                        f"not in {folder} (exported with --no-policies?)"))
+        if (absent := artifacts.missing(folder, record["policy"])) is not None:
+            result.incompatible.append((record["algorithm"], record["task"], f"{record['key']}'s stored policy is not "
+                                        f"in {folder} ({absent.name} is missing: exported with --no-policies?)"))
             continue
         for name in (p for p in protocols if p in {q.name for q in task.protocols}):
             cell = rescore_source(record, name, folder)
