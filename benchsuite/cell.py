@@ -21,7 +21,7 @@ import numpy as np
 
 from . import artifacts, plugins, provenance
 from .artifacts import Artifact
-from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved
+from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved, cpu_seconds
 from .envs import evaluation_regime
 from .errors import BenchsuiteError
 from .evaluation import Evaluator, attaches
@@ -119,10 +119,10 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     killed earlier continues from its last checkpoint (for plugins that save one; `benchsuite.sb3.train`
     does). ``receive_split`` is called once the plugin's process exists: a private split's secret arrives then."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
-    t0 = time.monotonic()
+    t0, cpu0 = time.monotonic(), cpu_seconds()
     resolved = resolve(cell, live=True)
     task, budget = resolved.task, resolved.budget
-    curve, evaluator, record = _Curve(t0), None, {}
+    curve, evaluator, record = _Curve(t0, cpu0), None, {}
 
     def curve_point(steps: int, policy: Policy) -> dict:
         start = time.monotonic()
@@ -131,7 +131,8 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
 
     trainer = None
     try:
-        trainer = (_Isolated(cell, checkpoints, send, rebuilds=not attaches(task, resolved.regime)) if isolated
+        trainer = (_Isolated(cell, checkpoints, send, rebuilds=not attaches(task, resolved.regime),
+                             cpu=curve.cpu_this_try) if isolated
                    else _InProcess(cell, resolved, checkpoints, send))
         receive_split()
         record = _base_record(cell, resolved)
@@ -158,8 +159,10 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
         if trainer is not None:
             trainer.close()
     wall_time = time.monotonic() - t0 + curve.elapsed_before  # with the earlier tries' training
+    cpu_time = None if curve.cpu_before is None else round(curve.cpu_before + curve.cpu_this_try(), 3)
     record["provenance"] = {**_provenance(cell, started_at, wall_time), "resumed_at_steps": curve.resumed_at,
-                            "curve_eval_s": round(curve.eval_s, 3), "curve_wall_s": curve.wall}
+                            "curve_eval_s": round(curve.eval_s, 3), "curve_wall_s": curve.wall,
+                            "cpu_time_s": cpu_time}
     return record
 
 
@@ -167,11 +170,13 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
 class _Curve:
     """The learning curve the evaluator measures, and what the killed tries of the cell measured before."""
     t0: float
+    cpu0: float  # `cpu_seconds` when this try began
     points: list[dict] = field(default_factory=list)
     wall: list[float] = field(default_factory=list)  # the cell's wall time at each point
     eval_s: float = 0.0  # seconds spent evaluating for the curve
     resumed_at: list[int] = field(default_factory=list)
     elapsed_before: float = 0.0
+    cpu_before: float | None = 0.0  # None: a try before resumed from a checkpoint that did not count it
 
     def resume(self, saved: dict | None) -> None:
         """From a checkpoint's summary (`_summary`); in an isolated cell the plugin's process read it."""
@@ -183,6 +188,11 @@ class _Curve:
         self.eval_s = float(earlier.get("curve_eval_s", 0.0))
         self.resumed_at = [*(int(s) for s in earlier.get("resumed_at_steps", [])), int(saved["steps"])]
         self.elapsed_before = float(saved["elapsed_s"])
+        self.cpu_before = saved.get("cpu_s")
+
+    def cpu_this_try(self) -> float:
+        """CPU time of this try's processes: this one's, and its children's once reaped (the plugin's, at the end)."""
+        return cpu_seconds() - self.cpu0
 
     def add(self, steps: int, value: float, start: float) -> None:
         self.points.append({"step": int(steps), "value": value})
@@ -197,7 +207,7 @@ class _Curve:
 
 def _summary(resumed: Saved | None) -> dict | None:
     return None if resumed is None else {"steps": resumed.steps, "elapsed_s": resumed.elapsed_s,
-                                         "suite": resumed.suite}
+                                         "cpu_s": resumed.cpu_s, "suite": resumed.suite}
 
 
 def _throttled(report: Callable[[int], None]) -> Callable[[int], None]:
@@ -281,10 +291,13 @@ class _Isolated(_Trainer):
     deterministic SB3 network) is evaluated here, rebuilt from that form by the suite's own code
     (`artifacts.DATA_KINDS`): no round trip per step, and its process never sees an evaluation observation.
     Any other policy, or a stored form this process does not rebuild, acts in the plugin's process over the
-    pipe. ``rebuilds=False``: always over the pipe (an oracle the evaluator attaches to its envs)."""
+    pipe. ``rebuilds=False``: always over the pipe (an oracle the evaluator attaches to its envs). ``cpu``: this
+    process's CPU time this try, sent with the curve so that the plugin's checkpoints count it."""
 
-    def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send, rebuilds: bool = True):
+    def __init__(self, cell: Cell, checkpoints: CheckpointSettings | None, send, rebuilds: bool = True,
+                 cpu: Callable[[], float] = lambda: 0.0):
         self.key, self.send, self.rebuilds, self.stored, self.warned = cell.key, send, rebuilds, None, False
+        self.cpu = cpu
         self.saves = checkpoints.for_cell(cell.key) if checkpoints is not None else None
         writable = []  # besides its scratch folder, what the sandboxed plugin process may write
         if self.saves is not None:
@@ -315,12 +328,13 @@ class _Isolated(_Trainer):
         return header.get("resumed")
 
     def train(self, state: dict, curve_point: Callable[[int, Policy], dict]) -> Policy:
-        self.process.channel.send({"op": "train", "suite": state})
+        self.process.channel.send({"op": "train", "suite": {**state, "evaluator_cpu_s": self.cpu()}})
         while True:
             header = self._next()
             if header.get("kind") == "curve" and _is_count(header.get("steps")):
                 policy = self._acting(header)
-                self.process.channel.send({"op": "continue", "suite": curve_point(header["steps"], policy)})
+                state = curve_point(header["steps"], policy)
+                self.process.channel.send({"op": "continue", "suite": {**state, "evaluator_cpu_s": self.cpu()}})
             elif header.get("kind") == "trained":
                 return self._acting(header)
             else:
@@ -414,7 +428,7 @@ def _checkpoints(cell: Cell, settings: CheckpointSettings | None, send) -> tuple
         saves.empty()
         return saves, None
     if resumed is not None:
-        saves.elapsed_before = resumed.elapsed_s
+        saves.elapsed_before, saves.cpu_before = resumed.elapsed_s, resumed.cpu_s
     return saves, resumed
 
 

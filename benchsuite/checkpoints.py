@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import os
+import resource
 import shutil
 import time
 from dataclasses import dataclass, field
@@ -38,6 +39,8 @@ class Saved:
     meta: dict[str, Any] = field(default_factory=dict)
     suite: dict[str, Any] = field(default_factory=dict)
     elapsed_s: float = 0.0  # wall time the cell had spent when this was saved, over all its tries
+    cpu_s: float | None = None  # CPU time of the cell's processes then, over all its tries (`cpu_seconds`); None:
+    # saved by a suite that did not count it, or a value that is no count of seconds
 
 
 @dataclass(frozen=True)
@@ -58,7 +61,9 @@ class Checkpoints:
     every_s: float
     suite: dict[str, Any] = field(default_factory=dict)  # the runner's live values, saved with each checkpoint
     elapsed_before: float = 0.0  # wall time of the cell's earlier tries, up to the checkpoint this one resumed
+    cpu_before: float | None = 0.0  # their CPU time (None: unknown)
     _started: float = field(default_factory=time.monotonic)
+    _cpu_started: float = field(default_factory=time.process_time)
     _last: float = field(default_factory=time.monotonic)
 
     def due(self) -> bool:
@@ -74,7 +79,7 @@ class Checkpoints:
         np.savez(target / "arrays.npz", **(arrays or {}))
         elapsed = self.elapsed_before + time.monotonic() - self._started
         (target / "state.json").write_text(json.dumps({"steps": int(steps), "meta": meta or {}, "suite": self.suite,
-                                                       "elapsed_s": elapsed}))
+                                                       "elapsed_s": elapsed, "cpu_s": self._cpu()}))
         _fsync_dir(target)
         pointer = self.folder / "latest.tmp"
         pointer.write_text(target.name)
@@ -83,6 +88,15 @@ class Checkpoints:
             if old != target:
                 shutil.rmtree(old, ignore_errors=True)
         self._last = time.monotonic()
+
+    def _cpu(self) -> float | None:
+        """The cell's CPU time so far: earlier tries', this process's since this object was made, and what the
+        evaluator's process reported of its own this try (``suite["evaluator_cpu_s"]``, at its last message;
+        absent where the evaluator is this process)."""
+        if self.cpu_before is None:
+            return None
+        evaluator = _seconds(self.suite.get("evaluator_cpu_s", 0.0)) or 0.0
+        return self.cpu_before + time.process_time() - self._cpu_started + evaluator
 
     def load(self) -> Saved | None:
         """The latest checkpoint, or None when there is none. A checkpoint that cannot be read raises
@@ -99,7 +113,8 @@ class Checkpoints:
             with np.load(where / "arrays.npz", allow_pickle=False) as npz:
                 arrays = {name: npz[name] for name in npz.files}
             tensors = torch.load(where / "tensors.pt", weights_only=True)
-            return Saved(int(state["steps"]), tensors, arrays, state["meta"], state["suite"], float(state["elapsed_s"]))
+            return Saved(int(state["steps"]), tensors, arrays, state["meta"], state["suite"], float(state["elapsed_s"]),
+                         _seconds(state.get("cpu_s")))
         except Exception as exc:  # truncated, hand-edited, from another version: never half-load it
             raise CheckpointError(f"checkpoint {where} cannot be read ({type(exc).__name__}: {exc})".splitlines()[0]) \
                 from None
@@ -112,6 +127,18 @@ class Checkpoints:
         it (`benchsuite.sandbox`), so it could not make the folder again."""
         for entry in self.folder.glob("*"):
             shutil.rmtree(entry, ignore_errors=True) if entry.is_dir() else entry.unlink(missing_ok=True)
+
+
+def _seconds(value) -> float | None:
+    """``value`` if it is a finite count of seconds (a checkpoint is the plugin's to write), else None."""
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and 0 <= value < float("inf")
+    return float(value) if ok else None
+
+
+def cpu_seconds() -> float:
+    """CPU time (user and system) of this process and of the children it has reaped."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 class CheckpointError(Exception):

@@ -236,7 +236,7 @@ def _recorded(stored: list[dict], tasks: list[str]) -> list[dict]:
 
 
 def _print_plan(cells, records: list[dict], workers: int | None) -> None:
-    """--dry-run: each cell, its training steps, and its wall time as recorded runs suggest (`estimates`).
+    """--dry-run: each cell, its training steps, and its time on a core as recorded runs suggest (`estimates`).
     Cells the committed leaderboard already holds are marked: running them reproduces a recorded run."""
     from .estimates import Estimator
     from .planning import train_steps

@@ -61,6 +61,8 @@ class Provenance(_Strict):
     curve_eval_s: float | None = Field(None, ge=0)  # of wall_time_s, the seconds the learning curve's evaluations took
     curve_wall_s: list[float] | None = None  # the cell's wall time at each curve point (earlier evaluations
     # included): the curve against wall time. None in records made before they kept it
+    cpu_time_s: float | None = Field(None, ge=0)  # CPU time of the cell's processes (evaluator and plugin), over
+    # all its tries: unlike wall_time_s, not the time it was paused or others ran on its core. None: not counted
 
 
 SHA256 = r"^[0-9a-f]{64}$"
@@ -156,7 +158,7 @@ def _without_new_nones(record: dict) -> dict:
     for name in ("table", "fingerprint", "eval_split", "policy", "rescored_from"):
         if record[name] is None:
             del record[name]
-    for name in ("curve_eval_s", "curve_wall_s"):
+    for name in ("curve_eval_s", "curve_wall_s", "cpu_time_s"):
         if record["provenance"][name] is None:
             del record["provenance"][name]
     return record

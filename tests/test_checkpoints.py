@@ -17,6 +17,7 @@ from benchsuite.sb3 import state as sb3_state
 from benchsuite.checkpoints import Checkpoints, CheckpointSettings
 from benchsuite.contexts import context_sets
 from benchsuite.hyperparams import hyperparameters
+from benchsuite.results import validate
 from benchsuite.training import TrainContext
 
 CELL = planning.Cell("noisy-cartpole-v0", "noisy", "sac", "smoke", 0)
@@ -52,6 +53,7 @@ def test_a_killed_cell_resumes_from_its_checkpoint_and_says_so(settings):
     assert min(progress) > saved.steps and max(progress) == 300  # training went on from there, not from 0
     assert [p["step"] for p in again["curve"]] == [150, 300]  # the point from before the kill is kept, once
     assert again["provenance"]["wall_time_s"] >= saved.elapsed_s
+    assert 0 < saved.cpu_s <= again["provenance"]["cpu_time_s"]  # the earlier try's CPU time counts too
     assert not settings.for_cell(CELL.key).folder.exists()  # done: nothing left to resume
 
 
@@ -71,6 +73,38 @@ def test_a_sweep_whose_worker_is_sigkilled_mid_training_resumes_the_cell(setting
     monkeypatch.setattr(Checkpoints, "save", save)
     runner.execute([CELL], records.append, checkpoints=settings)
     assert records[1]["status"] == "ok" and records[1]["provenance"]["resumed_at_steps"] == [saved.steps] == [150]
+
+
+def test_a_paused_cell_counts_its_cpu_time_not_the_pause(monkeypatch):
+    """A chain stopped while tests run (SIGSTOP) or a crowded core makes a cell's wall time long; its CPU time,
+    which `--dry-run` estimates from (`estimates.cell_time`), leaves the pause out."""
+    import time
+
+    from benchsuite.estimates import cell_time
+
+    def send(message):
+        if message[0] == "progress" and not paused:  # both processes wait: the evaluator here, the plugin for it
+            paused.append(time.sleep(1.5))
+    paused = []
+    record = run_cell(CELL, send)
+    wall, cpu = record["provenance"]["wall_time_s"], record["provenance"]["cpu_time_s"]
+    assert record["status"] == "ok" and paused and 0 < cpu < wall - 1.0 and cell_time(record["provenance"]) == cpu
+
+
+def test_a_checkpoint_whose_cpu_time_is_no_count_leaves_the_record_without_one(settings):
+    """The plugin's process writes the checkpoint: a CPU time there that is no count of seconds (or none, from
+    before the suite counted it) is unknown for the whole cell, never a crash or a bad record."""
+    run_cell(CELL, _killed_at(200), checkpoints=settings)
+    saves = settings.for_cell(CELL.key)
+    state_file = saves.folder / (saves.folder / "latest").read_text().strip() / "state.json"
+    state = json.loads(state_file.read_text())
+    for forged in (float("nan"), float("inf"), -1.0, "12", True, [], None):
+        state_file.write_text(json.dumps({**state, "cpu_s": forged}))
+        assert saves.load().cpu_s is None, forged
+    again = run_cell(CELL, checkpoints=settings)
+    assert again["status"] == "ok" and again["provenance"]["resumed_at_steps"]
+    assert again["provenance"]["cpu_time_s"] is None
+    assert "cpu_time_s" not in validate(again)["provenance"]
 
 
 def test_without_checkpoints_nothing_is_resumed():

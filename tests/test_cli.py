@@ -10,7 +10,7 @@ import pytest
 
 from helpers import ROOT, plugin_distribution, run_cli
 
-from benchsuite import sandbox
+from benchsuite import planning, sandbox
 from benchsuite.results import unfingerprinted
 
 
@@ -78,7 +78,9 @@ def test_dry_run_lists_the_cells_with_estimates_from_recorded_runs_and_runs_noth
     from benchsuite.reporting import duration
     from benchsuite.store import Store
 
-    wall = Store(store_path).get("noisy-cartpole-v0/noisy/lqr/smoke/seed0")["provenance"]["wall_time_s"]
+    from benchsuite.estimates import cell_time
+
+    wall = cell_time(Store(store_path).get("noisy-cartpole-v0/noisy/lqr/smoke/seed0")["provenance"])
     result = run_cli("evaluate", "--plugin", "lqr,random", "--seeds", "2", "--dry-run", "--workers", "2", *common,
                      cwd=tmp_path)  # outside a checkout: the store's runs only
     assert result.returncode == 0, result.stderr
@@ -287,3 +289,22 @@ def test_runs_filters_by_protocol_and_budget(tmp_path):
     listed = run_cli("runs", "--store", store, "--protocol", "noisy", "--budget", "smoke")
     assert "noisy-cartpole-v0/noisy/lqr/smoke/" in listed.stdout and "/noiseless/" not in listed.stdout
     assert "/lqr/" not in run_cli("runs", "--store", store, "--budget", "paper").stdout
+
+
+def test_dry_run_estimates_a_cell_from_cpu_time_capped_by_wall_time():
+    """A recorded run's time on a core of its own (`estimates.cell_time`): its CPU time, since a paused or
+    crowded run's wall time is long; its wall time where its processes ran side by side (CPU time above wall),
+    and for records made before CPU time was counted."""
+    from benchsuite.estimates import Estimator
+
+    cell = planning.Cell("noisy-cartpole-v0", "noisy", "lqr", "smoke", 3)
+    head = cell.key.rsplit("/", 1)[0]
+
+    def run(seed, wall, cpu):
+        return {"key": f"{head}/seed{seed}", "task": cell.task, "algorithm": cell.algorithm, "budget": cell.budget,
+                "fingerprint": cell.fingerprint, "train_steps": 0, "hyperparameters": cell.hyperparameters(),
+                "provenance": {"wall_time_s": wall, **({} if cpu is None else {"cpu_time_s": cpu})}}
+
+    paused, side_by_side, older = run(0, 900.0, 300.0), run(1, 200.0, 350.0), run(2, 250.0, None)
+    estimate = Estimator([paused, side_by_side, older]).estimate(cell, 0)
+    assert (estimate.seconds, estimate.runs, estimate.basis) == (250.0, 3, "this protocol")  # median of 300, 200, 250

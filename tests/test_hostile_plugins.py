@@ -20,7 +20,7 @@ from benchsuite.store import Store
 from helpers import BIN, ConstantPolicy, add_algorithm
 
 LQR = planning.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
-TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s")
+TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s", "cpu_time_s")
 
 
 def _write_everywhere(data: bytes, only_pipes: bool = False) -> None:
@@ -39,10 +39,10 @@ def _send_everywhere(message: bytes, order: str) -> None:
     _write_everywhere(len(message).to_bytes(4, order) + message, only_pipes=True)
 
 
-def _sweep(store_path, algorithm: str) -> dict:
+def _sweep(store_path, algorithm: str, timeout: float | None = None) -> dict:
     store = Store(store_path)
     runner.execute(planning.plan([algorithm], ["noisy-cartpole-v0"], protocols=["noiseless"], budget="smoke").cells,
-                   store.put)
+                   store.put, timeout=timeout)
     return {r["algorithm"]: r for r in store.runs()}
 
 
@@ -71,9 +71,13 @@ def test_a_record_forged_from_the_plugins_process_never_reaches_the_store(store_
         return ConstantPolicy(0.0)
 
     add_algorithm("forger", train, trains=False)
-    records = _sweep(store_path, "forger")
+    records = _sweep(store_path, "forger", timeout=30)
     assert set(records) == {"forger"}, "nothing was stored under lqr's key"
-    assert records["forger"]["status"] == "failed" and "a message the suite does not know" in records["forger"]["error"]
+    forger = records["forger"]
+    # read in the channel's framing, the forgery is a message the suite does not know, or (when the length it
+    # seems to claim is under the limit) the start of one that never ends: the cell waits for it until its timeout
+    assert (forger["status"], "a message the suite does not know" in forger["error"]) in {("failed", True),
+                                                                                          ("timeout", False)}, forger
     assert _sweep(store_path, "lqr")["lqr"]["metrics"] == honest["metrics"]  # not "already recorded": run, honest
 
 

@@ -18,7 +18,7 @@ ray = pytest.importorskip("ray")
 from benchsuite import ray_executor  # noqa: E402
 
 pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("ray")]  # one worker, one Ray instance at a time
-TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s")
+TIMINGS = ("started_at", "wall_time_s", "curve_eval_s", "curve_wall_s", "cpu_time_s")
 
 
 @pytest.fixture(scope="module")
