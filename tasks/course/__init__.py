@@ -14,6 +14,7 @@ from .bodies import BODIES
 
 SOURCE = "001 (Obstacle overcoming with a 3-D humanoid), Sec. 4.4.2"
 HUMANOID_WHY = "Why the humanoid's 5M row is below 001's ~500 (three seeds)"
+FAST_RATE_WHY = "Why Fig. 4.14's fast learning rate does not order below ppo's table"
 HUMANOID_NOTES = f"""
 ### {HUMANOID_WHY}
 
@@ -48,13 +49,15 @@ HUMANOID_NOTES = f"""
   what our 5M seed 0 reaches; 001's ~500 is on another body's scale). A seed that never reaches it
   counts its whole budget, and the line says so.
 - **The randomized course** at 001's 80M steps would take ~35 h of one core per seed here. Its rows are
-  at `5m`: 5M steps, the static course's budget, 3 seeds. Seeds 0 and 1 score 138.24 and 77.22 (mean
-  107.73, range [77.22, 138.24]) on the 20 held-out courses (5 episodes each). Seed 0 reaches the goal
+  at `5m`: 5M steps, the static course's budget, 3 seeds. Seeds 0, 1 and 2 score 138.24, 77.22 and 51.78
+  (mean 89.08, range [51.78, 138.24]) on the 20 held-out courses (5 episodes each). Seed 0 reaches the goal
   in 34 of its 100 episodes, all five on 2 courses and none on 6 (there it clears 1 to 6 obstacles),
   7.02 of the 11 obstacles on average; its curve was still rising at the end (139 at 4.6M), and it took
   4,000,000 steps to a return of 100. Seed 1 reaches the goal in 5 episodes (once each on 5 courses),
   clears 4.04 obstacles on average, and its curve never reached 100 (its peak 88 at 4.25M, 84 at 5M),
-  so the steps-to-100 lines count its whole 5M. Provisional: seed 2 is still to record.
+  so the steps-to-100 lines count its whole 5M. Seed 2 never reaches the goal: it clears 2.96
+  obstacles on average (1.8 to 4.2 per course) and falls after 123 to 452 steps; its curve rose steadily
+  (8 at 1.1M, 19 at 2.1M, 33 at 3.1M, 46 at 4.1M, 63 at 4.6M, 49 at 5M) and never reached 100 either.
 - **001's other claims, as lines of the report.**
   - "Our learning time has significantly increased" on the randomized course (Sec. 4.5, Fig. 4.12):
     `static` at `paper` against `randomized` at `5m`, each seed's steps to a return of 100. Both are 5M
@@ -64,19 +67,31 @@ HUMANOID_NOTES = f"""
     we read them on `randomized` at `5m` (Sec. 4.6 tunes for "the evolving problem difficulty"). The lines
     compare the final scores of ppo's table (0.00045) with the named tables `lr-9.9e-4` and `lr-5e-5`,
     which change only the learning rate (both linear). The fast rate's early rise is in the curves, not
-    in the verdict. `lr-9.9e-4` seed 0 scores 72.43 (goal in 6 of 100 episodes, 4.00 obstacles cleared),
-    below both of the table's seeds (138.24 and 77.22): its curve led seed 0's early (16 against 4 at 1.1M steps, 27 against 18 at 1.6M)
-    and then rose more slowly than seed 0's (53 against 60 at 3.1M, 97 against 115 at 4.9M), still
-    rising at the end. Against seed 1 the margin is thin: its curve lay above seed 1's at most points
-    after 1M steps (97 against 69 at 4.9M), and its final score is 4.79 below. So the final scores order
-    as 001 says, but its peak and "swift decline" did not show within 5M steps (001 names no steps;
-    its figure may span longer). `lr-5e-5` seed 0 shows the "minimal learning progress": 26.72, no goal
+    in the verdict. For `lr-9.9e-4` see the next section. `lr-5e-5` seed 0 shows the "minimal learning progress": 26.72, no goal
     in its 100 episodes, 1.29 obstacles cleared, its curve creeping from 7 at 1.1M steps to 27 at 5M
-    (never above 27). Provisional: 1 seed of each rate.
+    (never above 27), below all three of the table's seeds. Provisional: 1 seed of each rate.
   - Not lines, because they state no comparison a record could test:
     - the drop at ~60M steps of the 80M run (Sec. 4.3.2);
     - the catastrophic forgetting of two of Fig. 4.12's four sessions;
     - the behaviours of Ch. 5 (kneeling, jumping before low obstacles).
+
+### {FAST_RATE_WHY}
+
+001 says its fastest rate, 0.00099, makes the curve "rapidly ascend to its peak before undergoing a swift
+decline". The line tests what a final score can: that ppo's table (0.00045) ends above `lr-9.9e-4`.
+Provisional: `lr-9.9e-4` has 1 seed (seeds 1 and 2 are training).
+- **The final scores.** `lr-9.9e-4` seed 0 scores 72.43 (goal in 6 of its 100 episodes, 4.00 obstacles
+  cleared). The table's seeds score 138.24 and 77.22 above it and 51.78 (seed 2) below it, so P(the table
+  better) is 0.67, under the 0.9 the verdict needs. The table's own seeds span 51.78 to 138.24: their
+  spread is wider than any gap between the two rates.
+- **The curves (40 points, each one episode on each of the 20 held-out courses).** The fast rate rose sooner. It led the mean of the
+  table's three curves at 22 of the 32 points after 1M steps: 16 against 8 at 1.1M, 36 against 28 at
+  2.1M, 53 against 46 at 3.1M, 69 against 64 at 4.1M and 97 against 76 at 4.9M. At the last point it
+  scored 82 against 88. Against each seed it led at 10 (seed 0), 20 (seed 1) and all 32 (seed 2) of
+  those points.
+- **No peak and decline within 5M steps.** Its highest point is its second-to-last, 97 at 4.875M; it
+  ends at 82. One point is no decline, and 001 names neither the steps of its figure nor the course.
+  What 001 describes may lie beyond 5M steps, where our budget does not reach.
 """
 HUMANOID_CLAIMS = (  # 001's, on the humanoid; the randomized course's rows are at `5m` (see the card)
     Claim("By providing information about obstacles, the training process became approximately three times faster "
@@ -88,7 +103,7 @@ HUMANOID_CLAIMS = (  # 001's, on the humanoid; the randomized course's rows are 
           "(Fig. 4.12)", "better", Side("ppo", "static"), Side("ppo", "randomized", budget="5m"), measure="steps"),
     Claim("our fastest learning rate (0.00099), causing our plot to rapidly ascend to its peak before undergoing a "
           "swift decline", "001 Sec. 4.6 (Fig. 4.14)", "better", Side("ppo", "randomized"),
-          Side("ppo", "randomized", table="lr-9.9e-4"), budget="5m"),
+          Side("ppo", "randomized", table="lr-9.9e-4"), budget="5m", why=FAST_RATE_WHY),
     Claim("our slowest learning rate [0.00005], where minimal learning progress was evident, even after eight hours "
           "of training", "001 Sec. 4.6 (Fig. 4.14)", "better", Side("ppo", "randomized"),
           Side("ppo", "randomized", table="lr-5e-5"), budget="5m"),
@@ -244,7 +259,7 @@ def _humanoid(version: int, reported: bool) -> TaskSpec:
         notes=HUMANOID_NOTES if reported else "",
         budgets=(RANDOMIZED_5M, PAPER_13M),
         threshold=100.0,  # steps to a return of 100: ours (about half our 5M humanoid's; see the card)
-        claims=HUMANOID_CLAIMS,
+        claims=HUMANOID_CLAIMS if reported else tuple(dataclasses.replace(c, why="") for c in HUMANOID_CLAIMS),
         reported=reported,
     )
 
