@@ -79,19 +79,22 @@ HUMANOID_NOTES = f"""
 
 001 says its fastest rate, 0.00099, makes the curve "rapidly ascend to its peak before undergoing a swift
 decline". The line tests what a final score can: that ppo's table (0.00045) ends above `lr-9.9e-4`.
-Provisional: `lr-9.9e-4` has 1 seed (seeds 1 and 2 are training).
-- **The final scores.** `lr-9.9e-4` seed 0 scores 72.43 (goal in 6 of its 100 episodes, 4.00 obstacles
-  cleared). The table's seeds score 138.24 and 77.22 above it and 51.78 (seed 2) below it, so P(the table
-  better) is 0.67, under the 0.9 the verdict needs. The table's own seeds span 51.78 to 138.24: their
-  spread is wider than any gap between the two rates.
-- **The curves (40 points, each one episode on each of the 20 held-out courses).** The fast rate rose sooner. It led the mean of the
-  table's three curves at 22 of the 32 points after 1M steps: 16 against 8 at 1.1M, 36 against 28 at
-  2.1M, 53 against 46 at 3.1M, 69 against 64 at 4.1M and 97 against 76 at 4.9M. At the last point it
-  scored 82 against 88. Against each seed it led at 10 (seed 0), 20 (seed 1) and all 32 (seed 2) of
-  those points.
-- **No peak and decline within 5M steps.** Its highest point is its second-to-last, 97 at 4.875M; it
-  ends at 82. One point is no decline, and 001 names neither the steps of its figure nor the course.
-  What 001 describes may lie beyond 5M steps, where our budget does not reach.
+Provisional: `lr-9.9e-4` has 2 seeds (seed 2 is training).
+- **The final scores.** `lr-9.9e-4` seeds 0 and 1 score 72.43 (goal in 6 of 100 episodes, 4.00 obstacles
+  cleared) and 59.78 (no goal, 3.18 cleared; 1.2 to 6.2 per course): mean 66.11. The table's seeds score
+  138.24 and 77.22 above both and 51.78 (seed 2) below both, so P(the table better) is 0.67, under the
+  0.9 the verdict needs. The table's own seeds span 51.78 to 138.24: their spread is wider than the gap
+  between the two rates' means (89.08 against 66.11).
+- **The curves (40 points, each one episode on each of the 20 held-out courses).** The fast rate rose
+  sooner, then fell behind. The mean of its two curves led the mean of the table's three at 1.1M steps
+  (14 against 8), 1.6M (23 against 17) and 2.1M (31 against 28), and at 13 of the 32 points after 1M
+  in all; from 3.1M on the table led (46 against 42 at 3.1M, 64 against 58 at 4.1M, 88 against 69 at
+  5M). Seed 0 of the fast rate led the table's mean curve at 22 of those points (97 against 76 at
+  4.9M); seed 1 at 4 (11 at 1.1M, 32 at 3.1M, 56 at 5M, its highest).
+- **No peak and decline within 5M steps.** Seed 0's highest point is its second-to-last, 97 at 4.875M,
+  and it ends at 82; seed 1 peaks at its last. One point is no decline, and 001 names neither the
+  steps of its figure nor the course. What 001 describes may lie beyond 5M steps, where our budget does
+  not reach.
 """
 HUMANOID_CLAIMS = (  # 001's, on the humanoid; the randomized course's rows are at `5m` (see the card)
     Claim("By providing information about obstacles, the training process became approximately three times faster "
