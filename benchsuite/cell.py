@@ -21,7 +21,7 @@ import numpy as np
 
 from . import artifacts, plugins, provenance
 from .artifacts import Artifact
-from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved, cpu_seconds
+from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved, cpu_seconds, seconds
 from .envs import evaluation_regime
 from .errors import BenchsuiteError
 from .evaluation import Evaluator, attaches
@@ -188,7 +188,7 @@ class _Curve:
         self.eval_s = float(earlier.get("curve_eval_s", 0.0))
         self.resumed_at = [*(int(s) for s in earlier.get("resumed_at_steps", [])), int(saved["steps"])]
         self.elapsed_before = float(saved["elapsed_s"])
-        self.cpu_before = saved.get("cpu_s")
+        self.cpu_before = seconds(saved.get("cpu_s"))  # the plugin's process sent it: no crash after the run
 
     def cpu_this_try(self) -> float:
         """CPU time of this try's processes: this one's, and its children's once reaped (the plugin's, at the end)."""

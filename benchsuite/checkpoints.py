@@ -95,7 +95,7 @@ class Checkpoints:
         absent where the evaluator is this process)."""
         if self.cpu_before is None:
             return None
-        evaluator = _seconds(self.suite.get("evaluator_cpu_s", 0.0)) or 0.0
+        evaluator = seconds(self.suite.get("evaluator_cpu_s", 0.0)) or 0.0
         return self.cpu_before + time.process_time() - self._cpu_started + evaluator
 
     def load(self) -> Saved | None:
@@ -114,7 +114,7 @@ class Checkpoints:
                 arrays = {name: npz[name] for name in npz.files}
             tensors = torch.load(where / "tensors.pt", weights_only=True)
             return Saved(int(state["steps"]), tensors, arrays, state["meta"], state["suite"], float(state["elapsed_s"]),
-                         _seconds(state.get("cpu_s")))
+                         seconds(state.get("cpu_s")))
         except Exception as exc:  # truncated, hand-edited, from another version: never half-load it
             raise CheckpointError(f"checkpoint {where} cannot be read ({type(exc).__name__}: {exc})".splitlines()[0]) \
                 from None
@@ -129,7 +129,7 @@ class Checkpoints:
             shutil.rmtree(entry, ignore_errors=True) if entry.is_dir() else entry.unlink(missing_ok=True)
 
 
-def _seconds(value) -> float | None:
+def seconds(value) -> float | None:
     """``value`` if it is a finite count of seconds (a checkpoint is the plugin's to write), else None."""
     ok = isinstance(value, (int, float)) and not isinstance(value, bool) and 0 <= value < float("inf")
     return float(value) if ok else None

@@ -107,6 +107,17 @@ def test_a_checkpoint_whose_cpu_time_is_no_count_leaves_the_record_without_one(s
     assert "cpu_time_s" not in validate(again)["provenance"]
 
 
+def test_a_resumed_summary_whose_cpu_time_is_no_count_is_unknown():
+    """The plugin's process sends the summary of the checkpoint it resumed: a CPU time there that is no count
+    of seconds leaves the cell's CPU time unknown, not a crash when its record is made."""
+    from benchsuite.cell import _Curve
+
+    for forged in ("x", float("nan"), -3, [1]):
+        curve = _Curve(0.0, 0.0)
+        curve.resume({"steps": 5, "elapsed_s": 1.0, "cpu_s": forged, "suite": {}})
+        assert curve.cpu_before is None, forged
+
+
 def test_without_checkpoints_nothing_is_resumed():
     record = run_cell(CELL)
     assert record["status"] == "ok" and record["provenance"]["resumed_at_steps"] == []
