@@ -22,7 +22,8 @@ def task_card(task: TaskSpec) -> str:
               "|---|---|---:|---:|---:|---:|---|"]
     for b in task.budgets:
         steps = b.steps if isinstance(b.steps, int) else ", ".join(f"{k}: {v}" for k, v in b.steps.items())
-        lines.append(f"| `{b.name}` | {steps} | {b.seeds} | {b.eval_episodes} | {b.curve_points} | {b.timeout:g} | {b.summary} |")
+        curve = f"{b.curve_points}" + ("" if b.curve_contexts is None else f" on {b.curve_contexts} contexts")
+        lines.append(f"| `{b.name}` | {steps} | {b.seeds} | {b.eval_episodes} | {curve} | {b.timeout:g} | {b.summary} |")
     if task.context_space.parameters:
         lines += ["", "## Context parameters", "", "| parameter | default | train | test | unit | drawn |",
                   "|---|---:|---|---|---|---|"]

@@ -24,7 +24,7 @@ from .artifacts import Artifact
 from .checkpoints import CheckpointError, Checkpoints, CheckpointSettings, Saved, cpu_seconds, seconds
 from .envs import evaluation_regime
 from .errors import BenchsuiteError
-from .evaluation import Evaluator, attaches
+from .evaluation import Evaluator, attaches, spread
 from .isolation import Channel, PluginFailed, PluginProcess, RemotePolicy, serve
 from .media import flat_name
 from .planning import Cell, RescoreCell, Resolved, resolve, resolved_train_steps
@@ -119,14 +119,15 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     killed earlier continues from its last checkpoint (for plugins that save one; `benchsuite.sb3.train`
     does). ``receive_split`` is called once the plugin's process exists: a private split's secret arrives then."""
     started_at = datetime.now(timezone.utc).isoformat(timespec="seconds")
-    t0, cpu0 = time.monotonic(), cpu_seconds()
+    t0 = time.monotonic()
     resolved = resolve(cell, live=True)
     task, budget = resolved.task, resolved.budget
-    curve, evaluator, record = _Curve(t0, cpu0), None, {}
+    curve, evaluator, record = _Curve(t0, cpu_seconds()), None, {}
 
     def curve_point(steps: int, policy: Policy) -> dict:
         start = time.monotonic()
-        curve.add(steps, _score(task.primary_metric, evaluator.run(policy, budget.curve_episodes)), start)
+        episodes = evaluator.run(policy, budget.curve_episodes, budget.curve_contexts)
+        curve.add(steps, _score(task.primary_metric, episodes), start)
         return curve.state()
 
     trainer = None
@@ -162,8 +163,15 @@ def run_cell(cell: Cell, send: Callable[[tuple], None] = lambda message: None, m
     cpu_time = None if curve.cpu_before is None else round(curve.cpu_before + curve.cpu_this_try(), 3)
     record["provenance"] = {**_provenance(cell, started_at, wall_time), "resumed_at_steps": curve.resumed_at,
                             "curve_eval_s": round(curve.eval_s, 3), "curve_wall_s": curve.wall,
-                            "cpu_time_s": cpu_time}
+                            "cpu_time_s": cpu_time, "curve_contexts": _curve_contexts(resolved, curve)}
     return record
+
+
+def _curve_contexts(resolved: Resolved, curve: _Curve) -> int | None:
+    """How many evaluation contexts the curve points used, where fewer than all (None otherwise)."""
+    n = len(resolved.sets.eval)
+    used = len(spread(n, resolved.budget.curve_contexts))
+    return used if curve.points and used < n else None
 
 
 @dataclass
@@ -328,17 +336,21 @@ class _Isolated(_Trainer):
         return header.get("resumed")
 
     def train(self, state: dict, curve_point: Callable[[int, Policy], dict]) -> Policy:
-        self.process.channel.send({"op": "train", "suite": {**state, "evaluator_cpu_s": self.cpu()}})
+        self.process.channel.send({"op": "train", "suite": self._suite(state)})
         while True:
             header = self._next()
             if header.get("kind") == "curve" and _is_count(header.get("steps")):
                 policy = self._acting(header)
                 state = curve_point(header["steps"], policy)
-                self.process.channel.send({"op": "continue", "suite": {**state, "evaluator_cpu_s": self.cpu()}})
+                self.process.channel.send({"op": "continue", "suite": self._suite(state)})
             elif header.get("kind") == "trained":
                 return self._acting(header)
             else:
                 raise self._unknown(header)
+
+    def _suite(self, state: dict) -> dict:
+        """What the plugin's checkpoints save for the suite: the curve so far, and this process's CPU time."""
+        return {**state, "evaluator_cpu_s": self.cpu()}
 
     def _acting(self, header: dict) -> Policy:
         """The policy to evaluate now: rebuilt here from its stored form where it can be, else the remote one."""

@@ -76,7 +76,7 @@ def cmd_list(args) -> int:
 def cmd_show(args) -> int:
     from .cards import task_card
 
-    out.print(task_card(plugins.get_task(args.task)), markup=False)
+    out.print(task_card(plugins.get_task(args.task)), markup=False, soft_wrap=True)  # a Markdown table row stays one line
     return 0
 
 

@@ -76,6 +76,15 @@ def _checked(actions, shape: tuple[int, ...], step: int) -> np.ndarray:
     return actions
 
 
+def spread(n: int, k: int | None) -> list[int]:
+    """``k`` of the indices 0..n-1, evenly spread: the middle of each of ``k`` equal slices (all of them when
+    ``k`` is None or not below ``n``). A grid protocol lists its contexts grid point by grid point, so ``k``
+    equal to its grid points takes one context from each."""
+    if k is None or k >= n:
+        return list(range(n))
+    return [(2 * j + 1) * n // (2 * int(k)) for j in range(int(k))]
+
+
 def attaches(task: TaskSpec, regime: str) -> bool:
     """Whether the evaluator hands its envs to the policy (`Policy.attach`): an oracle reading the ground truth."""
     return evaluation_regime(regime) == "privileged" and task.privileged == "env"
@@ -104,10 +113,12 @@ class Evaluator:
         if attaches(self.task, self.regime):
             policy.mirror(contexts, seeds) if isinstance(policy, RemotePolicy) else policy.attach(envs)
 
-    def run(self, policy: Policy, episodes: int) -> list[Episode]:
-        """``episodes`` episodes in each evaluation context."""
-        index = [(ci, ei) for ci in range(len(self.contexts)) for ei in range(episodes)]
-        envs = [env for ci in range(len(self.contexts)) for env in self._envs_for(ci, episodes)]
+    def run(self, policy: Policy, episodes: int, contexts: int | None = None) -> list[Episode]:
+        """``episodes`` episodes in each evaluation context, or in ``contexts`` of them (`spread`); a context
+        keeps its episode seeds in either case."""
+        chosen = spread(len(self.contexts), contexts)
+        index = [(ci, ei) for ci in chosen for ei in range(episodes)]
+        envs = [env for ci in chosen for env in self._envs_for(ci, episodes)]
         for (ci, _), env in zip(index, envs):  # envs are reused: undo a non-stationary protocol's drift
             env.unwrapped.set_context(self.contexts[ci])
         seeds = [self._episode_seed(ci, ei) for ci, ei in index]

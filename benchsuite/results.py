@@ -63,6 +63,8 @@ class Provenance(_Strict):
     # included): the curve against wall time. None in records made before they kept it
     cpu_time_s: float | None = Field(None, ge=0)  # CPU time of the cell's processes (evaluator and plugin), over
     # all its tries: unlike wall_time_s, not the time it was paused or others ran on its core. None: not counted
+    curve_contexts: int | None = Field(None, ge=1)  # evaluation contexts each curve point used, where its budget
+    # takes fewer than the final score (`Budget.curve_contexts`); None: all of them
 
 
 SHA256 = r"^[0-9a-f]{64}$"
@@ -158,7 +160,7 @@ def _without_new_nones(record: dict) -> dict:
     for name in ("table", "fingerprint", "eval_split", "policy", "rescored_from"):
         if record[name] is None:
             del record[name]
-    for name in ("curve_eval_s", "curve_wall_s", "cpu_time_s"):
+    for name in ("curve_eval_s", "curve_wall_s", "cpu_time_s", "curve_contexts"):
         if record["provenance"][name] is None:
             del record["provenance"][name]
     return record

@@ -149,6 +149,8 @@ class Budget:
     curve_points: int = 5  # evaluations during training, for learning curves (saved training state is a
     # checkpoint: `evaluate --checkpoint-every`)
     curve_episodes: int = 3  # per evaluation context, at each curve point
+    curve_contexts: int | None = None  # evaluation contexts each curve point uses: an evenly spread subset of
+    # the protocol's (`spread`), where acting is costly; None: all of them. The final score always uses all
     timeout: float = 3600.0  # seconds per cell before its worker is killed
     memory_mb: float | None = None  # address-space limit per cell (RLIMIT_AS); None: none. Opt-in: CUDA and
     # JAX reserve far more virtual memory than they use, so no one default suits every plugin
@@ -158,6 +160,7 @@ class Budget:
         steps = self.steps.values() if isinstance(self.steps, Mapping) else [self.steps]
         for what, values in (("steps", [*steps, *self.algorithm_steps.values()]), ("seeds", [self.seeds]),
                              ("eval_episodes", [self.eval_episodes]), ("curve_episodes", [self.curve_episodes]),
+                             ("curve_contexts", [] if self.curve_contexts is None else [self.curve_contexts]),
                              ("timeout", [self.timeout]),
                              ("memory_mb", [] if self.memory_mb is None else [self.memory_mb])):
             bad = [v for v in values if not (isinstance(v, (int, float)) and 0 < v < math.inf)]

@@ -199,6 +199,8 @@ def test_committed_task_cards_are_current():
         card = run_cli("show", task).stdout
         assert (ROOT / "docs" / "tasks" / f"{task}.md").read_text() == card, \
             f"regenerate: benchsuite show {task} > docs/tasks/{task}.md"
+        broken = [line for line in card.splitlines() if line.startswith("|") and not line.endswith("|")]
+        assert not broken, f"{task}: a table row wrapped over lines, which ends the Markdown table: {broken[0]!r}"
 
 
 SLEEPER = {  # with SLEEPER_STARTED set, its cells announce themselves there, then never end

@@ -10,10 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from benchsuite import Policy, planning, runner
+from benchsuite import Budget, Policy, planning, plugins, runner
 from benchsuite.cell import run_cell
+from benchsuite.evaluation import spread
 from benchsuite.store import Store
-from helpers import ConstantPolicy, add_algorithm
+from helpers import ConstantPolicy, ThrowawayPlugin, add_algorithm, toy_task
 
 CELL = planning.Cell("noisy-cartpole-v0", "noiseless", "lqr", "smoke", 0)
 RECORDED = ("metrics", "episodes", "curve", "train_contexts_hash", "eval_contexts_hash")
@@ -42,6 +43,30 @@ def test_checkpoints_give_a_learning_curve_against_steps_and_wall_time():
     assert [p["step"] for p in record["curve"]] == [150, 300]
     walls, spent, total = (record["provenance"][k] for k in ("curve_wall_s", "curve_eval_s", "wall_time_s"))
     assert len(walls) == 2 and 0 < walls[0] < walls[1] < total and 0 < spent < total
+
+
+def test_contexts_spread_evenly_one_from_each_slice():
+    assert spread(100, 5) == [10, 30, 50, 70, 90]
+    assert [i // 10 for i in spread(80, 8)] == list(range(8))  # a grid of 8 points x 10 maps: one from each
+    assert spread(3, None) == spread(3, 7) == [0, 1, 2]
+
+
+def test_a_budget_s_curve_contexts_are_a_subset_and_keep_their_episode_seeds():
+    task = toy_task(budgets=(Budget("smoke", steps=100, eval_episodes=1, curve_points=1, curve_episodes=1,
+                                    curve_contexts=1),))
+    plugins.suite().add_plugin(ThrowawayPlugin(task), "test-toy")
+
+    def train(ctx):
+        ctx.report(ctx.steps, ConstantPolicy(0.3))
+        return ConstantPolicy(0.3)
+
+    add_algorithm("curvy", train)
+    record = run_cell(planning.Cell(task.id, "train-to-test", "curvy", "smoke", 0))
+    assert record["status"] == "ok", record.get("error")
+    final = {e["context"]: e["ret"] for e in record["episodes"]}
+    assert len(final) == 2 and final[0] != final[1]
+    assert record["provenance"]["curve_contexts"] == 1
+    assert record["curve"][0]["value"] == final[spread(2, 1)[0]]  # the same policy, the same episode seed
 
 
 def test_the_plugin_only_ever_sees_training_contexts():

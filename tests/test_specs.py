@@ -82,7 +82,8 @@ def test_hyperparameters_layer_default_family_and_exact_id():
     ("steps", 0, r"steps must be positive \(got 0\)"), ("steps", {"a": 5, "b": -1}, r"positive \(got -1\)"),
     ("algorithm_steps", {"ppo": 0}, "steps must be positive"), ("seeds", 0, "seeds must be positive"),
     ("eval_episodes", 0, "eval_episodes must be positive"), ("timeout", -1.0, "timeout must be positive"),
-    ("memory_mb", 0, "memory_mb must be positive"), ("curve_points", -1, "curve_points must be 0 or more")])
+    ("memory_mb", 0, "memory_mb must be positive"), ("curve_points", -1, "curve_points must be 0 or more"),
+    ("curve_contexts", 0, "curve_contexts must be positive")])
 def test_a_budget_that_cannot_run_is_refused_where_it_is_declared(field, value, message):
     with pytest.raises(BenchsuiteError, match=message):
         Budget("cpu", **{"steps": 10, field: value})

@@ -32,6 +32,7 @@ Source: `shared/seeds/002_1bddc946b4d0b0ae.txt` (*Online Informative Path Planni
 | reward | R_t = L_{t-1} - L_t, so the return is L_0 - L_T | 002 eq. 3-4 |
 | episode | 20 steps | 002 Sec. V-B |
 | evaluation | 100 held-out maps, 1 episode each, deterministic actions | 002 "100 trials" |
+| learning curve | `paper`: 10 points, each on 5 of the 100 evaluation maps (the middle one of each fifth of the list: its 11th, 31st, 51st, 71st and 91st), 1 episode each; the final score uses all 100. Records made before this (no `curve_contexts` in their provenance) evaluated every curve point on all 100 | ours: 002 shows no training curves. The model-based agent plans over 5000 candidates through its 4 x 256 dynamics network for every map and step, so 100-map curve points took 66% of its cells (the 2 records that measured it); on 5 maps they cost about 9% |
 | training maps | 20 000 maps drawn once from the training seeds; each episode draws one | ours |
 | metrics | `final_map_error` (primary, lower is better), `reward_per_step`, `return`; per-step traces of reward and map error | 002 Figs. 2-9 |
 | pseudo-reward | 002 eq. 5 for the model-based agent: the grid mean of mu - sigma^2 of a (predicted) observation, on the belief's scale ([0, 1]) | 002 Sec. IV-C |
@@ -181,7 +182,8 @@ SPEC = TaskSpec(
     budgets=(
         Budget("smoke", steps=200, seeds=1, eval_episodes=1, curve_points=1, curve_episodes=1, timeout=600,
                summary="seconds; exercises every code path"),
-        Budget("paper", steps=300_000, seeds=5, eval_episodes=1, curve_points=10, curve_episodes=1, timeout=6 * 3600,
+        Budget("paper", steps=300_000, seeds=5, eval_episodes=1, curve_points=10, curve_episodes=1, curve_contexts=5,
+               timeout=6 * 3600,
                algorithm_steps={"dqn": 100_000, "model-based": 400_000, "bc": 50_000, "dagger": 10_000},
                summary="002's budget per agent (PPO, TD3 300k; DQN 100k; ...)"),
     ),
