@@ -69,7 +69,7 @@ HUMANOID_NOTES = f"""
     which change only the learning rate (both linear). The fast rate's early rise is in the curves, not
     in the verdict. For `lr-9.9e-4` see the next section. `lr-5e-5` seed 0 shows the "minimal learning progress": 26.72, no goal
     in its 100 episodes, 1.29 obstacles cleared, its curve creeping from 7 at 1.1M steps to 27 at 5M
-    (never above 27), below all three of the table's seeds. Provisional: 1 seed of each rate.
+    (never above 27), below all three of the table's seeds. Provisional: 1 seed (seeds 1 and 2 are still to record).
   - Not lines, because they state no comparison a record could test:
     - the drop at ~60M steps of the 80M run (Sec. 4.3.2);
     - the catastrophic forgetting of two of Fig. 4.12's four sessions;
@@ -79,22 +79,24 @@ HUMANOID_NOTES = f"""
 
 001 says its fastest rate, 0.00099, makes the curve "rapidly ascend to its peak before undergoing a swift
 decline". The line tests what a final score can: that ppo's table (0.00045) ends above `lr-9.9e-4`.
-Provisional: `lr-9.9e-4` has 2 seeds (seed 2 is training).
-- **The final scores.** `lr-9.9e-4` seeds 0 and 1 score 72.43 (goal in 6 of 100 episodes, 4.00 obstacles
-  cleared) and 59.78 (no goal, 3.18 cleared; 1.2 to 6.2 per course): mean 66.11. The table's seeds score
-  138.24 and 77.22 above both and 51.78 (seed 2) below both, so P(the table better) is 0.67, under the
-  0.9 the verdict needs. The table's own seeds span 51.78 to 138.24: their spread is wider than the gap
-  between the two rates' means (89.08 against 66.11).
+Provisional: 3 seeds of each, as `5m` declares.
+- **The final scores.** `lr-9.9e-4` seeds 0, 1 and 2 score 72.43 (goal in 6 of 100 episodes, 4.00
+  obstacles cleared), 59.78 (no goal, 3.18 cleared; 1.2 to 6.2 per course) and 54.55 (no goal, 3.10
+  cleared; 1.6 to 5.0 per course, falling after 110 to 589 steps): mean 62.26. The table's seeds score
+  138.24 and 77.22 above all three and 51.78 (seed 2) below all three, so P(the table better) is 0.67,
+  under the 0.9 the verdict needs. The table's own seeds span 51.78 to 138.24: their spread is wider
+  than the gap between the two rates' means (89.08 against 62.26).
 - **The curves (40 points, each one episode on each of the 20 held-out courses).** The fast rate rose
-  sooner, then fell behind. The mean of its two curves led the mean of the table's three at 1.1M steps
-  (14 against 8), 1.6M (23 against 17) and 2.1M (31 against 28), and at 13 of the 32 points after 1M
-  in all; from 3.1M on the table led (46 against 42 at 3.1M, 64 against 58 at 4.1M, 88 against 69 at
-  5M). Seed 0 of the fast rate led the table's mean curve at 22 of those points (97 against 76 at
-  4.9M); seed 1 at 4 (11 at 1.1M, 32 at 3.1M, 56 at 5M, its highest).
-- **No peak and decline within 5M steps.** Seed 0's highest point is its second-to-last, 97 at 4.875M,
-  and it ends at 82; seed 1 peaks at its last. One point is no decline, and 001 names neither the
-  steps of its figure nor the course. What 001 describes may lie beyond 5M steps, where our budget does
-  not reach.
+  sooner, then fell behind. The mean of its three curves led the mean of the table's three at 1.1M
+  steps (13 against 8), 1.6M (21 against 17) and 2.1M (31 against 28), at every point from 1.1M to
+  2.4M, and at 15 of the 32 points after 1M in all; from 2.5M on the table led at all but 4 points (39
+  against 35 at 2.6M, 64 against 56 at 4.1M, 88 against 64 at 5M). Of those 32 points, seed 0 of the
+  fast rate led the table's mean curve at 22 (97 against 76 at 4.9M), seed 2 at 18, seed 1 at 4.
+- **No peak and decline that sets the fast rate apart, within 5M steps.** Its seed 0 peaks at 97 at
+  4.875M steps and ends at 82 (15 below), seed 1 at its last point (56), seed 2 at 68 at 4.25M, ending
+  at 53 (14 below). The table's seeds fall as far from their peaks: 16, 4 and 14 (149 at 4.375M to 132;
+  88 to 84; 63 to 49). 001 names neither the steps of its figure nor the course. What 001 describes
+  may lie beyond 5M steps, where our budget does not reach.
 """
 HUMANOID_CLAIMS = (  # 001's, on the humanoid; the randomized course's rows are at `5m` (see the card)
     Claim("By providing information about obstacles, the training process became approximately three times faster "
