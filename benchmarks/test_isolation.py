@@ -21,6 +21,12 @@ processes costs 8.8 us over pipes, 7.2 us over semaphores, 7.7 us over eventfds;
 the switch itself: each process finds its caches cold after the other ran. In a tight loop LQR's act
 costs 5.2 us in either process; answered over the pipe between env steps, its round trip is 52 us, and
 the evaluator's env step grows by 20 us. Hence the stored-form path: no switch at all.
+
+Nor does a core of its own help (session 33, both trainings paused, min of 30 rounds; this file's cases
+run by hand, the evaluator on core 0 and the plugin's process pinned to core 0 or to core 1): ``pipe``
+LQR 1.38 on one core, 1.45 on two; MLP 1.10 and 1.16. On this VM a wake-up across cores costs more than
+a switch on one; only a plugin process spinning on a core of its own would remove it, and a cell of the
+local pool has one core.
 """
 
 import os
