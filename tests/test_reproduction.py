@@ -139,7 +139,10 @@ def test_a_claims_side_reads_its_own_budget(base):
     line = _line(_report(seen + blind), faster)
     assert "b over a 2.67 [2.67, 2.67]" in line.ours  # 8M over 3M steps to a return of 100, in every seed
     assert line.verdict == "ordering only"  # faster, but 001's 2.6 lies outside
-    assert "(paper-13m, 3 seeds): mean 8000000 steps to 100" in line.ours
+    assert "b = ppo on static (no-obstacle-obs) (paper-13m, 3 seeds): mean 8000000 steps to 100" in line.ours
+    assert "a = ppo on static (paper, 3 seeds)" in line.ours  # the side without an ablation names none
+    line = _line(_report(seen + blind[:1]), faster)
+    assert "(no-obstacle-obs) (paper-13m, 1 seed): mean" in line.ours
     at_5m = [{**r, "budget": "paper", "key": r["key"].replace("paper-13m", "paper")} for r in blind]
     line = _line(_report(seen + at_5m), faster)  # the same seeds at paper's budget are not the row it reads
     assert line.verdict == "not run" and line.ours == "no paper-13m row of ppo on static (no-obstacle-obs)"

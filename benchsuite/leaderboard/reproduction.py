@@ -190,26 +190,33 @@ def _claim_line(task, source: str, finder: _Finder, c) -> Line:
         verdict = "reproduced" if r.low <= c.value <= r.high else "ordering only" if same_side else "not reproduced"
     bound = " (some seed never reached it: its budget counted)" if x_bound or y_bound else ""
     several = len(task.interfaces) > 1  # name each row's interface
-    ours = (f"a = {_describe(a, c.measure, x, task.threshold, several)}; "
-            f"b = {_describe(b, c.measure, y, task.threshold, several)}; {decides}{bound}{_provisional(a, b)}")
+    ours = (f"a = {_describe(a, c.measure, x, task.threshold, several, c.a.regime)}; "
+            f"b = {_describe(b, c.measure, y, task.threshold, several, c.b.regime)}; "
+            f"{decides}{bound}{_provisional(a, b)}")
     return Line(source, task.id, c.text, c.source, published, ours, verdict, _why(task, c.why, verdict))
 
 
 def _describe(row: Row, measure: str = "score", values: Sequence[float] = (), threshold: float | None = None,
-              interface: bool = False) -> str:
+              interface: bool = False, ablation: str = "") -> str:
     """"ppo on normal (paper, 5 seeds): 1976.08 [1100.00, 2600.00]" (a range under 5 seeds; ``interface``:
-    "ppo (discrete) on ..."); on another measure, the mean of each seed's ``values``: "... mean 20000 steps
-    to 195", "... mean curve roughness 310.50"."""
+    "ppo (discrete) on ..."; an observation ``ablation``: "... on static (no-obstacle-obs) ..."); on another
+    measure, the mean of each seed's ``values``: "... mean 20000 steps to 195", "... mean curve roughness
+    310.50"."""
     name = f"{row.name} ({row.interface})" if interface else row.name
+    where = f"{row.protocol} ({ablation})" if ablation else row.protocol
     if measure != "score":
         mean = sum(values) / len(values)
         what = {"steps": f"{number(mean, '.0f')} steps to {threshold:g}",
                 "roughness": f"curve roughness {number(mean)} (mean |change| between curve points)",
                 "spread": f"SD of its{f' {row.episodes_per_seed}' if row.episodes_per_seed else ''} "
                           f"episodes' scores {number(mean)}"}[measure]
-        return f"{name} on {row.protocol} ({row.budget}, {len(values)} seeds): mean {what}"
+        return f"{name} on {where} ({row.budget}, {_seeds(len(values))}): mean {what}"
     score = interval_text(row.mean_ci, row.mean, row.interval)
-    return f"{name} on {row.protocol} ({row.budget}, {row.seeds} seed{'s' * (row.seeds != 1)}): {score}"
+    return f"{name} on {where} ({row.budget}, {_seeds(row.seeds)}): {score}"
+
+
+def _seeds(n: int) -> str:
+    return f"{n} seed{'s' * (n != 1)}"
 
 
 def _provisional(*rows: Row) -> str:

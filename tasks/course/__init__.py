@@ -15,6 +15,7 @@ from .bodies import BODIES
 SOURCE = "001 (Obstacle overcoming with a 3-D humanoid), Sec. 4.4.2"
 HUMANOID_WHY = "Why the humanoid's 5M row is below 001's ~500 (three seeds)"
 FAST_RATE_WHY = "Why Fig. 4.14's fast learning rate does not order below ppo's table"
+OBSTACLE_OBS_WHY = "Why the obstacle observation speeds training up by less than 001's three times"
 HUMANOID_NOTES = f"""
 ### {HUMANOID_WHY}
 
@@ -41,7 +42,7 @@ HUMANOID_NOTES = f"""
   course (the table above). The reward has 001's form, not its scale.
 - Three seeds, not five: the issue allows 3 where 5 do not fit, and on this 2-core machine the
   randomized course's rows, Fig. 4.14's learning rates and the 13M ablation come first (`paper`
-  declares 3 seeds). The `no-obstacle-obs` row is still to record.
+  declares 3 seeds). The `no-obstacle-obs` row has 1 of its 3 seeds (see the section below).
 - **001's "three times faster", as a ratio of steps.** 001 reaches its level after 5M steps with the
   obstacle observation and after ~13M without (Figs. 4.9-4.10). The claim's line reads the `paper` row
   (5M) against the `no-obstacle-obs` row at `paper-13m` (13M steps, 3 seeds, a curve point every 125k
@@ -76,6 +77,26 @@ HUMANOID_NOTES = f"""
     - the catastrophic forgetting of two of Fig. 4.12's four sessions;
     - the behaviours of Ch. 5 (kneeling, jumping before low obstacles).
 
+### {OBSTACLE_OBS_WHY}
+
+001 reaches its level after 5M steps with the obstacle observation and after ~13M without (Sec. 4.4.2).
+Ours, seed 0 of `no-obstacle-obs` at `paper-13m`: its curve first reached a return of 100 at 3,125,000
+steps, against 2,625,000, 2,750,000 and 2,875,000 for the three seeds with the observation: b over a
+1.14 [1.09, 1.19], the same direction as 001's 2.6 but far smaller (ordering only, provisional: 1 seed).
+- **Its curve** (104 points, one episode each): 9.5 at 1M steps, 24 at 2M, 45 at 3M, 135 at 4M and 152
+  at 5M, where the three seeds with the observation read 147, 175 and 184; then 170 at 6M, 193 at 8M,
+  184 at 10M, 224 at 12M, its peak 250 at 7.75M, and 176 at 13M. It had not levelled off by 5M.
+- **What it learned by 13M steps: 219.23**, above every 5M seed with the observation (140.94 to
+  197.07). It reaches the goal in 3 of its 5 evaluation episodes (`success_rate` 0.60) and clears 10
+  of the 11 obstacles in the other two, 10.60 on average.
+- **Why the gap is small here: the course can be learned by heart.** Both regimes observe the torso's
+  distance to the goal, and the static course never moves, so that distance tells the humanoid where
+  every obstacle stands; 001 says as much of its agent before Sec. 4.4.1 ("its learning is solely
+  based on repetitive exposure to the same course"). What 001 added in Sec. 4.4.1 was more than the 3
+  obstacle values (it lists the goal's position, velocities and rotations too, and does not say which
+  were new); our regime drops only those 3. Where the obstacles move, on `randomized`, the observation
+  is what tells them apart; we have no `no-obstacle-obs` row there.
+
 ### {FAST_RATE_WHY}
 
 001 says its fastest rate, 0.00099, makes the curve "rapidly ascend to its peak before undergoing a swift
@@ -103,7 +124,8 @@ HUMANOID_CLAIMS = (  # 001's, on the humanoid; the randomized course's rows are 
     Claim("By providing information about obstacles, the training process became approximately three times faster "
           "... this level of proficiency can be achieved after only 5 million steps ..., whereas without these "
           "improvements, it required approximately 13 million steps", "001 Sec. 4.4.2", "ratio", Side("ppo", "static"),
-          Side("ppo", "static", regime="no-obstacle-obs", budget="paper-13m"), value=2.6, measure="steps"),
+          Side("ppo", "static", regime="no-obstacle-obs", budget="paper-13m"), value=2.6, measure="steps",
+          why=OBSTACLE_OBS_WHY),
     Claim("It is immediately apparent that our learning time has significantly increased ... our agent's task has "
           "become notably more challenging with the obstacle course changing in every episode", "001 Sec. 4.5 "
           "(Fig. 4.12)", "better", Side("ppo", "static"), Side("ppo", "randomized", budget="5m"), measure="steps"),
