@@ -68,10 +68,10 @@ HUMANOID_NOTES = f"""
     we read them on `randomized` at `5m` (Sec. 4.6 tunes for "the evolving problem difficulty"). The lines
     compare the final scores of ppo's table (0.00045) with the named tables `lr-9.9e-4` and `lr-5e-5`,
     which change only the learning rate (both linear). The fast rate's early rise is in the curves, not
-    in the verdict. For `lr-9.9e-4` see the next section. `lr-5e-5` shows the "minimal learning progress" on both
-    seeds recorded: 26.72 and 19.37, no goal in either's 100 episodes, 1.29 and 0.79 obstacles cleared,
-    their curves creeping from 7 and 8 at 1.1M steps to 27 and 19 at 5M (never above 27 and 22), below
-    all three of the table's seeds. Provisional: 2 seeds (seed 2 is still to record).
+    in the verdict. For `lr-9.9e-4` see the next section. `lr-5e-5` shows the "minimal learning progress" on all
+    three seeds: 26.72, 19.37 and 24.02, no goal in any of their 100 episodes each, 1.29, 0.79 and 1.03
+    obstacles cleared, their curves creeping from 7 or 8 at 1.1M steps to 27, 19 and 24 at 5M (never
+    above 27), below all three of the table's seeds. Provisional: 3 seeds, as the table's row.
   - Not lines, because they state no comparison a record could test:
     - the drop at ~60M steps of the 80M run (Sec. 4.3.2);
     - the catastrophic forgetting of two of Fig. 4.12's four sessions;
