@@ -42,7 +42,7 @@ HUMANOID_NOTES = f"""
   course (the table above). The reward has 001's form, not its scale.
 - Three seeds, not five: the issue allows 3 where 5 do not fit, and on this 2-core machine the
   randomized course's rows, Fig. 4.14's learning rates and the 13M ablation come first (`paper`
-  declares 3 seeds). The `no-obstacle-obs` row has 1 of its 3 seeds (see the section below).
+  declares 3 seeds). The `no-obstacle-obs` row has 1 of its 3 seeds (see "{OBSTACLE_OBS_WHY}").
 - **001's "three times faster", as a ratio of steps.** 001 reaches its level after 5M steps with the
   obstacle observation and after ~13M without (Figs. 4.9-4.10). The claim's line reads the `paper` row
   (5M) against the `no-obstacle-obs` row at `paper-13m` (13M steps, 3 seeds, a curve point every 125k
@@ -68,7 +68,7 @@ HUMANOID_NOTES = f"""
     we read them on `randomized` at `5m` (Sec. 4.6 tunes for "the evolving problem difficulty"). The lines
     compare the final scores of ppo's table (0.00045) with the named tables `lr-9.9e-4` and `lr-5e-5`,
     which change only the learning rate (both linear). The fast rate's early rise is in the curves, not
-    in the verdict. For `lr-9.9e-4` see the next section. `lr-5e-5` shows the "minimal learning progress" on all
+    in the verdict. For `lr-9.9e-4` see "{FAST_RATE_WHY}" below. `lr-5e-5` shows the "minimal learning progress" on all
     three seeds: 26.72, 19.37 and 24.02, no goal in any of their 100 episodes each, 1.29, 0.79 and 1.03
     obstacles cleared, their curves creeping from 7 or 8 at 1.1M steps to 27, 19 and 24 at 5M (never
     above 27), below all three of the table's seeds. Provisional: 3 seeds, as the table's row.
