@@ -398,3 +398,11 @@ def test_pairwise_comparisons_say_how_many_seeds_a_claim_needs():
     assert seeds_claim(3, 3) == "about 5" and seeds_claim(None, 5) == "— (no difference)"
     readme = _render(records)["README.md"]
     assert f"### pairwise comparisons on `{main}`" in readme and f"| about {lqr_sac.needed} |" in readme
+
+
+def test_profile_lines_of_a_kind_never_share_a_style_and_oracles_are_dashed():
+    from benchsuite.leaderboard.plots import profile_style
+
+    styles = [tuple(profile_style(n, oracle=False).values()) for n in range(30)]
+    assert len(set(styles)) == 30 and all(ls != "--" for _, ls in styles)
+    assert {profile_style(n, oracle=True)["linestyle"] for n in range(10)} == {"--"}

@@ -261,6 +261,12 @@ def improvement_plots(rows: Sequence[Row]) -> dict[str, str]:
     return out
 
 
+def profile_style(n: int, oracle: bool) -> dict[str, str]:
+    """The n-th profile line's colour and dashes: oracle lines dashed, the others solid, then -. and :, so
+    that no two lines of a kind look alike up to 30 (matplotlib's cycle has 10 colours)."""
+    return {"color": f"C{n % 10}", "linestyle": "--" if oracle else ("-", "-.", ":")[n // 10 % 3]}
+
+
 def profile_plot(aggregates: Sequence[Aggregate], rows: Sequence[Row]) -> dict[str, str]:
     """rliable's performance profile: per algorithm, the fraction of its runs (normalized, pooled
     over the tasks of the suite-level table) scoring above each threshold tau."""
@@ -272,11 +278,14 @@ def profile_plot(aggregates: Sequence[Aggregate], rows: Sequence[Row]) -> dict[s
     taus = [i / 50 for i in range(-25, 76)]  # -0.5 .. 1.5
     figure, axes = _figure(1, 1, 8, 4, "performance profiles: normalized scores, all tasks")
     ax = axes[0][0]
+    drawn = defaultdict(int)  # lines so far, oracle and not
     for a in aggregates:
         scores = runs[(a.algorithm, a.regime)]
-        label = f"{a.algorithm}{' (oracle)' if a.regime == 'privileged' else ''} ({len(a.tasks)} tasks)"
+        oracle = a.regime == "privileged"
+        label = f"{a.algorithm}{' (oracle)' if oracle else ''} ({len(a.tasks)} task{'s' * (len(a.tasks) != 1)})"
         ax.plot(taus, [sum(s > t for s in scores) / len(scores) for t in taus], label=label,
-                linestyle="--" if a.regime == "privileged" else "-")
+                **profile_style(drawn[oracle], oracle))
+        drawn[oracle] += 1
     ax.set(xlabel="normalized score τ", ylabel="fraction of runs with score > τ", ylim=(0, 1.02))
     ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return {"plots/suite-profiles.svg": _svg(figure)}
