@@ -141,6 +141,21 @@ seed's curve roughness: the mean absolute change between consecutive points of i
   episode each, deterministic actions. 000's is presumably its training curve, of episodes in the
   training contexts with the stochastic policy, which averages over more episodes; it does not say.
 
+### PPO when the parameters change within an episode
+
+000 trains and evaluates with "randomized and non-stationary" parameters and gives no number for the
+non-stationary case. `train-to-test-nonstationary` is our reading of it: the context is re-drawn every
+200 steps, from the training range in training and from the test range in evaluation (each episode
+starts in one of the 5 test contexts and meets 4 more draws). No report line reads this row. At 8M
+steps its first two seeds (of 5; the other three are training) score 1728.62 and 1698.98 (mean
+1713.80), inside the spread of PPO's six train-to-test seeds (1853.66 [1026.26, 2660.86]).
+- **Per episode** it is uneven: seed 0 scores 1227 and 17 in the two episodes that start in test
+  context 0, 2242 to 2708 in those of contexts 1 and 2, and 722 to 2677 in those of 3 and 4; seed 1
+  scores -357 and -149 in both episodes of context 4 and 750 to 3442 in the others.
+- **Its curves** (on the test contexts with their drift, one episode each): seed 0's last ten points lie
+  between 1041 and 2375, its peak 2446 at 5.4M steps; seed 1's swing between 246 and 3157, its peak
+  3348 at 1.4M.
+
 000's "Possible Extensions" (wind on OmniDrones' drones: "Privilege PPO reaches a similar score as
 Normal PPO, and they both outperform PPO baseline") is not a line: it is another simulator, which this
 task does not build, and 000 gives no number.
