@@ -11,7 +11,8 @@ from collections.abc import Sequence
 from .. import stats
 from ..results import identity
 from . import snapshot
-from .rows import PAIR_REPS, Aggregate, Row, arrow, compared, higher_is_better, main_rows, names, registered_task
+from .rows import (PAIR_REPS, Aggregate, Row, arrow, compared, counted, higher_is_better, main_rows, names,
+                   registered_task)
 
 
 def plot_path(task_id: str, budget: str, kind: str) -> str:
@@ -282,7 +283,7 @@ def profile_plot(aggregates: Sequence[Aggregate], rows: Sequence[Row]) -> dict[s
     for a in aggregates:
         scores = runs[(a.algorithm, a.regime)]
         oracle = a.regime == "privileged"
-        label = f"{a.algorithm}{' (oracle)' if oracle else ''} ({len(a.tasks)} task{'s' * (len(a.tasks) != 1)})"
+        label = f"{a.algorithm}{' (oracle)' if oracle else ''} ({counted(len(a.tasks), 'task')})"
         ax.plot(taus, [sum(s > t for s in scores) / len(scores) for t in taus], label=label,
                 **profile_style(drawn[oracle], oracle))
         drawn[oracle] += 1

@@ -24,7 +24,7 @@ import numpy as np
 from .. import stats
 from ..specs import REGIMES, heading_anchor, paper_budget
 from . import snapshot
-from .rows import CI_SEEDS, PAIR_REPS, Row, group_of, number, registered_task
+from .rows import CI_SEEDS, PAIR_REPS, Row, counted, group_of, number, registered_task
 from .markdown import cell, interval_text
 
 VERDICTS = ("reproduced", "ordering only", "not reproduced", "not run")
@@ -210,13 +210,9 @@ def _describe(row: Row, measure: str = "score", values: Sequence[float] = (), th
                 "roughness": f"curve roughness {number(mean)} (mean |change| between curve points)",
                 "spread": f"SD of its{f' {row.episodes_per_seed}' if row.episodes_per_seed else ''} "
                           f"episodes' scores {number(mean)}"}[measure]
-        return f"{name} on {where} ({row.budget}, {_seeds(len(values))}): mean {what}"
+        return f"{name} on {where} ({row.budget}, {counted(len(values), 'seed')}): mean {what}"
     score = interval_text(row.mean_ci, row.mean, row.interval)
-    return f"{name} on {where} ({row.budget}, {_seeds(row.seeds)}): {score}"
-
-
-def _seeds(n: int) -> str:
-    return f"{n} seed{'s' * (n != 1)}"
+    return f"{name} on {where} ({row.budget}, {counted(row.seeds, 'seed')}): {score}"
 
 
 def _provisional(*rows: Row) -> str:

@@ -416,3 +416,8 @@ def arrow(higher: bool) -> str:
 
 def number(x: float | None, fmt: str = ".2f") -> str:
     return "" if x is None else format(x, fmt)
+
+
+def counted(n: int, noun: str) -> str:
+    """``n`` of ``noun``, plural unless n is 1: "1 seed", "3 seeds"."""
+    return f"{n} {noun}{'s' * (n != 1)}"
